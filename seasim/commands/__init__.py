@@ -1,0 +1,3 @@
+"""Subcommands of the ``seasim`` CLI, one module each (see :mod:`seasim.cli`)."""
+
+__all__: list[str] = []

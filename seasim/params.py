@@ -1,0 +1,153 @@
+"""Parameters of one series elastic actuator (SEA), with units.
+
+The paper (Amaral, Jardim and Siqueira, "Robust force and impedance control of
+series elastic actuators", section 5) gives the lumped model of eq. 1-5:
+equivalent motor mass ``m_m = 70 kg``, spring stiffness ``K_s = 78.9 kN/m`` and
+damping ``b_m = 13 kN/(m/s)``, the latter being the DC motor's force/velocity line
+``b_m = F_max / V_max`` (eq. 3). :class:`SEAParams` holds those numbers together
+with the physical design that realises them in the MuJoCo model: a ball screw of
+lead ``lead_m`` turns the rotor inertia and rotor damping into the reflected mass
+and damping,
+
+    m_m = J / c**2 + m_nut,    b_m = b_rotor / c**2,    c = lead / (2 pi).
+
+See ``models/sea_bench/README.md`` for the numbered derivation of every value.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from .errors import check
+
+__all__ = ["SEAParams", "PAPER_SEA"]
+
+
+@dataclass(frozen=True)
+class SEAParams:
+    """One SEA: DC motor -> ball screw -> nut platform -> springs -> end-effector."""
+
+    m_m: float = 70.0
+    """Equivalent (reflected) motor mass at the nut, kg. Paper section 5: 70 kg."""
+
+    k_s: float = 78.9e3
+    """Combined stiffness of the spring pair, N/m. Paper section 5: 78.9 kN/m."""
+
+    b_m: float = 13.0e3
+    """Equivalent motor damping at the nut, N/(m/s). Paper section 5: 13 kN/m/s; eq. 3: F_max / V_max."""
+
+    f_max: float = 2600.0
+    """Peak (stall) linear motor force at the nut, N. Design choice; with b_m it sets V_max (eq. 3)."""
+
+    lead_m: float = 0.003
+    """Ball-screw lead (nut travel per screw revolution), m/rev. Design choice: 3 mm."""
+
+    nut_mass: float = 0.5
+    """Mass of the nut and its platform, kg (part of m_m). Design choice."""
+
+    ee_mass: float = 0.3
+    """Mass of the end-effector (far spring platform and rod), kg. Design choice."""
+
+    spring_travel: float = 0.03
+    """Admissible spring deflection either way before the springs bottom out, m."""
+
+    nut_travel: float = 0.1
+    """Admissible nut stroke either way from the centre of the screw, m."""
+
+    load_mass: float = 5.0
+    """Load mass carried by the end-effector when the load is free, kg. Not in the paper (assumption)."""
+
+    env_stiffness: float = 0.0
+    """Stiffness from the free load to ground (environment), N/m. Not in the paper; 0 = free."""
+
+    env_damping: float = 0.0
+    """Damping from the free load to ground (environment), N/(m/s). Not in the paper; 0 = none."""
+
+    # ------------------------------------------------------------------ derived
+    @property
+    def v_max(self) -> float:
+        """No-load linear speed of the nut, m/s: V_max = F_max / b_m (eq. 3)."""
+        return self.f_max / self.b_m
+
+    @property
+    def screw_ratio(self) -> float:
+        """Nut travel per rotor radian c = lead / (2 pi), m/rad."""
+        return self.lead_m / (2.0 * math.pi)
+
+    @property
+    def rotor_inertia(self) -> float:
+        """Rotor + screw inertia J = (m_m - m_nut) c**2, kg m**2."""
+        return (self.m_m - self.nut_mass) * self.screw_ratio**2
+
+    @property
+    def rotor_damping(self) -> float:
+        """Rotor viscous damping b_rotor = b_m c**2, N m s/rad (back-EMF line of the motor)."""
+        return self.b_m * self.screw_ratio**2
+
+    @property
+    def torque_max(self) -> float:
+        """Stall torque at the rotor, N m: F_max * c."""
+        return self.f_max * self.screw_ratio
+
+    @property
+    def speed_max(self) -> float:
+        """No-load rotor speed, rad/s: V_max / c."""
+        return self.v_max / self.screw_ratio
+
+    @property
+    def natural_frequency(self) -> float:
+        """Undamped natural frequency of eq. 5, sqrt(K_s / m_m), rad/s."""
+        return math.sqrt(self.k_s / self.m_m)
+
+    # --------------------------------------------------------------- behaviour
+    def validate(self) -> "SEAParams":
+        """Check every field; raise :class:`~seasim.errors.SeasimError` naming the first bad one.
+
+        Returns ``self`` so that ``SEAParams(...).validate()`` can be chained.
+        """
+        positive = ("m_m", "k_s", "b_m", "f_max", "lead_m", "nut_mass", "ee_mass",
+                    "spring_travel", "nut_travel")
+        for name in dataclasses.fields(self):
+            value = getattr(self, name.name)
+            check(isinstance(value, (int, float)) and not isinstance(value, bool)
+                  and math.isfinite(value), f"SEAParams.{name.name}", value, "a finite number")
+        for name in positive:
+            value = getattr(self, name)
+            check(value > 0, f"SEAParams.{name}", value, "a number > 0")
+        for name in ("load_mass", "env_stiffness", "env_damping"):
+            value = getattr(self, name)
+            check(value >= 0, f"SEAParams.{name}", value, "a number >= 0")
+        check(self.nut_mass < self.m_m, "SEAParams.nut_mass", self.nut_mass,
+              f"a number below m_m = {self.m_m} kg (the rotor must carry the rest of the reflected mass)")
+        check(self.lead_m < 0.1, "SEAParams.lead_m", self.lead_m, "a ball-screw lead below 0.1 m/rev")
+        return self
+
+    def replace(self, **changes) -> "SEAParams":
+        """A validated copy with ``changes`` applied."""
+        return dataclasses.replace(self, **changes).validate()
+
+    def scaled(self, m: float = 1.0, b: float = 1.0, k: float = 1.0) -> "SEAParams":
+        """A copy with m_m, b_m and K_s multiplied by ``m``, ``b`` and ``k`` (uncertainty studies).
+
+        The nut mass keeps its share of m_m so that the rotor inertia stays positive.
+        """
+        return self.replace(m_m=self.m_m * m, b_m=self.b_m * b, k_s=self.k_s * k,
+                            nut_mass=self.nut_mass * m)
+
+    def to_dict(self) -> dict:
+        """Plain dict of the fields (for JSON files and reports)."""
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "SEAParams":
+        """Inverse of :meth:`to_dict`; unknown keys raise our error naming them."""
+        known = {f.name for f in dataclasses.fields(cls)}
+        for key in data:
+            check(key in known, f"SEAParams.{key}", data[key], "one of " + ", ".join(sorted(known)))
+        return cls(**data).validate()
+
+
+PAPER_SEA = SEAParams().validate()
+"""The paper's SEA (section 5) with seasim's physical design."""
