@@ -203,6 +203,9 @@ def bench_xml(p: SEAParams = PAPER_SEA, opts: BenchOptions = BenchOptions()) -> 
     <!-- F_m in newtons, saturated at +-F_max = {p.f_max} N. With the rotor damping this is the DC
          motor's line: the nut cannot pass V_max = F_max / b_m = {p.v_max:.4f} m/s (eq. 3). -->
     <motor name="motor" class="motor" joint="motor"/>
+    <!-- External disturbance w(t) at the plant input (paper section 5), a force on the nut, N.
+         Not a motor: unlimited, and no controller writes it. -->
+    <motor name="disturbance" joint="nut" gear="1"/>
   </actuator>
 
   <sensor>

@@ -1,0 +1,58 @@
+"""LTI predictions of the sampled-data loops that the MuJoCo bench runs.
+
+The bench's fixed-load physics is the paper's eq. 5 (checked by ``seasim validate``); the
+runtime samples F_l at the control rate, runs a discrete controller, holds its output
+(ZOH) and applies it ``delay_samples`` later, with the disturbance w held at the same rate
+and added at the plant input. :func:`sampled_force_loop` builds exactly that loop with
+python-control, so a MuJoCo trace can be compared sample by sample with its prediction.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from .params import SEAParams
+
+__all__ = ["plant_eq5", "sampled_force_loop", "predict"]
+
+
+def plant_eq5(p: SEAParams) -> control.StateSpace:
+    """Eq. 5 as a state space, input F_m + w [N], output F_l [N]."""
+    return control.ss(control.tf([p.k_s], [p.m_m, p.b_m, p.k_s]))
+
+
+def sampled_force_loop(p: SEAParams, controller: control.StateSpace, delay_samples: int = 1,
+                       plant: control.StateSpace | None = None) -> control.StateSpace:
+    """Discrete closed loop from ``(F_ref, w)`` to ``(F_l, F_m)`` at the controller's sample time.
+
+    Parameters
+    ----------
+    p : SEAParams
+        The true plant (eq. 5); perturbed parameters give the loop under uncertainty.
+    controller : control.StateSpace
+        Discrete controller with inputs ``(F_ref, F_l)`` and output F_m (the runtime's law).
+    delay_samples : int
+        Computation delay between sampling and applying F_m (the runtime's default is 1).
+    """
+    dt = controller.dt
+    plant = plant if plant is not None else plant_eq5(p)
+    Gd = control.c2d(plant, dt, "zoh")
+    G = control.ss(Gd.A, Gd.B, Gd.C, Gd.D, dt, inputs=["u_tot"], outputs=["F_l"], name="plant")
+    K = control.ss(controller.A, controller.B, controller.C, controller.D, dt,
+                   inputs=["F_ref", "F_l"], outputs=["u"], name="controller")
+    if delay_samples:
+        delay = control.ss([[0.0]], [[1.0]], [[1.0]], [[0.0]], dt, inputs=["u"], outputs=["F_m"], name="delay")
+    else:
+        delay = control.ss([], [], [], [[1.0]], dt, inputs=["u"], outputs=["F_m"], name="delay")
+    add = control.summing_junction(inputs=["F_m", "w"], output="u_tot", dt=dt, name="sum")
+    return control.interconnect([G, K, delay, add], inplist=["F_ref", "w"], outlist=["F_l", "F_m"], dt=dt)
+
+
+def predict(loop: control.StateSpace, F_ref: np.ndarray, w: np.ndarray | None = None) -> dict:
+    """Simulate ``loop`` (from :func:`sampled_force_loop`) on sample sequences; returns F_l and F_m."""
+    F_ref = np.asarray(F_ref, float)
+    w = np.zeros_like(F_ref) if w is None else np.asarray(w, float)
+    t = np.arange(len(F_ref)) * loop.dt
+    res = control.forced_response(loop, t, np.vstack([F_ref, w]))
+    return {"t_s": t, "F_l_N": res.outputs[0], "F_m_N": res.outputs[1]}

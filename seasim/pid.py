@@ -1,0 +1,157 @@
+"""The paper's PID baseline as a discrete force controller.
+
+Section 5 of the paper designs a PID for the nominal model by Ziegler-Nichols' first
+method: K_p = 21.6, K_v = 0.1 (the derivative gain) and K_i = 1000. The paper does not
+say how the derivative is filtered or how the integrator is protected; seasim uses
+
+- a first-order derivative filter of time constant ``tau_d`` (default 0.5 ms: its pole at
+  2000 rad/s sits a decade above the PD corner K_p/K_v = 216 rad/s);
+- backward-Euler integration and differentiation at the control period ``dt``;
+- back-calculation anti-windup with tracking time ``t_t`` (default sqrt(T_i T_d) = 10 ms);
+- the error e = F_ref - F_l for all three terms (the paper's standard PID).
+
+Unsaturated, the discrete law is linear and equals :func:`pid_discrete`, which the
+design analysis and the LTI predictions use; :class:`PIDController` is the same law
+vectorised across SEAs for the runtime, with the anti-windup.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from .errors import check
+
+__all__ = ["PIDGains", "PAPER_PID", "pid_tf", "pid_discrete", "pid_runtime_ss", "PIDController"]
+
+
+@dataclass(frozen=True)
+class PIDGains:
+    """PID gains on the force error e = F_ref - F_l (output: motor force F_m in N)."""
+
+    kp: float = 21.6
+    """Proportional gain, N/N. Paper section 5 (Ziegler-Nichols): 21.6."""
+
+    ki: float = 1000.0
+    """Integral gain, N/(N s). Paper section 5: 1000."""
+
+    kd: float = 0.1
+    """Derivative gain, N s/N. Paper section 5 ("K_v"): 0.1."""
+
+    tau_d: float = 5e-4
+    """Derivative filter time constant, s. Not in the paper (seasim's choice, see module doc)."""
+
+    t_t: float = 0.01
+    """Anti-windup tracking time constant, s. Not in the paper: sqrt(T_i T_d) with T_i = kp/ki, T_d = kd/kp."""
+
+    def validate(self) -> "PIDGains":
+        for name in ("kp", "ki", "kd", "tau_d", "t_t"):
+            value = getattr(self, name)
+            check(isinstance(value, (int, float)) and math.isfinite(value), f"PIDGains.{name}", value,
+                  "a finite number")
+        for name in ("kp", "ki", "kd"):
+            check(getattr(self, name) >= 0, f"PIDGains.{name}", getattr(self, name), "a number >= 0")
+        check(self.tau_d > 0, "PIDGains.tau_d", self.tau_d, "a time constant > 0 s")
+        check(self.t_t > 0, "PIDGains.t_t", self.t_t, "a time constant > 0 s")
+        return self
+
+
+PAPER_PID = PIDGains().validate()
+
+
+def pid_tf(gains: PIDGains = PAPER_PID) -> control.TransferFunction:
+    """Continuous PID C(s) = kp + ki/s + kd s/(tau_d s + 1), from e to F_m."""
+    g = gains.validate()
+    s = control.tf("s")
+    return g.kp + g.ki / s + g.kd * s / (g.tau_d * s + 1)
+
+
+def _coefficients(g: PIDGains, dt: float):
+    a = g.tau_d / (g.tau_d + dt)          # derivative filter pole (backward Euler)
+    gd = g.kd / (g.tau_d + dt)            # derivative gain per unit error change
+    return a, gd
+
+
+def pid_discrete(gains: PIDGains = PAPER_PID, dt: float = 5e-4) -> control.StateSpace:
+    """The runtime's unsaturated PID law as a discrete state space from e_k to F_m,k.
+
+    States ``[I_{k-1}, D_{k-1}, e_{k-1}]``; backward Euler for the integral and the filtered
+    derivative, so ``F_m,k = kp e_k + I_k + D_k`` depends on the current error (a direct feedthrough,
+    as in the runtime, which then applies its computation delay).
+    """
+    g = gains.validate()
+    check(dt > 0, "dt", dt, "a sample time > 0 s")
+    a, gd = _coefficients(g, dt)
+    A = np.array([[1.0, 0.0, 0.0], [0.0, a, -gd], [0.0, 0.0, 0.0]])
+    B = np.array([[g.ki * dt], [gd], [1.0]])
+    C = np.array([[1.0, a, -gd]])
+    D = np.array([[g.kp + g.ki * dt + gd]])
+    return control.ss(A, B, C, D, dt)
+
+
+def pid_runtime_ss(gains: PIDGains = PAPER_PID, dt: float = 5e-4) -> control.StateSpace:
+    """:func:`pid_discrete` with the runtime's inputs ``(F_ref, F_l)`` (e = F_ref - F_l)."""
+    K = pid_discrete(gains, dt)
+    return control.ss(K.A, np.hstack([K.B, -K.B]), K.C, np.hstack([K.D, -K.D]), dt)
+
+
+class PIDController:
+    """The PID of :func:`pid_discrete` for ``n`` SEAs at once, with back-calculation anti-windup.
+
+    Inputs per SEA: ``(F_ref, F_l)``; output: the motor force command F_m [N]. ``u_max`` is the
+    motor force limit used for the anti-windup (the actuator saturates at the same value).
+    """
+
+    inputs = ("F_ref", "F_l")
+
+    def __init__(self, n: int, dt: float, u_max, gains: PIDGains = PAPER_PID):
+        g = gains.validate()
+        self.n, self.dt, self.gains = n, dt, g
+        self.a, self.gd = _coefficients(g, dt)
+        self.ki_dt = g.ki * dt
+        self.aw = dt / g.t_t
+        self.u_max = np.broadcast_to(np.asarray(u_max, float), (n,)).copy()
+        self.integral = np.zeros(n)
+        self.deriv = np.zeros(n)
+        self.e_prev = np.zeros(n)
+        self._e = np.zeros(n)
+        self._u = np.zeros(n)
+        self._sat = np.zeros(n)
+        self.state = np.zeros((n, 3))  # view for logging: filled on demand by state_vector()
+
+    @property
+    def n_states(self) -> int:
+        return 3
+
+    def reset(self) -> None:
+        self.integral[:] = 0.0
+        self.deriv[:] = 0.0
+        self.e_prev[:] = 0.0
+
+    def update(self, v: np.ndarray, out: np.ndarray) -> None:
+        """One sample: ``v`` is (n, 2) = (F_ref, F_l); writes the command into ``out`` (n,)."""
+        e, u, sat = self._e, self._u, self._sat
+        np.subtract(v[:, 0], v[:, 1], out=e)
+        self.integral += self.ki_dt * e
+        self.deriv *= self.a
+        np.subtract(e, self.e_prev, out=self.e_prev)     # e_prev now holds e_k - e_{k-1}
+        self.e_prev *= self.gd
+        self.deriv += self.e_prev
+        np.multiply(self.gains.kp, e, out=u)
+        u += self.integral
+        u += self.deriv
+        np.clip(u, -self.u_max, self.u_max, out=sat)
+        np.subtract(sat, u, out=sat)
+        sat *= self.aw
+        self.integral += sat                         # back-calculation: zero when unsaturated
+        self.e_prev[:] = e
+        out[:] = u
+
+    def state_vector(self, out: np.ndarray) -> None:
+        """Write the states (n, 3) = (I, D, e_prev) into ``out``."""
+        out[:, 0] = self.integral
+        out[:, 1] = self.deriv
+        out[:, 2] = self.e_prev

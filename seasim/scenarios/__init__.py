@@ -1,0 +1,110 @@
+"""Scenario registry: each scenario is a module of this package with a :class:`Scenario`.
+
+A scenario module defines ``SCENARIO = Scenario(name, summary, add_arguments, run)``, where
+``run(options, out_dir, observers)`` returns a :class:`ScenarioResult`. The scripts in the
+repository's ``scenarios/`` folder and ``seasim run NAME`` both call :func:`main`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from ..atomic import write_json
+from ..errors import SeasimError
+from ..trace import Trace
+
+__all__ = ["Scenario", "ScenarioResult", "SCENARIO_MODULES", "get", "names", "run_scenario", "main",
+           "common_arguments"]
+
+SCENARIO_MODULES = ("pid_step",)
+"""Modules of this package that define a scenario, in listing order."""
+
+
+@dataclass
+class ScenarioResult:
+    """What a scenario produced: traces (saved by the runner), metrics, figures."""
+
+    traces: dict[str, Trace] = field(default_factory=dict)
+    metrics: dict = field(default_factory=dict)
+    figures: list[Path] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    summary: str
+    add_arguments: Callable[[argparse.ArgumentParser], None]
+    run: Callable[..., ScenarioResult]
+
+
+def names() -> list[str]:
+    return [get(m).name for m in SCENARIO_MODULES]
+
+
+def get(name: str) -> Scenario:
+    """The scenario called ``name``; an unknown name raises our error listing the known ones."""
+    if name not in SCENARIO_MODULES:
+        raise SeasimError("scenario", name, "one of " + ", ".join(SCENARIO_MODULES))
+    return importlib.import_module(f"{__name__}.{name}").SCENARIO
+
+
+def common_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options every scenario takes."""
+    parser.add_argument("--out", type=Path, default=None, help="output folder (default: out/<scenario>)")
+    parser.add_argument("--trace-format", choices=("npz", "csv"), default="npz", help="trace file format")
+
+
+def run_scenario(name: str, options: argparse.Namespace, observers=()) -> ScenarioResult:
+    """Run scenario ``name`` and write its traces and ``metrics.json`` into ``options.out``."""
+    scenario = get(name)
+    out = Path(options.out) if options.out is not None else Path("out") / name
+    out.mkdir(parents=True, exist_ok=True)
+    result = scenario.run(options, out, observers)
+    for trace_name, trace in result.traces.items():
+        trace.save(out / f"{trace_name}.{getattr(options, 'trace_format', 'npz')}")
+    write_json(out / "metrics.json", result.metrics)
+    return result
+
+
+def parser_for(name: str, prog: str | None = None) -> argparse.ArgumentParser:
+    from ..cli import _Parser
+
+    scenario = get(name)
+    parser = _Parser(prog=prog or f"seasim run {name}", description=scenario.summary)
+    common_arguments(parser)
+    scenario.add_arguments(parser)
+    return parser
+
+
+def main(name: str, argv: list[str] | None = None, prog: str | None = None) -> int:
+    """Entry point of the scenario scripts: parse options, run, print a short summary."""
+    from ..cli import EXIT_DIVERGED, EXIT_USER_ERROR
+    from ..errors import SimulationDiverged
+
+    debug = "--debug" in (argv if argv is not None else sys.argv[1:])
+    try:
+        parser = parser_for(name, prog)
+        args = [a for a in (argv if argv is not None else sys.argv[1:]) if a != "--debug"]
+        options = parser.parse_args(args)
+        result = run_scenario(name, options)
+    except SeasimError as exc:
+        if debug:
+            raise
+        print(f"seasim: error: {exc}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except SimulationDiverged as exc:
+        if debug:
+            raise
+        print(f"seasim: {exc}", file=sys.stderr)
+        return EXIT_DIVERGED
+    out = Path(options.out) if options.out is not None else Path("out") / name
+    print(f"{name}: wrote {len(result.traces)} trace(s), metrics.json and {len(result.figures)} figure(s) to {out}")
+    for key, value in result.metrics.items():
+        if isinstance(value, (int, float, str, bool)):
+            print(f"  {key}: {value:.6g}" if isinstance(value, float) else f"  {key}: {value}")
+    return 0

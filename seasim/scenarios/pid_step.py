@@ -1,0 +1,72 @@
+"""``pid_step``: a 10 N force step on the fixed-load bench under the paper's PID.
+
+The MuJoCo trace is compared sample by sample with the closed loop that python-control
+predicts for the same discrete PID, the same computation delay and the LTI plant of eq. 5
+(:func:`seasim.lti.sampled_force_loop`); the RMS difference is reported in % of the step.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import check
+from ..lti import predict, sampled_force_loop
+from ..model import BenchOptions, load_bench
+from ..params import PAPER_SEA
+from ..pid import PAPER_PID, PIDController, pid_runtime_ss
+from ..plotting import plt, save_figure
+from ..runtime import SEAChannels, simulate
+from ..metrics import step_metrics
+from . import Scenario, ScenarioResult
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--step", type=float, default=10.0, help="force step F_ref, N (default 10)")
+    parser.add_argument("--duration", type=float, default=1.0, help="simulated time, s (default 1)")
+    parser.add_argument("--rate", type=float, default=2000.0, help="control rate, Hz (default 2000)")
+    parser.add_argument("--delay", type=int, default=1, choices=(0, 1), help="computation delay, samples")
+    parser.add_argument("--integrator", default="implicitfast", help="MuJoCo integrator")
+
+
+def run(options, out, observers=()) -> ScenarioResult:
+    check(0 < abs(options.step) <= 1000, "--step", options.step, "a force in newtons, 0 < |step| <= 1000")
+    check(0 < options.duration <= 60, "--duration", options.duration, "seconds in (0, 60]")
+    p = PAPER_SEA
+    model = load_bench(p, BenchOptions(integrator=options.integrator).validate())
+    channels = SEAChannels.from_model(model)
+    dt = 1.0 / options.rate
+    ctrl = PIDController(channels.n, dt, channels.f_max, PAPER_PID)
+    n = int(round(options.duration * options.rate))
+    ref = np.full(n, float(options.step))
+    trace = simulate(model, ctrl, options.duration, options.rate, {"F_ref": ref}, channels=channels,
+                     delay_samples=options.delay, meta={"scenario": "pid_step", "step_N": options.step},
+                     observers=observers)
+    loop = sampled_force_loop(p, pid_runtime_ss(PAPER_PID, dt), options.delay)
+    pred = predict(loop, ref[: len(trace)])
+    F_l = trace["sea/F_l_N"]
+    rms = float(np.sqrt(np.mean((F_l - pred["F_l_N"]) ** 2)))
+    trace.columns["sea/F_l_lti_N"] = pred["F_l_N"]
+    metrics = {"agreement_rms_pct_of_step": 100 * rms / abs(options.step),
+               **step_metrics(trace.t, F_l, options.step),
+               "peak_motor_force_N": float(np.abs(trace["sea/F_m_N"]).max()),
+               "rate_hz": options.rate, "timestep_s": model.opt.timestep}
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    ax1.plot(trace.t, ref[: len(trace)], "k--", lw=1, label="F_ref")
+    ax1.plot(trace.t, F_l, lw=2, label="F_l (MuJoCo)")
+    ax1.plot(trace.t, pred["F_l_N"], ":", lw=2, label="F_l (LTI prediction, eq. 5)")
+    ax1.set_ylabel("force F_l [N]")
+    ax1.set_title(f"PID force step on the fixed-load bench (RMS MuJoCo - LTI: {metrics['agreement_rms_pct_of_step']:.3f} % of step)")
+    ax1.legend()
+    ax1.grid(True, alpha=0.3)
+    ax2.plot(trace.t, trace["sea/F_m_N"], lw=1.5, label="F_m applied")
+    ax2.set_ylabel("motor force F_m [N]")
+    ax2.set_xlabel("time [s]")
+    ax2.set_xscale("symlog", linthresh=0.01)
+    ax2.grid(True, alpha=0.3)
+    ax2.legend()
+    fig_path = save_figure(fig, out / "pid_step.png")
+    return ScenarioResult({"pid_step": trace}, metrics, [fig_path])
+
+
+SCENARIO = Scenario("pid_step", "10 N force step on the fixed-load bench under the paper's PID",
+                    add_arguments, run)

@@ -1,0 +1,133 @@
+"""Physics against theory: the bench's F_l/F_m frequency response and identified m, b, k.
+
+The fixed-load bench (paper: x_l = 0) is driven open loop by a Schroeder-phased multisine
+motor force, all components harmonics of ``w0`` so that one long window holds whole periods
+of each. After a settling time the response is fitted by linear least squares (sine, cosine
+and constant regressors) at every excited frequency:
+
+- ``F_l/F_m`` uses the simulator's force sensor at the end-effector (independent of the
+  spring calibration) and is compared with the paper's eq. 5, K_s / (m_m s^2 + b_m s + K_s);
+- ``X_m/F_m`` (the nut encoder) gives m, b, k by linear least squares on
+  F_m/X_m = k - m w^2 + j b w.
+
+The motor force reaches MuJoCo as a zero-order hold at the physics timestep h; its
+fundamental is the sampled phasor times exp(-j w h/2) sinc(w h/2), which is removed
+exactly so that what remains is the error of the simulated physics itself.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, asdict
+
+import mujoco
+import mujoco.rollout
+import numpy as np
+
+from .errors import check
+from .model import BenchOptions, load_bench
+from .params import PAPER_SEA, SEAParams
+
+__all__ = ["FRFResult", "measure_frf", "eq5", "DEFAULT_FREQS"]
+
+
+def _harmonic_grid(n: int, w0: float, w_min: float, w_max: float) -> np.ndarray:
+    """``n`` distinct, roughly log-spaced integer multiples of ``w0`` in [w_min, w_max]."""
+    k = np.unique(np.round(np.geomspace(w_min, w_max, n) / w0).astype(int))
+    extra = 1
+    while len(k) < n:                      # rounding merged some low ones: densify
+        k = np.unique(np.round(np.geomspace(w_min, w_max, n + extra) / w0).astype(int))
+        extra += 1
+    return k * w0
+
+
+DEFAULT_FREQS = _harmonic_grid(24, 1.0, 1.0, 1000.0)
+"""Excitation frequencies, rad/s: 24 harmonics of 1 rad/s from 1 to 1000 rad/s."""
+
+
+def eq5(p: SEAParams, w: np.ndarray) -> np.ndarray:
+    """Paper eq. 5 at s = j w: F_l/F_m = 1 / (m_m/K_s s^2 + b_m/K_s s + 1)."""
+    s = 1j * np.asarray(w)
+    return 1.0 / (p.m_m / p.k_s * s**2 + p.b_m / p.k_s * s + 1.0)
+
+
+@dataclass
+class FRFResult:
+    """Measured bench response and its comparison with eq. 5."""
+
+    w_rad_s: np.ndarray
+    frf: np.ndarray
+    theory: np.ndarray
+    frf_max_err_db: float
+    frf_max_err_deg: float
+    frf_max_err_db_all: float
+    frf_max_err_deg_all: float
+    err_band_rad_s: float
+    m_identified_kg: float
+    b_identified_Ns_per_m: float
+    k_identified_N_per_m: float
+    timestep_s: float
+    integrator: str
+
+    def summary(self) -> dict:
+        """The JSON report (``seasim validate --json``)."""
+        d = {k: v for k, v in asdict(self).items() if not isinstance(v, np.ndarray)}
+        d["frequencies_rad_s"] = [float(x) for x in self.w_rad_s]
+        d["frf_err_db"] = [float(x) for x in 20 * np.log10(np.abs(self.frf / self.theory))]
+        d["frf_err_deg"] = [float(x) for x in np.degrees(np.angle(self.frf / self.theory))]
+        return d
+
+
+def _phasors(t: np.ndarray, y: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Least-squares complex amplitudes Y_i with y(t) ~ c + sum Re(Y_i exp(j w_i t))."""
+    X = np.column_stack([np.ones_like(t)] + [f(wi * t) for wi in w for f in (np.cos, np.sin)])
+    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    a, b = coef[1::2], coef[2::2]
+    return a - 1j * b
+
+
+def measure_frf(p: SEAParams = PAPER_SEA, opts: BenchOptions = BenchOptions(),
+                w: np.ndarray = DEFAULT_FREQS, amplitude_N: float = 3.0, settle_s: float = 2.0,
+                periods: int = 2, band_rad_s: float = 500.0) -> FRFResult:
+    """Excite the fixed-load bench and measure F_l/F_m and X_m/F_m (see module doc)."""
+    check(opts.load == "fixed", "load", opts.load, "'fixed' (eq. 5 assumes x_l = 0)")
+    w = np.asarray(w, float)
+    check(w.ndim == 1 and len(w) >= 2 and np.all(w > 0), "frequencies", w, "at least two positive rad/s")
+    w0 = np.gcd.reduce(np.round(w * 1000).astype(np.int64)) / 1000.0
+    model = load_bench(p, opts)
+    h = model.opt.timestep
+    n_settle = int(round(settle_s / h))
+    n_fit = int(round(periods * 2 * np.pi / w0 / h))
+    t = np.arange(n_settle + n_fit) * h
+    phases = -np.pi * np.arange(len(w)) * (np.arange(len(w)) + 1) / len(w)      # Schroeder
+    u = amplitude_N * np.sin(np.outer(t, w) + phases).sum(axis=1)
+    ctrl = np.zeros((1, len(t), model.nu))
+    ctrl[0, :, 0] = u
+    data = mujoco.MjData(model)
+    state0 = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
+    mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
+    _, sens = mujoco.rollout.rollout(model, data, state0[None], ctrl)
+    sens = sens[0]
+    adr = {model.sensor(i).name: model.sensor_adr[i] for i in range(model.nsensor)}
+    # sensordata row i is the state at t_i = i h, before the force u_i is applied
+    sl = slice(n_settle, None)
+    tt = t[sl]
+    U = _phasors(tt, u[sl], w) * np.exp(-0.5j * w * h) * np.sinc(w * h / (2 * np.pi))
+    F_l = _phasors(tt, sens[sl, adr["ee_force"]], w)
+    X_m = _phasors(tt, sens[sl, adr["nut_pos"]], w)
+    frf = F_l / U
+    theory = eq5(p, w)
+    ratio = frf / theory
+    err_db, err_deg = np.abs(20 * np.log10(np.abs(ratio))), np.abs(np.degrees(np.angle(ratio)))
+    band = w <= band_rad_s
+    # F_m / X_m = k - m w^2 + j b w, each frequency weighted by 1/|Z| (relative error), so that
+    # the fit is not dominated by the few highest frequencies where Z ~ m w^2 is largest
+    Z = U / X_m
+    wb, Zb = w[band], Z[band]
+    scale = 1.0 / np.abs(Zb)
+    rows = np.vstack([np.column_stack([np.ones_like(wb), -wb**2, 0 * wb]) * scale[:, None],
+                      np.column_stack([0 * wb, 0 * wb, wb]) * scale[:, None]])
+    (k_id, m_id, b_id), *_ = np.linalg.lstsq(rows, np.concatenate([Zb.real, Zb.imag]) * np.tile(scale, 2),
+                                             rcond=None)
+    return FRFResult(w, frf, theory, float(err_db[band].max()), float(err_deg[band].max()),
+                     float(err_db.max()), float(err_deg.max()), band_rad_s, float(m_id), float(b_id),
+                     float(k_id), h, opts.integrator)
