@@ -129,6 +129,9 @@
     <!-- F_m in newtons, saturated at +-F_max = 2600.0 N. With the rotor damping this is the DC
          motor's line: the nut cannot pass V_max = F_max / b_m = 0.2000 m/s (eq. 3). -->
     <motor name="motor" class="motor" joint="motor"/>
+    <!-- External disturbance w(t) at the plant input (paper section 5), a force on the nut, N.
+         Not a motor: unlimited, and no controller writes it. -->
+    <motor name="disturbance" joint="nut" gear="1"/>
   </actuator>
 
   <sensor>

@@ -1,0 +1,23 @@
+"""Shared test helpers."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run_cli(*args, cwd=None, env=None, timeout=300):
+    """Run ``python -m seasim.cli ARGS`` in a subprocess; returns CompletedProcess (text)."""
+    e = dict(os.environ)
+    e.update(env or {})
+    return subprocess.run([sys.executable, "-m", "seasim.cli", *map(str, args)], capture_output=True,
+                          text=True, cwd=cwd or ROOT, env=e, timeout=timeout)
+
+
+@pytest.fixture
+def cli():
+    return run_cli

@@ -1,0 +1,72 @@
+"""Every model loads, steps 1 s without MuJoCo warnings, names every element; committed = generated."""
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+from seasim.model import MODELS_DIR, BenchOptions, bench_xml, load_bench, scene_xml
+
+BENCH_DIR = MODELS_DIR / "sea_bench"
+
+
+def _step_without_warnings(m, seconds=1.0, ctrl=None):
+    d = mujoco.MjData(m)
+    if ctrl is not None:
+        d.ctrl[:] = ctrl
+    mujoco.mj_step(m, d, int(round(seconds / m.opt.timestep)))
+    assert [w.number for w in d.warning] == [0] * len(d.warning)
+    assert np.all(np.isfinite(d.qpos)) and np.all(np.isfinite(d.qvel))
+    return d
+
+
+def _unnamed(m):
+    kinds = {"body": m.nbody, "joint": m.njnt, "geom": m.ngeom, "site": m.nsite, "sensor": m.nsensor,
+             "actuator": m.nu, "equality": m.neq, "tendon": m.ntendon, "camera": m.ncam, "light": m.nlight}
+    missing = []
+    for kind, count in kinds.items():
+        for i in range(count):
+            if kind == "body" and i == 0:
+                continue  # the world body
+            if not getattr(m, kind)(i).name:
+                missing.append(f"{kind} {i}")
+    return missing
+
+
+@pytest.mark.parametrize("load", ["fixed", "free"])
+@pytest.mark.parametrize("integrator", ["implicitfast", "Euler", "RK4"])
+def test_bench_loads_and_steps(load, integrator):
+    m = load_bench(opts=BenchOptions(load=load, integrator=integrator))
+    _step_without_warnings(m, ctrl=[50.0, 0.0])
+
+
+def test_committed_files_load_and_step():
+    m = mujoco.MjModel.from_xml_path(str(BENCH_DIR / "scene.xml"))
+    _step_without_warnings(m, ctrl=[50.0, 0.0])
+    mujoco.MjModel.from_xml_path(str(BENCH_DIR / "sea_bench.xml"))
+
+
+def test_every_element_named():
+    for load in ("fixed", "free"):
+        assert _unnamed(load_bench(opts=BenchOptions(load=load))) == []
+
+
+def test_committed_model_is_what_the_generator_writes():
+    # parameters and model can never disagree: regenerate with seasim.model.write_default_models()
+    assert (BENCH_DIR / "sea_bench.xml").read_text() == bench_xml()
+    assert (BENCH_DIR / "scene.xml").read_text() == scene_xml()
+
+
+def test_sensor_names_follow_joint_quantity():
+    m = load_bench()
+    names = {m.sensor(i).name for i in range(m.nsensor)}
+    assert {"spring_pos", "nut_pos", "nut_vel", "motor_vel", "ee_pos", "ee_vel"} <= names
+
+
+def test_fixture_holds_the_load():
+    # paper x_l = 0: with the weld on, a 500 N motor force moves the end-effector by < 1 um
+    d = _step_without_warnings(load_bench(), seconds=0.5, ctrl=[500.0, 0.0])
+    assert abs(d.sensor("ee_pos").data[0]) < 1e-6
+    d = _step_without_warnings(load_bench(opts=BenchOptions(load="free")), seconds=0.05, ctrl=[500.0, 0.0])
+    assert d.sensor("ee_pos").data[0] > 1e-4
