@@ -1,5 +1,51 @@
 """seasim: MuJoCo simulation of series elastic actuators under robust H-infinity control."""
 
+# --- OpenGL platform for headless rendering: must be chosen before mujoco is first imported. ---
+# MUJOCO_GL defaults to EGL on Linux (works without a display, also on CPU-only Mesa), or OSMesa
+# where only that is installed; a value the user set is kept. A platform that cannot load must
+# not break physics-only runs: mujoco is then imported with rendering disabled and the reason is
+# kept in ``_GL_ERROR``, which :mod:`seasim.render` turns into a one-line error when asked for video.
+import os as _os
+import sys as _sys
+
+
+def _default_gl() -> str:
+    import ctypes
+
+    for platform, libs in (("egl", ("libEGL.so.1", "libEGL.so")),
+                           ("osmesa", ("libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"))):
+        for lib in libs:
+            try:
+                ctypes.CDLL(lib)
+                return platform
+            except OSError:
+                pass
+    return "egl"
+
+
+def _import_mujoco() -> str | None:
+    """Import mujoco; on a GL failure re-import it with rendering disabled and return the reason."""
+    try:
+        import mujoco  # noqa: F401
+        return None
+    except Exception as exc:  # bad MUJOCO_GL value or its libraries missing
+        reason = f"{type(exc).__name__}: {exc}"
+    wanted = _os.environ["MUJOCO_GL"]
+    for name in [m for m in _sys.modules if m.split(".")[0] in ("mujoco", "OpenGL")]:
+        del _sys.modules[name]
+    _os.environ["MUJOCO_GL"] = "disable"
+    try:
+        import mujoco  # noqa: F401,F811
+    finally:
+        _os.environ["MUJOCO_GL"] = wanted
+    return reason
+
+
+if _sys.platform.startswith("linux") and not _os.environ.get("MUJOCO_GL"):
+    _os.environ["MUJOCO_GL"] = _default_gl()
+_GL_ERROR = _import_mujoco()
+"""Why MuJoCo could not load the OpenGL platform named by MUJOCO_GL (None: it could)."""
+
 from .errors import SeasimError, SimulationDiverged
 from .params import PAPER_SEA, SEAParams
 

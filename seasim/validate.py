@@ -26,21 +26,12 @@ import numpy as np
 from .errors import check
 from .model import BenchOptions, load_bench
 from .params import PAPER_SEA, SEAParams
+from .signals import harmonic_grid, multisine
 
-__all__ = ["FRFResult", "measure_frf", "eq5", "DEFAULT_FREQS"]
-
-
-def _harmonic_grid(n: int, w0: float, w_min: float, w_max: float) -> np.ndarray:
-    """``n`` distinct, roughly log-spaced integer multiples of ``w0`` in [w_min, w_max]."""
-    k = np.unique(np.round(np.geomspace(w_min, w_max, n) / w0).astype(int))
-    extra = 1
-    while len(k) < n:                      # rounding merged some low ones: densify
-        k = np.unique(np.round(np.geomspace(w_min, w_max, n + extra) / w0).astype(int))
-        extra += 1
-    return k * w0
+__all__ = ["FRFResult", "measure_frf", "eq5", "phasors", "DEFAULT_FREQS"]
 
 
-DEFAULT_FREQS = _harmonic_grid(24, 1.0, 1.0, 1000.0)
+DEFAULT_FREQS = harmonic_grid(24, 1.0, 1.0, 1000.0)
 """Excitation frequencies, rad/s: 24 harmonics of 1 rad/s from 1 to 1000 rad/s."""
 
 
@@ -77,7 +68,7 @@ class FRFResult:
         return d
 
 
-def _phasors(t: np.ndarray, y: np.ndarray, w: np.ndarray) -> np.ndarray:
+def phasors(t: np.ndarray, y: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Least-squares complex amplitudes Y_i with y(t) ~ c + sum Re(Y_i exp(j w_i t))."""
     X = np.column_stack([np.ones_like(t)] + [f(wi * t) for wi in w for f in (np.cos, np.sin)])
     coef, *_ = np.linalg.lstsq(X, y, rcond=None)
@@ -98,8 +89,7 @@ def measure_frf(p: SEAParams = PAPER_SEA, opts: BenchOptions = BenchOptions(),
     n_settle = int(round(settle_s / h))
     n_fit = int(round(periods * 2 * np.pi / w0 / h))
     t = np.arange(n_settle + n_fit) * h
-    phases = -np.pi * np.arange(len(w)) * (np.arange(len(w)) + 1) / len(w)      # Schroeder
-    u = amplitude_N * np.sin(np.outer(t, w) + phases).sum(axis=1)
+    u = multisine(t, w, amplitude_N)
     ctrl = np.zeros((1, len(t), model.nu))
     ctrl[0, :, 0] = u
     data = mujoco.MjData(model)
@@ -111,9 +101,9 @@ def measure_frf(p: SEAParams = PAPER_SEA, opts: BenchOptions = BenchOptions(),
     # sensordata row i is the state at t_i = i h, before the force u_i is applied
     sl = slice(n_settle, None)
     tt = t[sl]
-    U = _phasors(tt, u[sl], w) * np.exp(-0.5j * w * h) * np.sinc(w * h / (2 * np.pi))
-    F_l = _phasors(tt, sens[sl, adr["ee_force"]], w)
-    X_m = _phasors(tt, sens[sl, adr["nut_pos"]], w)
+    U = phasors(tt, u[sl], w) * np.exp(-0.5j * w * h) * np.sinc(w * h / (2 * np.pi))
+    F_l = phasors(tt, sens[sl, adr["ee_force"]], w)
+    X_m = phasors(tt, sens[sl, adr["nut_pos"]], w)
     frf = F_l / U
     theory = eq5(p, w)
     ratio = frf / theory

@@ -139,8 +139,10 @@ def test_bad_rate_and_reference_are_our_errors():
     assert mujoco.get_mjcb_control() is None
 
 
-def test_divergence_keeps_the_partial_trace():
+def test_divergence_keeps_the_partial_trace(tmp_path, monkeypatch):
     from seasim.errors import SimulationDiverged
+
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working folder
 
     m = load_bench()
 

@@ -14,14 +14,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
 
-from ..atomic import write_json
+from .. import render
+from ..atomic import write_json, write_text
 from ..errors import SeasimError
 from ..trace import Trace
 
 __all__ = ["Scenario", "ScenarioResult", "SCENARIO_MODULES", "get", "names", "run_scenario", "main",
            "common_arguments"]
 
-SCENARIO_MODULES = ("pid_step",)
+SCENARIO_MODULES = ("pid_step", "step_uncertainty", "closed_loop_bode", "force_disturbance")
 """Modules of this package that define a scenario, in listing order."""
 
 
@@ -32,6 +33,10 @@ class ScenarioResult:
     traces: dict[str, Trace] = field(default_factory=dict)
     metrics: dict = field(default_factory=dict)
     figures: list[Path] = field(default_factory=list)
+    media: list[Path] = field(default_factory=list)
+    """Video and rerun files written (filled by :func:`run_scenario`)."""
+    tables: dict[str, str] = field(default_factory=dict)
+    """Name -> CSV text of per-run result rows (e.g. a Monte Carlo), saved as ``<name>.csv``."""
 
 
 @dataclass(frozen=True)
@@ -57,17 +62,30 @@ def common_arguments(parser: argparse.ArgumentParser) -> None:
     """Options every scenario takes."""
     parser.add_argument("--out", type=Path, default=None, help="output folder (default: out/<scenario>)")
     parser.add_argument("--trace-format", choices=("npz", "csv"), default="npz", help="trace file format")
+    parser.add_argument("--log-states", action="store_true",
+                        help="record the controller's states in the trace (implied by --rerun, --rerun-save)")
+    render.add_arguments(parser)
 
 
 def run_scenario(name: str, options: argparse.Namespace, observers=()) -> ScenarioResult:
-    """Run scenario ``name`` and write its traces and ``metrics.json`` into ``options.out``."""
+    """Run scenario ``name`` and write its traces and ``metrics.json`` into ``options.out``.
+
+    The video and rerun options (:func:`seasim.render.add_arguments`) add observers, which the
+    scenario passes to ``simulate``; when none is asked the list is just ``observers``.
+    """
     scenario = get(name)
     out = Path(options.out) if options.out is not None else Path("out") / name
-    out.mkdir(parents=True, exist_ok=True)
-    result = scenario.run(options, out, observers)
-    for trace_name, trace in result.traces.items():
-        trace.save(out / f"{trace_name}.{getattr(options, 'trace_format', 'npz')}")
-    write_json(out / "metrics.json", result.metrics)
+    if getattr(options, "rerun", False) or getattr(options, "rerun_save", None):
+        options.log_states = True
+    with render.Visualisation(options, name) as vis:
+        out.mkdir(parents=True, exist_ok=True)
+        result = scenario.run(options, out, [*observers, *vis.observers])
+        for trace_name, trace in result.traces.items():
+            trace.save(out / f"{trace_name}.{getattr(options, 'trace_format', 'npz')}")
+        for table_name, text in result.tables.items():
+            write_text(out / f"{table_name}.csv", text)
+        write_json(out / "metrics.json", result.metrics)
+        result.media = vis.finish(result)
     return result
 
 
@@ -107,4 +125,6 @@ def main(name: str, argv: list[str] | None = None, prog: str | None = None) -> i
     for key, value in result.metrics.items():
         if isinstance(value, (int, float, str, bool)):
             print(f"  {key}: {value:.6g}" if isinstance(value, float) else f"  {key}: {value}")
+    for path in result.media:
+        print(f"  {'video' if path.suffix == '.mp4' else 'rerun recording'}: {path}")
     return 0

@@ -40,7 +40,7 @@ def run(options, out, observers=()) -> ScenarioResult:
     ref = np.full(n, float(options.step))
     trace = simulate(model, ctrl, options.duration, options.rate, {"F_ref": ref}, channels=channels,
                      delay_samples=options.delay, meta={"scenario": "pid_step", "step_N": options.step},
-                     observers=observers)
+                     log_states=getattr(options, "log_states", False), observers=observers)
     loop = sampled_force_loop(p, pid_runtime_ss(PAPER_PID, dt), options.delay)
     pred = predict(loop, ref[: len(trace)])
     F_l = trace["sea/F_l_N"]

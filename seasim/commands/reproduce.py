@@ -1,0 +1,32 @@
+"""``seasim reproduce [--out DIR] [--quick] [--weights paper,tuned]``: the paper, from physics."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["register"]
+
+
+def register(sub) -> None:
+    parser = sub.add_parser("reproduce", help="replay every test of the paper in MuJoCo, with claim verdicts")
+    parser.add_argument("--out", type=Path, default=Path("out/reproduce"), help="output folder")
+    parser.add_argument("--quick", action="store_true",
+                        help="fewer Monte Carlo samples and Bode frequencies (what the tests run)")
+    parser.add_argument("--weights", default="paper,tuned", help="weight sets, comma-separated (paper,tuned)")
+    parser.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    parser.set_defaults(func=_handler)
+
+
+def _handler(args) -> int:
+    from ..errors import check
+    from ..reproduce import parse_weights, reproduce
+
+    weights = parse_weights(args.weights)
+    check(args.workers is None or args.workers >= 1, "--workers", args.workers, "an integer >= 1")
+    metrics = reproduce(args.out, weights, quick=args.quick, workers=args.workers)
+    print(f"\nseasim reproduce: wrote {args.out}/report.md, metrics.json, figures/ and traces/ "
+          f"in {metrics['wall_time_s']:.1f} s")
+    width = max(len(c["id"]) for c in metrics["claims"]) if metrics["claims"] else 10
+    for c in metrics["claims"]:
+        print(f"  [{c['weights']:6s}] {c['id']:{width}s}  {'HOLDS' if c['holds'] else 'DOES NOT HOLD'}")
+    return 0

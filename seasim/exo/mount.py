@@ -1,0 +1,140 @@
+"""Mount specification: where each SEA is pinned across its joint, and with which parameters.
+
+A :class:`SEAMount` names a hinge of the URDF, the housing pin A on the proximal (parent)
+link and the rod pin B on the distal (child) link, each in that link's frame, and the
+:class:`~seasim.params.SEAParams` of the actuator. The housing pin turns about the joint
+axis, so A and B must lie in one plane normal to that axis ((B - A) . n = 0 at q = 0).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import check
+from ..params import PAPER_SEA, SEAParams
+from .moment_arm import MomentArm
+from .urdf import Kinematics
+
+__all__ = ["SEAMount", "EXO_MOUNTS", "EXO_SEA_NAMES", "mount_vectors", "moment_arms", "auto_mounts"]
+
+
+@dataclass(frozen=True)
+class SEAMount:
+    """One SEA across one hinge."""
+
+    joint: str
+    """Name of the URDF joint (revolute or continuous) the SEA drives; also the SEA's name."""
+    proximal: tuple
+    """Housing pin A in the parent link frame, m."""
+    distal: tuple
+    """Rod pin B in the child link frame, m."""
+    params: SEAParams = field(default=PAPER_SEA)
+    """The SEA (the bench's chain and numbers)."""
+
+    @property
+    def name(self) -> str:
+        """SEA name (= joint name); its elements are prefixed ``<name>_``."""
+        return self.joint
+
+    @property
+    def prefix(self) -> str:
+        return self.joint + "_"
+
+    def validate(self, kin: Kinematics) -> "SEAMount":
+        """Check the mount against ``kin``: joint exists, is a hinge, pins coplanar, L > 0, r != 0."""
+        self.params.validate()
+        check(self.joint in kin.joints, "mount joint", self.joint,
+              "a joint of the URDF: " + ", ".join(kin.joints))
+        j = kin.joints[self.joint]
+        check(j.type in ("revolute", "continuous"), f"mount {self.joint!r} joint type", j.type,
+              "revolute or continuous (the SEA turns a hinge)")
+        for label, p in (("proximal", self.proximal), ("distal", self.distal)):
+            check(len(p) == 3 and all(isinstance(x, (int, float)) and math.isfinite(x) for x in p),
+                  f"mount {self.joint!r} {label}", p, "three finite coordinates in metres")
+        a, b, n = mount_vectors(kin, self)
+        check(abs(float(np.dot(b - a, n))) < 1e-6, f"mount {self.joint!r} pins", (self.proximal, self.distal),
+              "pins A and B in one plane normal to the joint axis ((B - A) . axis = 0)")
+        arm = MomentArm.from_vectors(a[None], b[None], n[None])
+        lo, hi = (j.lower, j.upper) if j.lower is not None else (-math.pi, math.pi)
+        q = np.linspace(lo, hi, 41)
+        L = arm.length(q[:, None]).ravel()
+        r = arm.r(q[:, None]).ravel()
+        check(L.min() > 0.05, f"mount {self.joint!r} length", float(L.min()),
+              "an actuator at least 0.05 m long over the joint range")
+        check(np.all(np.abs(r) > 0.005) and (np.all(r > 0) or np.all(r < 0)), f"mount {self.joint!r} moment arm",
+              (float(r.min()), float(r.max())), "a moment arm of one sign, |r| > 5 mm, over the joint range")
+        qc = 0.5 * (lo + hi)
+        dl = L - arm.length(np.array([qc]))[0]
+        check(np.abs(dl).max() < self.params.nut_travel, f"mount {self.joint!r} stroke", float(np.abs(dl).max()),
+              f"an actuator stroke within the nut travel +-{self.params.nut_travel} m over the joint range")
+        return self
+
+
+def mount_vectors(kin: Kinematics, mount: SEAMount):
+    """(a, b, n): A - O, B(q = 0) - O and the unit axis, in the parent link frame (see :mod:`.moment_arm`)."""
+    j = kin.joints[mount.joint]
+    a = np.asarray(mount.proximal, float) - j.pos
+    b = j.rot @ np.asarray(mount.distal, float)
+    return a, b, j.axis_parent
+
+
+def moment_arms(kin: Kinematics, mounts) -> MomentArm:
+    """The :class:`MomentArm` of all ``mounts`` (in their order)."""
+    vecs = [mount_vectors(kin, m) for m in mounts]
+    return MomentArm.from_vectors(*(np.array([v[i] for v in vecs]) for i in range(3)))
+
+
+# ------------------------------------------------------------------ the shipped exoskeleton
+# Design rule (models/exo/README.md, step 3): the rod pin B sits rho = 6 cm from the joint
+# and is perpendicular to the actuator line at mid-range, the housing pin A 0.25-0.3 m away on
+# the proximal link, so that |r| stays within 2-6 cm and the stroke within +-0.06 m.
+_Y = 0.07          # SEAs run 7 cm lateral of each leg's axis (outside the person's leg)
+_HIP_Y = 0.085     # hip joint centre, m from the pelvis midline (exo.urdf)
+
+
+def _leg(side: str, s: float) -> tuple:
+    y = s * _Y
+    return (SEAMount(f"hip_{side}", (-0.02, s * (_HIP_Y + _Y), 0.25), (0.0564, y, -0.0206)),
+            SEAMount(f"knee_{side}", (-0.03, y, -0.129), (-0.030, y, -0.052)),
+            SEAMount(f"ankle_{side}", (-0.04, y, -0.131), (-0.059, y, -0.0104)))
+
+
+EXO_MOUNTS = _leg("l", 1.0) + _leg("r", -1.0)
+"""The six SEAs of models/exo/exo.urdf, all with the paper's SEA parameters."""
+
+EXO_SEA_NAMES = tuple(m.name for m in EXO_MOUNTS)
+
+
+def auto_mounts(kin: Kinematics, joints, params: SEAParams = PAPER_SEA, rho: float = 0.06,
+                reach: float = 0.25) -> tuple:
+    """Mounts for a URDF seasim did not write, by the same design rule as the shipped exo.
+
+    A is ``reach`` from the joint, perpendicular to the axis (towards the parent link's origin
+    when that direction is usable); B is ``rho`` from the joint, perpendicular to both the
+    axis and A's direction at mid-range.
+    """
+    out = []
+    for name in joints:
+        check(name in kin.joints, "--sea joint", name, "a joint of the URDF: " + ", ".join(kin.joints))
+        j = kin.joints[name]
+        check(j.type in ("revolute", "continuous"), f"--sea joint {name!r} type", j.type,
+              "revolute or continuous (the SEA turns a hinge)")
+        n = j.axis_parent
+        u = -j.pos.copy()                      # towards the parent link origin
+        u -= np.dot(u, n) * n
+        if np.linalg.norm(u) < 1e-6:
+            trial = np.eye(3)[int(np.argmin(np.abs(n)))]
+            u = trial - np.dot(trial, n) * n
+        u /= np.linalg.norm(u)
+        lo, hi = (j.lower, j.upper) if j.lower is not None else (-1.0, 1.0)
+        qc = 0.5 * (lo + hi)
+        w = np.cross(n, u)                     # perpendicular to the line at mid-range
+        c, s = math.cos(-qc), math.sin(-qc)    # rotate w back by -qc about n (Rodrigues)
+        b = rho * (w * c + np.cross(n, w) * s + n * np.dot(n, w) * (1 - c))
+        A = j.pos + reach * u
+        B = j.rot.T @ b
+        out.append(SEAMount(name, tuple(float(x) for x in A), tuple(float(x) for x in B), params))
+    return tuple(out)

@@ -1,0 +1,121 @@
+"""``seasim reproduce``: every test of the paper's section 5, in MuJoCo, with claim verdicts.
+
+For each weight set (``paper`` = Table 1 literally, ``tuned`` = seasim's documented set) it
+designs the controllers, runs the scenarios with the controllers in the control callback,
+and writes into the output folder
+
+- ``figures/``: PNGs numbered as the paper's figures (5, 7, 8, 9, 10, 11, 12, 13);
+- ``traces/``: one trace per time-domain run, and the Monte Carlo rows as CSV tables;
+- ``metrics.json``: ``metrics[W][T][C][M]``, the impedance metrics, the MuJoCo-against-LTI
+  agreement of every scenario, and ``claims`` judged from those numbers (:mod:`seasim.claims`);
+- ``report.md``: the claims table, the figures, the assumptions and the agreement.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from . import __version__
+from .atomic import write_json, write_text
+from .claims import THRESHOLDS, judge
+from .controllers import DEFAULT_RATE_HZ, WEIGHT_SETS
+from .errors import check
+from .scenarios import get
+
+__all__ = ["reproduce", "parse_weights", "QUICK", "FULL"]
+
+FULL = {"samples": 200, "frequencies": 20}
+QUICK = {"samples": 16, "frequencies": 15}
+
+
+def parse_weights(text: str) -> list[str]:
+    names = [w.strip() for w in text.split(",") if w.strip()]
+    for w in names:
+        check(w in WEIGHT_SETS, "--weights", text, "a comma-separated list of " + ", ".join(WEIGHT_SETS))
+    check(len(names) > 0 and len(set(names)) == len(names), "--weights", text,
+          "a non-empty comma-separated list without repeats of " + ", ".join(WEIGHT_SETS))
+    return names
+
+
+def _ns(**kw) -> argparse.Namespace:
+    return argparse.Namespace(**kw)
+
+
+def _save_traces(result, traces_dir: Path, prefix: str) -> None:
+    for name, trace in result.traces.items():
+        trace.save(traces_dir / f"{prefix}_{name}.npz")
+    for name, text in result.tables.items():
+        write_text(traces_dir / f"{prefix}_{name}.csv", text)
+
+
+def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int | None = None,
+              rate_hz: float = DEFAULT_RATE_HZ) -> dict:
+    """Run everything; returns the metrics dict that is also written to ``out/metrics.json``."""
+    from .design import design_report_for_reproduce
+
+    cfg = QUICK if quick else FULL
+    out = Path(out)
+    figures, traces = out / "figures", out / "traces"
+    figures.mkdir(parents=True, exist_ok=True)
+    traces.mkdir(parents=True, exist_ok=True)
+    t_start = time.perf_counter()
+    metrics: dict = {"seasim_version": __version__, "quick": quick, "rate_hz": rate_hz,
+                     "thresholds": THRESHOLDS, "python": platform.python_version()}
+    stages = [(W, s) for W in weights for s in ("design", "step", "bandwidth", "disturbance",
+                                                "impedance_trapezoid", "impedance_zero_ref")]
+    bar = tqdm(stages, desc="reproduce", unit="stage", leave=True)
+    figs: dict[str, list[Path]] = {W: [] for W in weights}
+    for W, stage in bar:
+        bar.set_postfix_str(f"{W}: {stage}")
+        mW = metrics.setdefault(W, {"agreement": {}})
+        if stage == "design":
+            rep, paths = design_report_for_reproduce(W, rate_hz, figures)
+            mW["design"] = rep
+            figs[W] += paths
+        elif stage == "step":
+            res = get("step_uncertainty").run(
+                _ns(weights=W, rate=rate_hz, delay=1, samples=cfg["samples"], seed=0, duration=0.5, workers=workers),
+                figures)
+            _save_traces(res, traces, W)
+            mW["step"] = {c: res.metrics[c] for c in ("hinf", "pid")}
+            mW["agreement"]["step_uncertainty"] = max(res.metrics["hinf"]["agreement_pct"],
+                                                      res.metrics["pid"]["agreement_pct"])
+            figs[W] += res.figures
+        elif stage == "bandwidth":
+            res = get("closed_loop_bode").run(_ns(weights=W, rate=rate_hz, delay=1, frequencies=cfg["frequencies"],
+                                                  amplitude=0.5, settle=1.0), figures)
+            _save_traces(res, traces, W)
+            mW["bandwidth"] = {c: res.metrics[c] for c in ("hinf", "pid")}
+            mW["agreement"]["closed_loop_bode_db"] = max(res.metrics[c]["max_err_db"] for c in ("hinf", "pid"))
+            figs[W] += res.figures
+        elif stage == "disturbance":
+            res = get("force_disturbance").run(_ns(weights=W, rate=rate_hz, delay=1, amplitude=50.0, omega=2.0,
+                                                   duration=12.0), figures)
+            _save_traces(res, traces, W)
+            mW["disturbance"] = {c: res.metrics[c] for c in ("hinf", "pid")}
+            mW["agreement"]["force_disturbance"] = max(res.metrics[c]["agreement_pct"] for c in ("hinf", "pid"))
+            figs[W] += res.figures
+        else:
+            case = stage.removeprefix("impedance_")
+            res = get(stage).run(_ns(weights=W, rate=rate_hz, delay=1), figures)
+            _save_traces(res, traces, W)
+            mW.setdefault("impedance", {})[case] = res.metrics["impedance"]
+            mW["agreement"][stage] = res.metrics["agreement_pct"]
+            figs[W] += res.figures
+    metrics["claims"] = [c for W in weights for c in judge(W, metrics[W])]
+    metrics["wall_time_s"] = time.perf_counter() - t_start
+    write_json(out / "metrics.json", metrics)
+    write_text(out / "report.md", report_markdown(metrics, weights, figs, out))
+    return metrics
+
+
+def report_markdown(metrics: dict, weights: list[str], figs: dict, out: Path) -> str:
+    from .report import render
+
+    return render(metrics, weights, {W: [p.relative_to(out).as_posix() for p in figs[W]] for W in weights})

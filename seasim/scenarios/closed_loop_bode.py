@@ -1,0 +1,110 @@
+"""``closed_loop_bode`` (paper Figure 9): closed-loop F_l/F_ref measured in MuJoCo.
+
+The reference is a Schroeder-phased multisine (harmonics of ``w0`` from 2 rad/s to 3/4 of
+the Nyquist frequency); after a settling time the response is fitted by least squares at
+each frequency and drawn over the LTI prediction of the same sampled loop (eq. 5 plant,
+zero-order hold, computation delay). -3 dB bandwidth from both.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from ..controllers import force_law
+from ..errors import check
+from ..lti import sampled_force_loop
+from ..params import PAPER_SEA
+from ..forcerun import run_force
+from ..plotting import plt, save_figure
+from ..signals import harmonic_grid, multisine
+from ..validate import phasors
+from . import Scenario, ScenarioResult
+from ._force_options import add_force_options
+
+
+def add_arguments(parser) -> None:
+    add_force_options(parser)
+    parser.add_argument("--frequencies", type=int, default=20, help="number of frequencies (>= 15, default 20)")
+    parser.add_argument("--amplitude", type=float, default=0.5, help="amplitude per frequency, N (default 0.5)")
+    parser.add_argument("--settle", type=float, default=1.0, help="settling time before the fit, s")
+
+
+def bandwidth_from_samples(w: np.ndarray, mag_db: np.ndarray, drop_db: float = -3.0) -> float:
+    """First frequency where the magnitude falls below ``drop_db`` (log-linear interpolation)."""
+    below = np.flatnonzero(mag_db < drop_db)
+    if below.size == 0:
+        return float("nan")
+    i = below[0]
+    if i == 0:
+        return float(w[0])
+    x0, x1 = np.log(w[i - 1]), np.log(w[i])
+    y0, y1 = mag_db[i - 1], mag_db[i]
+    return float(np.exp(x0 + (drop_db - y0) * (x1 - x0) / (y1 - y0)))
+
+
+def lti_bandwidth(loop: control.StateSpace, w_max: float) -> float:
+    w = np.geomspace(0.1, w_max, 4000)
+    mag = np.abs(control.frequency_response(loop[0, 0], w).complex.ravel())
+    return bandwidth_from_samples(w, 20 * np.log10(mag))
+
+
+def run(options, out, observers=()) -> ScenarioResult:
+    check(options.frequencies >= 15, "--frequencies", options.frequencies, "an integer >= 15")
+    check(0 < options.amplitude <= 5, "--amplitude", options.amplitude, "a force in (0, 5] N")
+    check(options.settle >= 0.2, "--settle", options.settle, "a time >= 0.2 s")
+    w0 = 2.0
+    nyquist = np.pi * options.rate
+    w = harmonic_grid(options.frequencies, w0, w0, 0.75 * nyquist)
+    duration = options.settle + 2 * np.pi / w0
+    n = int(round(duration * options.rate))
+    t = np.arange(n) / options.rate
+    ref = multisine(t, w, options.amplitude)
+    traces, metrics, curves = {}, {}, {}
+    w_dense = np.geomspace(1.0, nyquist, 600)
+    for kind, weights in (("hinf", options.weights), ("pid", None)):
+        law = force_law(kind, weights, options.rate)
+        tr = run_force(law, PAPER_SEA, ref, delay=options.delay, observers=observers,
+                       meta={"scenario": "closed_loop_bode"})
+        sl = tr.t >= options.settle
+        H = phasors(tr.t[sl], tr["sea/F_l_N"][sl], w) / phasors(tr.t[sl], ref[sl], w)
+        loop = sampled_force_loop(PAPER_SEA, law.ss, options.delay)
+        H_lti = control.frequency_response(loop[0, 0], w).complex.ravel()
+        H_dense = control.frequency_response(loop[0, 0], w_dense).complex.ravel()
+        err_db = 20 * np.log10(np.abs(H / H_lti))
+        metrics[kind] = {"lti_rad_s": lti_bandwidth(loop, nyquist),
+                         "sim_rad_s": bandwidth_from_samples(w, 20 * np.log10(np.abs(H))),
+                         "max_err_db": float(np.abs(err_db).max()),
+                         "max_err_deg": float(np.abs(np.degrees(np.angle(H / H_lti))).max()),
+                         "peak_gain_db": float(20 * np.log10(np.abs(H_dense).max())),
+                         "frequencies_rad_s": [float(x) for x in w],
+                         "sim_mag_db": [float(x) for x in 20 * np.log10(np.abs(H))],
+                         "sim_phase_deg": [float(x) for x in np.degrees(np.unwrap(np.angle(H)))]}
+        traces[f"bode_{kind}"] = tr
+        curves[kind] = (law.label, H, H_dense)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 6.5), sharex=True)
+    for i, kind in enumerate(curves):
+        label, H, H_dense = curves[kind]
+        c = f"C{i}"
+        ax1.semilogx(w_dense, 20 * np.log10(np.abs(H_dense)), c, lw=1.2, label=f"{label}, LTI prediction")
+        ax1.semilogx(w, 20 * np.log10(np.abs(H)), c + "o", ms=5, mfc="none", label=f"{label}, MuJoCo")
+        ax2.semilogx(w_dense, np.degrees(np.unwrap(np.angle(H_dense))), c, lw=1.2)
+        ax2.semilogx(w, np.degrees(np.unwrap(np.angle(H))), c + "o", ms=5, mfc="none")
+        ax1.axvline(metrics[kind]["sim_rad_s"], color=c, ls=":", lw=1)
+    ax1.axhline(-3, color="k", ls="--", lw=0.8)
+    ax1.set_ylabel("|F_l / F_ref| [dB]")
+    ax1.set_ylim(-40, 15)
+    ax1.legend(fontsize=8)
+    ax1.grid(True, which="both", alpha=0.3)
+    ax2.set_ylabel("phase [deg]")
+    ax2.set_xlabel("frequency [rad/s]")
+    ax2.grid(True, which="both", alpha=0.3)
+    fig.suptitle(f"Figure 9: closed-loop frequency response (-3 dB: H-inf {metrics['hinf']['sim_rad_s']:.0f}, "
+                 f"PID {metrics['pid']['sim_rad_s']:.0f} rad/s)")
+    fig_path = save_figure(fig, out / f"fig09_bode_{options.weights}.png")
+    metrics["weights"] = options.weights
+    return ScenarioResult(traces, metrics, [fig_path])
+
+
+SCENARIO = Scenario("closed_loop_bode", "Figure 9: closed-loop F_l/F_ref by multisine excitation in MuJoCo",
+                    add_arguments, run)

@@ -1,0 +1,85 @@
+"""``force_disturbance`` (paper Figures 10 and 11): trapezoidal force reference, Gaussian-windowed
+sinusoidal disturbance added to the controller's force.
+
+Reference: :data:`seasim.signals.PAPER_FORCE_TRAPEZOID` (0 -> 10 N in 1 s, 3 s at 10 N,
+-> -10 N in 2 s, 3 s at -10 N, -> 0 N in 1 s, 2 s at 0). Disturbance: w(t) = A exp(-(t -
+t_f)^2 / (2 sigma^2)) sin(omega t), A = 50 N, omega = 2 rad/s, t_f = 5 s, sigma = 1 s, a force
+at the plant input (the nut). Metrics: peak and RMS of F_ref - F_l over t_f +- 3 sigma.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..controllers import force_law
+from ..errors import check
+from ..forcerun import agreement_pct, run_force
+from ..metrics import peak, rms
+from ..params import PAPER_SEA
+from ..plotting import plt, save_figure
+from ..signals import PAPER_FORCE_TRAPEZOID, GaussianSine, trapezoid
+from . import Scenario, ScenarioResult
+from ._force_options import add_force_options
+
+
+def add_arguments(parser) -> None:
+    add_force_options(parser)
+    parser.add_argument("--amplitude", type=float, default=50.0, help="disturbance amplitude A, N (default 50)")
+    parser.add_argument("--omega", type=float, default=2.0, help="disturbance frequency, rad/s (default 2)")
+    parser.add_argument("--duration", type=float, default=12.0, help="simulated time, s (default 12)")
+
+
+def run(options, out, observers=()) -> ScenarioResult:
+    check(0 < options.duration <= 60, "--duration", options.duration, "seconds in (0, 60]")
+    dist = GaussianSine(options.amplitude, options.omega).validate()
+    n = int(round(options.duration * options.rate))
+    t = np.arange(n) / options.rate
+    ref = trapezoid(t, PAPER_FORCE_TRAPEZOID)
+    w = dist(t)
+    lo, hi = dist.window
+    traces, metrics = {}, {}
+    for kind, weights in (("hinf", options.weights), ("pid", None)):
+        law = force_law(kind, weights, options.rate)
+        tr = run_force(law, PAPER_SEA, ref, w, delay=options.delay, observers=observers,
+                       meta={"scenario": "force_disturbance", "disturbance": dist.__dict__})
+        e = tr["sea/F_ref_N"] - tr["sea/F_l_N"]
+        win = (tr.t >= lo) & (tr.t <= hi)
+        metrics[kind] = {"peak_error_N": peak(e[win]), "rms_error_N": rms(e[win]),
+                         "peak_error_N_whole_run": peak(e), "agreement_pct": agreement_pct(tr, 10.0),
+                         "peak_motor_force_N": peak(tr["sea/F_m_N"])}
+        traces[f"disturbance_{kind}"] = tr
+    metrics["window_s"] = [lo, hi]
+    metrics["weights"] = options.weights
+    fig10, ax = plt.subplots(figsize=(7, 3))
+    ax.plot(t, w, "C3")
+    ax.axvspan(lo, hi, color="C3", alpha=0.07, label="t_f +- 3 sigma (metric window)")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("disturbance w [N]")
+    ax.set_title(f"Figure 10: w(t) = {dist.amplitude:g} exp(-(t-{dist.t_f:g})^2/(2*{dist.sigma:g}^2)) sin({dist.omega:g} t)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    p10 = save_figure(fig10, out / "fig10_disturbance.png")
+    fig11, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    a1.plot(t, ref, "k--", lw=1, label="F_ref")
+    for i, kind in enumerate(("hinf", "pid")):
+        tr = traces[f"disturbance_{kind}"]
+        label = tr.meta["controller"]
+        a1.plot(tr.t, tr["sea/F_l_N"], f"C{i}", lw=1.4, label=f"{label}, MuJoCo")
+        a1.plot(tr.t, tr["sea/F_l_lti_N"], f"C{i}:", lw=2, label=f"{label}, LTI prediction")
+        a2.plot(tr.t, tr["sea/F_ref_N"] - tr["sea/F_l_N"], f"C{i}", lw=1.2,
+                label=f"{label}: peak {metrics[kind]['peak_error_N']:.3f} N, RMS {metrics[kind]['rms_error_N']:.3f} N")
+    a1.set_ylabel("load force F_l [N]")
+    a1.legend(fontsize=8)
+    a1.grid(True, alpha=0.3)
+    a2.axvspan(lo, hi, color="C3", alpha=0.07)
+    a2.set_ylabel("error F_ref - F_l [N]")
+    a2.set_xlabel("time [s]")
+    a2.legend(fontsize=8)
+    a2.grid(True, alpha=0.3)
+    fig11.suptitle(f"Figure 11: trapezoidal force reference with external disturbance ({options.weights} weights)")
+    p11 = save_figure(fig11, out / f"fig11_disturbance_{options.weights}.png")
+    return ScenarioResult(traces, metrics, [p10, p11])
+
+
+SCENARIO = Scenario("force_disturbance", "Figures 10-11: trapezoidal force reference with Gaussian-windowed disturbance",
+                    add_arguments, run)

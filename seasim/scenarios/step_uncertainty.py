@@ -1,0 +1,122 @@
+"""``step_uncertainty`` (paper Figure 8): 10 N force step under +-50 % parametric uncertainty.
+
+The nominal SEA, the 8 corners of +-50 % in m_m, b_m and K_s, and a seeded Monte Carlo
+(uniform in [0.5, 1.5] for each factor), each a MuJoCo run of a model rebuilt with the
+perturbed parameters; the controllers stay the nominal designs. H-infinity against the PID.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from ..errors import check
+from ..forcerun import step_task
+from ..plotting import plt, save_figure
+from . import Scenario, ScenarioResult
+from ._force_options import add_force_options
+
+CORNERS = [tuple(c) for c in itertools.product((0.5, 1.5), repeat=3)]
+
+
+def add_arguments(parser) -> None:
+    add_force_options(parser)
+    parser.add_argument("--samples", type=int, default=200, help="Monte Carlo samples (default 200)")
+    parser.add_argument("--seed", type=int, default=0, help="Monte Carlo seed (default 0)")
+    parser.add_argument("--duration", type=float, default=0.5, help="simulated time per run, s (default 0.5)")
+    parser.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+
+
+def mc_scales(samples: int, seed: int) -> list[tuple[float, float, float]]:
+    rng = np.random.default_rng(seed)
+    return [tuple(float(x) for x in row) for row in rng.uniform(0.5, 1.5, size=(samples, 3))]
+
+
+def _map(tasks, workers):
+    try:
+        from ..sweep import run_many
+    except ImportError:  # the sweep engine is optional for this scenario
+        return [step_task(*t) for t in tasks]
+    return run_many(_star_step, tasks, workers=workers, desc="step runs")
+
+
+def _star_step(args):
+    return step_task(*args)
+
+
+def summarise(nominal: dict, corners: list[dict], mc: list[dict]) -> dict:
+    def med(key):
+        vals = np.array([r[key] for r in mc if r["stable"]], float)
+        return float(np.nanmedian(vals)) if vals.size else float("nan")
+
+    return {"rise_time_s": nominal["rise_time_s"], "overshoot_pct": nominal["overshoot_pct"],
+            "settling_time_s": nominal["settling_time_s"], "stable": nominal["stable"],
+            "corners_stable": bool(all(c["stable"] for c in corners)),
+            "corners_stable_count": int(sum(c["stable"] for c in corners)),
+            "corners_overshoot_pct_max": float(max(c["overshoot_pct"] for c in corners)),
+            "corners_rise_time_s_max": float(np.nanmax([c["rise_time_s"] for c in corners])),
+            "mc_samples": len(mc), "mc_stable": int(sum(r["stable"] for r in mc)),
+            "mc_overshoot_pct_median": med("overshoot_pct"), "mc_rise_time_s_median": med("rise_time_s"),
+            "mc_settling_time_s_median": med("settling_time_s"),
+            "peak_motor_force_N": nominal["peak_motor_force_N"],
+            "agreement_pct": nominal["agreement_pct"],
+            "corners_agreement_pct_max": float(max(c["agreement_pct"] for c in corners))}
+
+
+ROW_KEYS = ("scale_m", "scale_b", "scale_k", "rise_time_s", "overshoot_pct", "settling_time_s", "final_value",
+            "stable", "peak_motor_force_N")
+
+
+def rows_csv(rows: list[dict]) -> str:
+    """Corner and Monte Carlo rows (corners first) as CSV text, one row per run."""
+    lines = [",".join(ROW_KEYS)]
+    lines += [",".join(repr(float(r[k])) if k != "stable" else str(bool(r[k])) for k in ROW_KEYS) for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def run(options, out, observers=()) -> ScenarioResult:
+    check(options.samples >= 0, "--samples", options.samples, "an integer >= 0")
+    check(0 < options.duration <= 10, "--duration", options.duration, "seconds in (0, 10]")
+    laws = [("hinf", options.weights), ("pid", None)]
+    scales = [(1.0, 1.0, 1.0)] + CORNERS
+    mc = mc_scales(options.samples, options.seed)
+    tasks = [(kind, w, options.rate, s, options.duration, 10.0, True) for kind, w in laws for s in scales]
+    tasks += [(kind, w, options.rate, s, options.duration, 10.0, False) for kind, w in laws for s in mc]
+    results = _map(tasks, options.workers)
+    traces, metrics, tables = {}, {}, {}
+    per_law = len(scales)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+    for i, (kind, _) in enumerate(laws):
+        det = results[i * per_law:(i + 1) * per_law]
+        rnd = results[len(laws) * per_law + i * len(mc): len(laws) * per_law + (i + 1) * len(mc)]
+        metrics[kind] = summarise(det[0], det[1:], rnd)
+        tables[f"step_mc_{kind}"] = rows_csv(det[1:] + rnd)
+        traces[f"step_{kind}_nominal"] = det[0]["trace"]
+        for s, r in zip(CORNERS, det[1:]):
+            traces[f"step_{kind}_m{s[0]:g}_b{s[1]:g}_k{s[2]:g}"] = r["trace"]
+        ax = axes[i]
+        for r in det[1:]:
+            ax.plot(r["t_s"], r["F_l_N"], color="0.6", lw=0.8)
+        ax.plot(det[0]["t_s"], det[0]["F_l_lti_N"], "C1:", lw=2.5, label="nominal, LTI prediction")
+        ax.plot(det[0]["t_s"], det[0]["F_l_N"], "C0", lw=1.5, label="nominal, MuJoCo")
+        ax.plot([], [], color="0.6", lw=0.8, label="8 corners of +-50 %, MuJoCo")
+        ax.axhline(10.0, color="k", ls="--", lw=0.8)
+        label = "PID" if kind == "pid" else f"H-infinity ({options.weights} weights)"
+        m = metrics[kind]
+        ax.set_title(f"{label}: overshoot {m['overshoot_pct']:.1f} %, rise {1000 * m['rise_time_s']:.1f} ms")
+        ax.set_xlabel("time [s]")
+        ax.set_xscale("log")
+        ax.set_xlim(1e-3, options.duration)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0].set_ylabel("load force F_l [N]")
+    fig.suptitle("Figure 8: closed-loop 10 N step under +-50 % parametric uncertainty")
+    fig_path = save_figure(fig, out / f"fig08_step_{options.weights}.png")
+    metrics["weights"] = options.weights
+    metrics["mc_seed"] = options.seed
+    return ScenarioResult(traces, metrics, [fig_path], tables)
+
+
+SCENARIO = Scenario("step_uncertainty", "Figure 8: 10 N force step, nominal, 8 corners and Monte Carlo of +-50 %",
+                    add_arguments, run)
