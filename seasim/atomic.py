@@ -13,6 +13,9 @@ from pathlib import Path
 
 __all__ = ["atomic_path", "write_text", "write_bytes", "write_json"]
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
 
 @contextmanager
 def atomic_path(path: os.PathLike, suffix: str | None = None):
@@ -28,6 +31,7 @@ def atomic_path(path: os.PathLike, suffix: str | None = None):
     os.close(fd)
     try:
         yield Path(tmp)
+        os.chmod(tmp, 0o666 & ~_UMASK)      # mkstemp makes 0600; give the file the usual mode
         os.replace(tmp, path)
     except BaseException:
         try:

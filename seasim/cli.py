@@ -16,7 +16,7 @@ from .errors import SeasimError, SimulationDiverged
 
 __all__ = ["main", "COMMANDS", "EXIT_USER_ERROR", "EXIT_DIVERGED"]
 
-COMMANDS = ("list", "run", "validate", "design", "reproduce", "bench")
+COMMANDS = ("list", "run", "validate", "design", "reproduce", "bench", "import-urdf")
 """Subcommand modules in :mod:`seasim.commands`, in the order ``--help`` lists them."""
 
 EXIT_USER_ERROR = 2
@@ -38,9 +38,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     for name in COMMANDS:
         try:
-            module = importlib.import_module(f"seasim.commands.{name}")
+            module = importlib.import_module(f"seasim.commands.{name.replace('-', '_')}")
         except ModuleNotFoundError as exc:
-            if exc.name == f"seasim.commands.{name}":
+            if exc.name == f"seasim.commands.{name.replace('-', '_')}":
                 continue  # command not built yet
             raise
         module.register(sub)

@@ -103,6 +103,11 @@ class PIDController:
 
     Inputs per SEA: ``(F_ref, F_l)``; output: the motor force command F_m [N]. ``u_max`` is the
     motor force limit used for the anti-windup (the actuator saturates at the same value).
+
+    The unsaturated law of all SEAs is one block-diagonal matrix-vector product on
+    ``z = [x; v]`` (states ``(I, D, e_prev)`` of each SEA, then the inputs), as in
+    :class:`~seasim.runtime.LinearController`; the anti-windup correction of the integrators
+    runs only in samples where some command exceeds its limit (it is exactly zero otherwise).
     """
 
     inputs = ("F_ref", "F_l")
@@ -114,44 +119,47 @@ class PIDController:
         self.ki_dt = g.ki * dt
         self.aw = dt / g.t_t
         self.u_max = np.broadcast_to(np.asarray(u_max, float), (n,)).copy()
-        self.integral = np.zeros(n)
-        self.deriv = np.zeros(n)
-        self.e_prev = np.zeros(n)
-        self._e = np.zeros(n)
-        self._u = np.zeros(n)
+        self._u_max_min = float(self.u_max.min())
+        K = pid_runtime_ss(g, dt)
+        A, B, C, D = (np.asarray(x, float) for x in (K.A, K.B, K.C, K.D))
+        eye = np.eye(n)
+        # z = [x (n*3, SEA-major); v (n*2, SEA-major)] -> w = [x' (n*3); u (n)]
+        self.M = np.ascontiguousarray(np.block([[np.kron(eye, A), np.kron(eye, B)],
+                                                [np.kron(eye, C), np.kron(eye, D)]]))
+        self.z = np.zeros(5 * n)
+        self._w = np.zeros(4 * n)
+        self.x = self.z[:3 * n]
+        self.v = self.z[3 * n:].reshape(n, 2)      # the runtime writes its inputs here
+        self.integral = self.x[0::3]                # views of the state
+        self.deriv = self.x[1::3]
+        self.e_prev = self.x[2::3]
         self._sat = np.zeros(n)
-        self.state = np.zeros((n, 3))  # view for logging: filled on demand by state_vector()
 
     @property
     def n_states(self) -> int:
         return 3
 
     def reset(self) -> None:
-        self.integral[:] = 0.0
-        self.deriv[:] = 0.0
-        self.e_prev[:] = 0.0
+        self.x[:] = 0.0
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
         """One sample: ``v`` is (n, 2) = (F_ref, F_l); writes the command into ``out`` (n,)."""
-        e, u, sat = self._e, self._u, self._sat
-        np.subtract(v[:, 0], v[:, 1], out=e)
-        self.integral += self.ki_dt * e
-        self.deriv *= self.a
-        np.subtract(e, self.e_prev, out=self.e_prev)     # e_prev now holds e_k - e_{k-1}
-        self.e_prev *= self.gd
-        self.deriv += self.e_prev
-        np.multiply(self.gains.kp, e, out=u)
-        u += self.integral
-        u += self.deriv
-        np.clip(u, -self.u_max, self.u_max, out=sat)
-        np.subtract(sat, u, out=sat)
-        sat *= self.aw
-        self.integral += sat                         # back-calculation: zero when unsaturated
-        self.e_prev[:] = e
+        if v is not self.v:
+            self.v[:] = v
+        w = self._w
+        np.dot(self.M, self.z, out=w)
+        x, u = w[:self.x.size], w[self.x.size:]
+        self.x[:] = x
         out[:] = u
+        us = u.tolist()
+        if max(us) > self._u_max_min or min(us) < -self._u_max_min:
+            sat = self._sat                          # back-calculation: zero where unsaturated
+            np.maximum(u, -self.u_max, out=sat)
+            np.minimum(sat, self.u_max, out=sat)
+            np.subtract(sat, u, out=sat)
+            sat *= self.aw
+            self.integral += sat
 
     def state_vector(self, out: np.ndarray) -> None:
         """Write the states (n, 3) = (I, D, e_prev) into ``out``."""
-        out[:, 0] = self.integral
-        out[:, 1] = self.deriv
-        out[:, 2] = self.e_prev
+        out[:] = self.x.reshape(self.n, 3)

@@ -93,6 +93,12 @@ def check_output_path(option: str, path: os.PathLike, suffix: str) -> Path:
     return path
 
 
+def _gl_failure(reason: str) -> SeasimError:
+    reason = " ".join(str(reason).split())
+    return SeasimError("MUJOCO_GL", os.environ.get("MUJOCO_GL", ""),
+                       f"{GL_HINT} (import seasim before mujoco); MuJoCo could not render with it: {reason}")
+
+
 def gl_context(width: int, height: int):
     """A current off-screen OpenGL context (``mujoco.GLContext``) for the platform in MUJOCO_GL.
 
@@ -103,12 +109,7 @@ def gl_context(width: int, height: int):
     """
     from . import _GL_ERROR
 
-    platform = os.environ.get("MUJOCO_GL", "")
-
-    def fail(reason: str):
-        reason = " ".join(str(reason).split())
-        return SeasimError("MUJOCO_GL", platform, f"{GL_HINT}; MuJoCo could not render with it: {reason}")
-
+    fail = _gl_failure
     if _GL_ERROR is not None:
         raise fail(_GL_ERROR)
     if getattr(mujoco, "GLContext", None) is None:
@@ -172,6 +173,10 @@ class OffscreenRenderer:
             mujoco.mjtFontScale.mjFONTSCALE_150 if height <= 900 else mujoco.mjtFontScale.mjFONTSCALE_200)
         try:
             self.con = mujoco.MjrContext(model, scale.value)
+        except Exception as exc:  # e.g. GLFW without a display: the context is not usable
+            self.con = None
+            self.gl.free()
+            raise _gl_failure(f"{type(exc).__name__}: {exc}") from None
         finally:
             vis.offwidth, vis.offheight = saved
         mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN, self.con)
@@ -203,15 +208,23 @@ class OffscreenRenderer:
 
 
 def overlay_text(data, loop) -> tuple[str, str]:
-    """Time, then per SEA its references, F_l and the applied F_m (MuJoCo overlay columns)."""
+    """Time, then per SEA its references, F_l and the motor force F_m (MuJoCo overlay columns).
+
+    Read as the hardware would: F_l from the spring sensor and its calibrated stiffness, F_m and
+    the disturbance w from the actuator inputs, the references from the loop's table.
+    """
+    ch = loop.ch
+    k = max(0, int((data.time - loop.t0) * loop.rate_hz + 1e-6))
+    ref_row = loop.ref_table[min(k, len(loop.ref_table) - 1)]
+    F_l = -ch.spring_stiffness * data.sensordata[ch.sensor_adr(loop.model, "spring_pos")]
+    F_m, w = data.ctrl[ch.motor_ids], data.ctrl[ch.disturbance_ids]
     labels, values = ["t"], [f"{data.time:.3f} s"]
-    n = loop.ch.n
-    for i, sea in enumerate(loop.ch.names):
-        parts = []
-        for name, unit in (("F_ref", "N"), ("x_ref", "m"), ("F_l", "N")):
-            if name in loop.sig_names:
-                parts.append(f"{name} {loop.sig[loop.sig_names.index(name) * n + i]:8.3f} {unit}")
-        parts.append(f"F_m {loop.u_applied[i]:8.2f} N")
+    for i, sea in enumerate(ch.names):
+        parts = [f"{name} {ref_row[j * ch.n + i]:9.3f} {'N' if name == 'F_ref' else 'm'}"
+                 for j, name in enumerate(loop.ref_names)]
+        parts += [f"F_l {F_l[i]:9.3f} N", f"F_m {F_m[i]:9.2f} N"]
+        if w[i]:
+            parts.append(f"w {w[i]:8.2f} N")
         labels.append(sea)
         values.append("   ".join(parts))
     return "\n".join(labels), "\n".join(values)

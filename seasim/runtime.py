@@ -165,6 +165,8 @@ class ControlLoop:
     model, data : mujoco.MjModel, mujoco.MjData
     controller : LinearController or PIDController
         Anything with ``inputs``, ``n_states``, ``reset()``, ``update(v, out)``, ``state_vector(out)``.
+        If it has an attribute ``v`` (a C-contiguous ``(n, n_inputs)`` array), the loop writes the
+        inputs there and passes it as ``v`` (no copy).
     channels : SEAChannels
     rate_hz : float
         Control rate; the control period must be a whole number of physics steps.
@@ -177,6 +179,19 @@ class ControlLoop:
         0 or 1: computation delay between sampling and applying the command.
     n_log : int
         Samples to record (preallocated); updates past it still run but are not recorded.
+    log_states : bool
+        Also record the controller states (``state_vector``) at every sample.
+
+    Notes
+    -----
+    The hot path (see ``docs/performance.md``) is built once, in :meth:`_build_callback`: every
+    array it touches is preallocated and bound to a closure variable, the sample test is one
+    float comparison of ``d.time`` with the next sample instant, the measurements of all SEAs are
+    gathered and calibrated by one matrix-vector product from the window of ``d.sensordata`` they
+    occupy (that window is what the log records; the trace computes the signals from it with the
+    same calibration), and the saturated command is clipped in place in its log row.
+    :meth:`step` (used by :func:`simulate`) installs the callback only for the physics steps that
+    start at a sample instant, so the steps in between run without entering Python at all.
     """
 
     def __init__(self, model, data, controller, channels: SEAChannels, rate_hz: float,
@@ -190,18 +205,23 @@ class ControlLoop:
         check(delay_samples in (0, 1), "delay_samples", delay_samples, "0 or 1")
         self.model, self.data, self.ctrl, self.ch = model, data, controller, channels
         self.rate_hz, self.h, self.sps, self.delay = float(rate_hz), h, sps, delay_samples
+        self.period = sps * h
+        self.tol = 1e-3 * h          # |d.time - t_k| below this is "at the sample instant t_k"
         self.rk4 = model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
         n = channels.n
 
-        # measurements: one take() from sensordata, one multiply by the calibration
+        # measurements: addresses in sensordata (signal-major: F_l of all SEAs, x_l of all, ...)
         self.meas_names = [m for m in MEASUREMENTS]
         adr, gain = [], []
         for name in self.meas_names:
             suffix, g, _ = MEASUREMENTS[name]
             adr.append(channels.sensor_adr(model, suffix))
             gain.append(-channels.spring_stiffness if g is None else np.full(n, g))
-        self.meas_idx = np.concatenate(adr)          # signal-major: [F_l of all SEAs, x_l of all, ...]
-        self.meas_gain = np.concatenate(gain)
+        meas_idx = np.concatenate(adr)
+        self.meas_gain = np.concatenate(gain).astype(float)
+        self.sens_lo, self.sens_hi = int(meas_idx.min()), int(meas_idx.max()) + 1
+        self.meas_col = meas_idx - self.sens_lo       # column of each measurement in the logged window
+        ns = self.sens_hi - self.sens_lo
 
         # references: a table (n_samples, n_ref * n) in the same signal-major layout
         for name in references:
@@ -225,125 +245,204 @@ class ControlLoop:
             self.w_table = np.repeat(w[:, None], n, axis=1) if w.ndim == 1 else w
             check(self.w_table.ndim == 2 and self.w_table.shape[1] == n, "disturbance", w.shape,
                   f"an array of shape (n_samples,) or (n_samples, {n})")
+        self.has_disturbance = disturbance is not None
 
         # signal vector sig = [refs..., measurements...] and the controller's input permutation
         self.sig_names = self.ref_names + self.meas_names
-        self.sig = np.zeros(len(self.sig_names) * n)
         self.n_ref = len(self.ref_names) * n
         for name in controller.inputs:
             check(name in self.sig_names, "controller input", name,
                   "a reference given to the loop or a measurement: " + ", ".join(self.sig_names))
-        perm = [[self.sig_names.index(name) * n + i for name in controller.inputs] for i in range(n)]
-        self.perm = np.array(perm).ravel()
-        self.v = getattr(controller, "v", np.zeros((n, len(controller.inputs))))
-        self.v_flat = self.v.reshape(-1)
-        self.u = np.zeros(n)            # controller output
-        self.u_sat = np.zeros(n)        # after the motor force limit
-        self.u_hold = np.zeros(n)       # waiting one sample (computation delay)
-        self.u_applied = np.zeros(n)
-        self.w = np.zeros(n)
+        ni = len(controller.inputs)
+        v = getattr(controller, "v", None)
+        if not (isinstance(v, np.ndarray) and v.shape == (n, ni) and v.flags.c_contiguous and v.dtype == float):
+            v = np.zeros((n, ni))
+        self.v = v
+        self.v_flat = v.reshape(-1)
+        # v = G @ window + ref_part[k]: G picks and calibrates the measurements (one nonzero per
+        # row, so the product is exactly gain * sensor), ref_part holds the references' share
+        self.G = np.zeros((n * ni, ns))
+        self.ref_part = np.zeros((n_ref_rows, n * ni))
+        for i in range(n):
+            for j, name in enumerate(controller.inputs):
+                row = i * ni + j
+                s = self.sig_names.index(name)
+                if s < len(self.ref_names):
+                    self.ref_part[:, row] = self.ref_table[:, s * n + i]
+                else:
+                    q = (s - len(self.ref_names)) * n + i
+                    self.G[row, self.meas_col[q]] = self.meas_gain[q]
+        self.uses_refs = any(name in self.ref_names for name in controller.inputs)
         self.f_max = channels.f_max.astype(float)
-        m0 = channels.motor_ids
-        self.motor_slice = slice(m0.min(), m0.max() + 1) if np.all(np.diff(m0) == 1) else m0
-        d0 = channels.disturbance_ids
-        self.dist_slice = slice(d0.min(), d0.max() + 1) if np.all(np.diff(d0) == 1) else d0
+        self.motor_ids = np.asarray(channels.motor_ids)
+        self.dist_ids = np.asarray(channels.disturbance_ids)
 
-        # preallocated log
-        self.n_log = int(n_log)
+        # preallocated log: time, the sensor window, the command and the saturated command
+        self.n_log = max(int(n_log), 0)
         self.log_t = np.zeros(self.n_log)
-        self.log_sig = np.zeros((self.n_log, self.sig.size))
+        self.log_s = np.zeros((self.n_log, ns))
         self.log_u = np.zeros((self.n_log, n))
-        self.log_applied = np.zeros((self.n_log, n))
-        self.log_w = np.zeros((self.n_log, n))
+        self.log_sat = np.zeros((self.n_log, n))
         self.log_states = log_states and controller.n_states > 0
         self.log_x = np.zeros((self.n_log if self.log_states else 0, n, max(controller.n_states, 1)))
+        self._state = [0.0, 0, 0, False, 0.0, np.zeros(n)]   # see _build_callback
+        self._callback = self._build_callback()
+        self._installed = False
         self.reset()
 
     # ------------------------------------------------------------------ state
     def reset(self) -> None:
         """Forget all controller and loop state; the next callback is sample 0."""
         self.ctrl.reset()
-        self.u_hold[:] = 0.0
-        self.u_applied[:] = 0.0
-        self.t0 = self.data.time
-        self.k_next = 0
-        self.updates = 0
-        self._rk4_armed = False
+        t0 = float(self.data.time)
+        # [next sample threshold, k_next, updates, rk4 armed, t0, command applied with the delay]
+        self._state[:] = [t0 - self.tol, 0, 0, False, t0, np.zeros(self.ch.n)]
         self.error: ControllerError | None = None
+
+    @property
+    def t0(self) -> float:
+        """Time of sample 0, s (``data.time`` at the last :meth:`reset`)."""
+        return self._state[4]
+
+    @property
+    def k_next(self) -> int:
+        """Index of the next sample to run."""
+        return self._state[1]
+
+    @property
+    def updates(self) -> int:
+        """Controller updates since the last :meth:`reset`."""
+        return self._state[2]
 
     def __enter__(self) -> "ControlLoop":
         if mujoco.get_mjcb_control() is not None:
             raise RuntimeError("another control callback is installed (one ControlLoop at a time per process)")
         mujoco.set_mjcb_control(self._callback)
+        self._installed = True
         return self
 
     def __exit__(self, *exc) -> None:
+        self._installed = False
         mujoco.set_mjcb_control(None)
 
-    # --------------------------------------------------------------- hot path
-    def _callback(self, m, d) -> None:
-        if d is not self.data:
-            return
-        n_float = (d.time - self.t0) / self.h
-        n_int = int(n_float + 0.5)
-        if abs(n_float - n_int) > 1e-6 or n_int % self.sps:
-            return                                   # not a sample instant (e.g. RK4 half step)
-        k = n_int // self.sps
-        if k < self.k_next:
-            return                                   # already updated at this instant (mj_forward)
-        if self.rk4 and k > 0 and not self._rk4_armed:
-            self._rk4_armed = True                   # RK4's last stage: intermediate state, skip
-            return
-        self._rk4_armed = False
-        try:
-            self._update(k, d)
-        except Exception as exc:
-            self.error = ControllerError(d.time, exc)
-            self.error.__cause__ = exc
-            raise self.error
+    def step(self, nstep: int) -> None:
+        """Advance ``nstep`` physics steps (inside the ``with`` block); the same result as
+        ``mj_step(model, data, nstep)`` with the callback installed throughout.
 
-    def _update(self, k: int, d) -> None:
-        n_ref = self.n_ref
-        np.take(d.sensordata, self.meas_idx, out=self.sig[n_ref:])
-        self.sig[n_ref:] *= self.meas_gain
-        kr = k if k < len(self.ref_table) else len(self.ref_table) - 1
-        if n_ref:
-            self.sig[:n_ref] = self.ref_table[kr]
-        np.take(self.sig, self.perm, out=self.v_flat)
-        self.ctrl.update(self.v, self.u)
-        np.clip(self.u, -self.f_max, self.f_max, out=self.u_sat)
-        if self.delay:
-            self.u_applied[:] = self.u_hold
-            self.u_hold[:] = self.u_sat
-        else:
-            self.u_applied[:] = self.u_sat
-        d.ctrl[self.motor_slice] = self.u_applied
-        kw = k if k < len(self.w_table) else len(self.w_table) - 1
-        d.ctrl[self.dist_slice] = self.w_table[kw]
-        if k < self.n_log:
-            self.log_t[k] = d.time
-            self.log_sig[k] = self.sig
-            self.log_u[k] = self.u
-            self.log_applied[k] = self.u_applied
-            self.log_w[k] = self.w_table[kw]
-            if self.log_states:
-                self.ctrl.state_vector(self.log_x[k])
-        self.k_next = k + 1
-        self.updates += 1
+        The callback is installed only for the steps that start at a sample instant; the steps in
+        between, where it would return at once, run in MuJoCo's C loop without entering Python.
+        Under RK4 the skipped last stage of the step before a sample instant is accounted for.
+        """
+        m, d, st = self.model, self.data, self._state
+        if not self._installed or self.sps == 1:
+            mujoco.mj_step(m, d, nstep)
+            return
+        cb, h, tol, rk4 = self._callback, self.h, self.tol, self.rk4
+        step, set_cb = mujoco.mj_step, mujoco.set_mjcb_control
+        while nstep > 0:
+            gap = int((st[0] + tol - d.time) / h + 0.5)   # whole steps to the next sample instant
+            if gap > 0:
+                set_cb(None)
+                try:
+                    step(m, d, min(gap, nstep))
+                finally:
+                    set_cb(cb)
+                nstep -= min(gap, nstep)
+            else:
+                if rk4 and st[1] > 0:
+                    st[3] = True         # the last RK4 stage at this instant ran without the callback
+                step(m, d, 1)
+                nstep -= 1
+
+    # --------------------------------------------------------------- hot path
+    def _build_callback(self):
+        """The control callback: a closure over preallocated arrays (no attribute look-ups)."""
+        st = self._state
+        data, tol, period, rk4, delay = self.data, self.tol, self.period, self.rk4, self.delay
+        window = data.sensordata[self.sens_lo:self.sens_hi]          # a view, valid while data lives
+        ctrl_view, ctrl_ids = _view_or_ids(data.ctrl, self.motor_ids)
+        dist_view, dist_ids = _view_or_ids(data.ctrl, self.dist_ids)
+        log_t, log_s, log_u, log_sat, n_log = self.log_t, self.log_s, self.log_u, self.log_sat, self.n_log
+        log_states, log_x, state_vector = self.log_states, self.log_x, self.ctrl.state_vector
+        n = self.ch.n
+        s_scr, u_scr, sat_scr = np.zeros(log_s.shape[1]), np.zeros(n), np.zeros((2, n))
+        G, v, v_flat, update = self.G, self.v, self.v_flat, self.ctrl.update
+        uses_refs, ref_part, n_ref_rows = self.uses_refs, self.ref_part, len(self.ref_part)
+        has_w, w_table, n_w_rows = self.has_disturbance, self.w_table, len(self.w_table)
+        lo, hi = -self.f_max, self.f_max
+        dot, add, copyto, maximum, minimum = np.dot, np.add, np.copyto, np.maximum, np.minimum
+
+        def callback(m, d):
+            t = d.time
+            if t < st[0] or d is not data:
+                return                                   # between sample instants (or another MjData)
+            x = (t - st[4]) / period
+            k = int(x + 0.5)
+            if abs(x - k) * period > tol or k < st[1]:
+                return                                   # not a sample instant (e.g. RK4 half step)
+            if rk4 and k > 0 and not st[3]:
+                st[3] = True                             # RK4's last stage: intermediate state, skip
+                return
+            st[3] = False
+            try:
+                if k < n_log:
+                    s_row, u_row, sat_row = log_s[k], log_u[k], log_sat[k]
+                    log_t[k] = t
+                else:
+                    s_row, u_row, sat_row = s_scr, u_scr, sat_scr[k & 1]
+                copyto(s_row, window)
+                dot(G, s_row, out=v_flat)
+                if uses_refs:
+                    add(v_flat, ref_part[k if k < n_ref_rows else n_ref_rows - 1], out=v_flat)
+                update(v, u_row)
+                maximum(u_row, lo, out=sat_row)
+                minimum(sat_row, hi, out=sat_row)
+                applied = st[5] if delay else sat_row
+                if ctrl_view is not None:
+                    copyto(ctrl_view, applied)
+                else:
+                    d.ctrl[ctrl_ids] = applied
+                st[5] = sat_row
+                if has_w or k == 0:
+                    w = w_table[k if k < n_w_rows else n_w_rows - 1]
+                    if dist_view is not None:
+                        copyto(dist_view, w)
+                    else:
+                        d.ctrl[dist_ids] = w
+                if log_states and k < n_log:
+                    state_vector(log_x[k])
+            except Exception as exc:
+                self.error = ControllerError(t, exc)
+                self.error.__cause__ = exc
+                raise self.error
+            st[0] = st[4] + (k + 1) * period - tol
+            st[1] = k + 1
+            st[2] += 1
+
+        return callback
 
     # ------------------------------------------------------------------ trace
     def trace(self, meta: dict | None = None) -> Trace:
         """The recorded samples as a :class:`Trace` (only the samples reached so far)."""
         k = min(self.k_next, self.n_log)
-        cols = {"t_s": self.log_t[:k].copy()}
         n = self.ch.n
+        idx = np.minimum(np.arange(k), len(self.ref_table) - 1)
+        sig = np.empty((k, len(self.sig_names) * n))
+        sig[:, :self.n_ref] = self.ref_table[idx]
+        sig[:, self.n_ref:] = self.log_s[:k][:, self.meas_col] * self.meas_gain   # as the controller saw them
+        applied = self.log_sat[:k].copy()
+        if self.delay and k:
+            applied[1:] = self.log_sat[:k - 1]
+            applied[0] = 0.0
+        w = self.w_table[np.minimum(np.arange(k), len(self.w_table) - 1)]
+        cols = {"t_s": self.log_t[:k].copy()}
         for i, sea in enumerate(self.ch.names):
             for j, name in enumerate(self.sig_names):
                 unit = REF_UNITS.get(name) or MEASUREMENTS[name][2]
-                cols[f"{sea}/{name}_{unit}"] = self.log_sig[:k, j * n + i].copy()
+                cols[f"{sea}/{name}_{unit}"] = sig[:, j * n + i].copy()
             cols[f"{sea}/F_m_cmd_N"] = self.log_u[:k, i].copy()
-            cols[f"{sea}/F_m_N"] = self.log_applied[:k, i].copy()
-            cols[f"{sea}/w_N"] = self.log_w[:k, i].copy()
+            cols[f"{sea}/F_m_N"] = applied[:, i].copy()
+            cols[f"{sea}/w_N"] = w[:, i].copy()
             if self.log_states:
                 for s in range(self.ctrl.n_states):
                     cols[f"{sea}/ctrl_x{s}"] = self.log_x[:k, i, s].copy()
@@ -352,6 +451,15 @@ class ControlLoop:
                 "updates": self.updates}
         info.update(meta or {})
         return Trace(cols, info)
+
+
+def _view_or_ids(arr: np.ndarray, ids: np.ndarray):
+    """A (strided) view of ``arr`` at ``ids`` if they are evenly spaced, else ``(None, ids)``."""
+    ids = np.asarray(ids, int)
+    if ids.size == 1 or (ids.size > 1 and np.all(np.diff(ids) == ids[1] - ids[0]) and ids[1] > ids[0]):
+        stepv = int(ids[1] - ids[0]) if ids.size > 1 else 1
+        return arr[ids[0]:ids[-1] + 1:stepv], None
+    return None, ids
 
 
 def _diverged(m, d) -> str | None:
@@ -405,7 +513,7 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
                 o(model, data, loop)
             while done < n_steps:
                 nxt = min(min(due), n_steps)
-                mujoco.mj_step(model, data, nxt - done)
+                loop.step(nxt - done)
                 done = nxt
                 if done >= due[0] or done == n_steps:
                     why = _diverged(model, data)

@@ -1,0 +1,40 @@
+"""The lower-limb exoskeleton: six SEAs on a human-worn exo, built from a URDF.
+
+One concept per module: :mod:`.urdf` (loading and validation with yourdfpy), :mod:`.mount`
+(where each SEA is pinned), :mod:`.moment_arm` (r(q)), :mod:`.anthropometry` (the person,
+Winter 2009), :mod:`.builder` (MJCF with SEA chains, person and cuffs), :mod:`.checks`
+(locked-joint response, static torque), :mod:`.importer` (``seasim import-urdf``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+__all__ = ["EXO_DIR", "EXO_URDF", "load_exo", "write_exo_models"]
+
+EXO_DIR = Path(__file__).resolve().parent.parent.parent / "models" / "exo"
+EXO_URDF = EXO_DIR / "exo.urdf"
+
+
+def load_exo(person=True, **options):
+    """(MjModel, ExoModel) of the shipped exo; ``person=True`` puts the default adult inside."""
+    from .anthropometry import DEFAULT_PERSON, Anthropometry
+    from .builder import ExoOptions, build, compile_model
+    from .mount import EXO_MOUNTS
+    from .urdf import load_urdf
+
+    if person is True:
+        person = DEFAULT_PERSON
+    check_person = person if isinstance(person, Anthropometry) or person is None else None
+    exo = build(load_urdf(EXO_URDF), EXO_MOUNTS, ExoOptions(person=check_person, **options))
+    return compile_model(exo), exo
+
+
+def write_exo_models(directory=None) -> list:
+    """Write the committed ``exo.xml`` (robot with the default adult) and ``scene.xml``."""
+    from ..atomic import write_text
+    from .builder import scene_xml
+
+    directory = Path(directory) if directory is not None else EXO_DIR
+    _, exo = load_exo()
+    return [write_text(directory / "exo.xml", exo.xml), write_text(directory / "scene.xml", scene_xml("exo.xml"))]

@@ -1,0 +1,111 @@
+"""Headless video: frame count and size, frames not blank and moving, traces unchanged, errors."""
+
+import os
+import subprocess
+import sys
+
+import imageio_ffmpeg
+import numpy as np
+import pytest
+
+from seasim.render import FrameClock, parse_size
+from seasim.scenarios import main
+from seasim.trace import load_trace
+
+from conftest import ROOT
+
+
+def _frames(path):
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = next(reader)
+    w, h = meta["size"]
+    return meta, [np.frombuffer(f, np.uint8).reshape(h, w, 3) for f in reader]
+
+
+def test_bench_video_has_duration_times_fps_frames_that_show_motion(tmp_path):
+    video = tmp_path / "bench.mp4"
+    rc = main("pid_step", ["--duration", "1", "--out", str(tmp_path), "--video", str(video),
+                           "--size", "320x240", "--fps", "30"])
+    assert rc == 0
+    meta, frames = _frames(video)
+    assert meta["codec"] == "h264"
+    assert meta["size"] == (320, 240)
+    assert len(frames) == 30 == imageio_ffmpeg.count_frames_and_secs(str(video))[0]
+    assert min(float(f.std()) for f in frames) > 10          # not blank
+    first, last = frames[0].astype(int), frames[-1].astype(int)
+    # the motor's mark turns with the screw: a few hundred pixels change, codec noise is far weaker
+    assert (np.abs(first - last) > 30).sum() > 50
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]   # no temporary left
+
+
+def test_overlay_prints_text_into_the_frame(tmp_path):
+    plain, text = tmp_path / "plain.mp4", tmp_path / "text.mp4"
+    for path, extra in ((plain, []), (text, ["--overlay"])):
+        assert main("pid_step", ["--duration", "0.1", "--out", str(tmp_path), "--video", str(path),
+                                 "--size", "320x240", *extra]) == 0
+    a, b = _frames(plain)[1][-1].astype(int), _frames(text)[1][-1].astype(int)
+    assert len(_frames(text)[1]) == 3
+    corner = np.abs(a - b)[:60, :160]                        # top-left: the overlay's place
+    assert (corner > 60).sum() > 100
+    assert np.abs(a - b)[120:, 160:].mean() < 2              # the scene itself is the same
+
+
+@pytest.mark.parametrize("integrator", ["implicitfast", "RK4"])
+def test_traces_identical_with_and_without_video_and_rerun(tmp_path, integrator):
+    base = ["--duration", "0.2", "--integrator", integrator, "--log-states"]
+    assert main("pid_step", [*base, "--out", str(tmp_path / "plain")]) == 0
+    assert main("pid_step", [*base, "--out", str(tmp_path / "video"), "--video", str(tmp_path / "v.mp4"),
+                             "--size", "160x120", "--fps", "100", "--rerun-save", str(tmp_path / "r.rrd")]) == 0
+    a, b = load_trace(tmp_path / "plain" / "pid_step.npz"), load_trace(tmp_path / "video" / "pid_step.npz")
+    assert a.columns.keys() == b.columns.keys() and "sea/ctrl_x0" in a.columns
+    for name in a.columns:
+        assert np.array_equal(a[name], b[name]), name               # bit-identical
+    assert len(_frames(tmp_path / "v.mp4")[1]) == 20
+
+
+def test_frame_clock_polls_finely_and_rejects_bad_fps():
+    clock = FrameClock(30.0, [])
+    assert clock.period_s == pytest.approx(1 / 960)
+    for fps in (0, -1, float("nan"), 1e6):
+        with pytest.raises(Exception, match="--fps"):
+            FrameClock(fps, [])
+
+
+@pytest.mark.parametrize("text", ["1280", "1280x", "axb", "1281x720", "8x8", "99999x720"])
+def test_bad_size_names_the_option(text):
+    with pytest.raises(Exception, match="--size.*WIDTHxHEIGHT"):
+        parse_size(text)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--size", "641x480"], ["--size", "even"]),
+    (["--fps", "0"], ["--fps", "(0, 1000]"]),
+    (["--camera", "nope"], ["--camera", "side", "top", "free"]),
+    (["--video", "{tmp}/x.avi"], ["--video", ".mp4"]),
+    (["--video", "{tmp}/file/x.mp4"], ["--video", "writable"]),
+])
+def test_bad_video_options_exit_2_naming_the_option(tmp_path, capsys, args, words):
+    (tmp_path / "file").write_text("not a folder")
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    video = [] if "--video" in args else ["--video", str(tmp_path / "v.mp4")]
+    rc = main("pid_step", ["--duration", "0.05", "--out", str(tmp_path / "o"), "--size", "160x120", *video, *args])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2
+    assert len(err.splitlines()) == 1 and all(w in err for w in words), err
+    assert not (tmp_path / "v.mp4").exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_no_gl_gives_one_line_with_the_install_hint_and_exit_2(tmp_path):
+    env = dict(os.environ, MUJOCO_GL="no-such-platform")
+    cmd = [sys.executable, "-m", "seasim.cli", "run", "pid_step", "--duration", "0.05", "--out", str(tmp_path)]
+    r = subprocess.run([*cmd, "--video", str(tmp_path / "v.mp4")], capture_output=True, text=True, env=env,
+                       cwd=ROOT, timeout=120)
+    assert r.returncode == 2, r.stderr
+    err = r.stderr.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    assert "MUJOCO_GL" in err and "no-such-platform" in err and "libegl1" in err and "libosmesa6" in err
+    assert not (tmp_path / "v.mp4").exists()
+    # the physics does not need OpenGL: the same run without video works
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=120)
+    assert r.returncode == 0, r.stderr
