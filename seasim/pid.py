@@ -134,6 +134,7 @@ class PIDController:
         self.deriv = self.x[1::3]
         self.e_prev = self.x[2::3]
         self._sat = np.zeros(n)
+        self._w_x, self._w_u = self._w[:3 * n], self._w[3 * n:]
 
     @property
     def n_states(self) -> int:
@@ -146,10 +147,9 @@ class PIDController:
         """One sample: ``v`` is (n, 2) = (F_ref, F_l); writes the command into ``out`` (n,)."""
         if v is not self.v:
             self.v[:] = v
-        w = self._w
-        np.dot(self.M, self.z, out=w)
-        x, u = w[:self.x.size], w[self.x.size:]
-        self.x[:] = x
+        np.dot(self.M, self.z, out=self._w)
+        u = self._w_u
+        self.x[:] = self._w_x
         out[:] = u
         us = u.tolist()
         if max(us) > self._u_max_min or min(us) < -self._u_max_min:
@@ -163,3 +163,21 @@ class PIDController:
     def state_vector(self, out: np.ndarray) -> None:
         """Write the states (n, 3) = (I, D, e_prev) into ``out``."""
         out[:] = self.x.reshape(self.n, 3)
+
+    def linear_core(self):
+        """The update as a :class:`seasim.runtime.LinearCore` that the control loop fuses with its
+        own (None for a subclass that redefines ``update``)."""
+        from .runtime import LinearCore
+
+        if type(self).update is not PIDController.update:
+            return None
+        return LinearCore(self.M, self.x, self._u_max_min, self._anti_windup)
+
+    def _anti_windup(self, x_next: np.ndarray, u: np.ndarray) -> None:
+        """Back-calculation on the next state's integrators (zero where |u| <= u_max)."""
+        sat = self._sat
+        np.maximum(u, -self.u_max, out=sat)
+        np.minimum(sat, self.u_max, out=sat)
+        np.subtract(sat, u, out=sat)
+        sat *= self.aw
+        x_next[0::3] += sat

@@ -11,8 +11,9 @@ OpenGL, H.264 through imageio-ffmpeg) and :class:`seasim.rerun_log.RerunSink`.
 
 A video of a run of duration T holds ceil(T * fps) frames, frame k showing time k / fps.
 
-Scenarios need nothing special: they pass the ``observers`` they are given to ``simulate``
-(once: the run to show). :func:`seasim.scenarios.run_scenario` builds them from the options of
+Scenarios need nothing special: they pass the ``observers`` they are given to ``simulate``;
+only the first simulation the observers see is filmed and recorded in 3D (the traces of all
+runs go to rerun). :func:`seasim.scenarios.run_scenario` builds them from the options of
 :func:`add_arguments` with :class:`Visualisation`.
 """
 
@@ -35,7 +36,7 @@ from .atomic import atomic_path
 from .errors import SeasimError, check
 
 __all__ = ["DEFAULT_FPS", "DEFAULT_SIZE", "GL_HINT", "add_arguments", "parse_size", "gl_context",
-           "camera_names", "OffscreenRenderer", "FrameClock", "VideoSink", "Visualisation",
+           "camera_names", "OffscreenRenderer", "overlay_text", "FrameClock", "VideoSink", "Visualisation",
            "check_output_path"]
 
 DEFAULT_FPS = 30.0
@@ -62,7 +63,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH",
                    help="video size in pixels (default %(default)s)")
     g.add_argument("--camera", default=None,
-                   help="camera of the model to film from, or 'free' (default: the model's first camera)")
+                   help="camera of the model to film from, or 'free' (default: the first camera that "
+                        "follows a body, else the model's first camera)")
     g.add_argument("--overlay", action="store_true", help="print time and the main signals into the video")
     g.add_argument("--rerun", action="store_true", help="stream the run to a live rerun viewer")
     g.add_argument("--rerun-save", type=Path, default=None, metavar="PATH.rrd",
@@ -95,8 +97,9 @@ def check_output_path(option: str, path: os.PathLike, suffix: str) -> Path:
 
 def _gl_failure(reason: str) -> SeasimError:
     reason = " ".join(str(reason).split())
-    return SeasimError("MUJOCO_GL", os.environ.get("MUJOCO_GL", ""),
-                       f"{GL_HINT} (import seasim before mujoco); MuJoCo could not render with it: {reason}")
+    platform = os.environ.get("MUJOCO_GL", "")
+    unset = "" if platform else " (set MUJOCO_GL, or import seasim before mujoco: it picks one)"
+    return SeasimError("MUJOCO_GL", platform, f"{GL_HINT}{unset}; MuJoCo could not render with it: {reason}")
 
 
 def gl_context(width: int, height: int):
@@ -132,7 +135,9 @@ def camera_names(model: mujoco.MjModel) -> list[str]:
 def _camera(model: mujoco.MjModel, name: str | None) -> mujoco.MjvCamera:
     names = camera_names(model)
     cam = mujoco.MjvCamera()
-    name = name if name is not None else (names[0] if names else "free")
+    if name is None:                 # a camera that follows the robot, else the first one
+        moving = [i for i in range(model.ncam) if model.cam_mode[i] != mujoco.mjtCamLight.mjCAMLIGHT_FIXED]
+        name = names[moving[0]] if moving else (names[0] if names else "free")
     if name == "free":
         mujoco.mjv_defaultFreeCamera(model, cam)
     elif name in names:
@@ -156,7 +161,8 @@ class OffscreenRenderer:
     width, height : int
         Frame size, pixels.
     camera : str, optional
-        Camera name or ``"free"``; default the model's first camera.
+        Camera name or ``"free"``; default the first camera that tracks a body, else the
+        model's first camera.
     gl : mujoco.GLContext, optional
         A context from :func:`gl_context` (made here if not given); freed by :meth:`close`.
     """
@@ -237,6 +243,8 @@ class FrameClock:
     t0 + k / fps - timestep / 2; before it the clock calls ``mj_forward`` so that the derived
     quantities (body poses, sensors) describe the current state. Sinks get
     ``start(model, data)`` before their first frame and ``frame(model, data, loop)`` per frame.
+    Only the first simulation the clock sees is filmed: a scenario that runs several (one per
+    controller, say) shows the first; later calls return at once.
     """
 
     def __init__(self, fps: float, sinks):
@@ -251,12 +259,13 @@ class FrameClock:
 
     def __call__(self, model, data, loop) -> None:
         h = model.opt.timestep
-        if loop is not self.loop:                       # first call of a simulation
+        if loop is not self.loop:
+            if self.loop is not None:
+                return                                  # a later simulation: only the first is shown
             check(self.fps * h <= 1.0 + 1e-9, "--fps", self.fps,
                   f"at most one frame per physics step: fps <= {1 / h:g}")
-            if self.loop is None:
-                for sink in self.sinks:
-                    sink.start(model, data)
+            for sink in self.sinks:
+                sink.start(model, data)
             self.loop, self.data, self.t0, self._k = loop, data, data.time, 0
         if data.time - self.t0 < self._k / self.fps - 0.5 * h:
             return

@@ -8,8 +8,9 @@ Entity paths:
   to the world: once, static);
 - ``world/tendons/<tendon>``: spatial tendons (the bench's springs) as line strips per frame;
 - ``sea/<sea>/<signal>``: trace column ``<sea>/<signal>_<unit>`` as scalars, plus
-  ``sea/<sea>/spring_deflection`` (x_m - x_l, m). A scenario with several traces gets one child
-  per trace: ``sea/<sea>/<signal>/<trace>``.
+  ``sea/<sea>/spring_deflection`` (x_m - x_l, m); an SEA is a prefix with an ``F_l_N`` column.
+  Other columns with a prefix (``sensor/...``) go to ``<prefix>/<signal>``. A scenario with
+  several traces gets one child per trace: ``sea/<sea>/<signal>/<trace>``.
 
 Poses are copied into growing arrays by :class:`RerunSink` while the run goes on and sent with
 ``send_columns`` afterwards (or in batches of a second of frames when streaming live); the
@@ -36,7 +37,7 @@ __all__ = ["RerunSink", "rerun_executable", "signal_path", "UNITS", "TIMELINE"]
 TIMELINE = "sim_time"
 """Name of the timeline (simulated time, seconds)."""
 
-UNITS = ("m_per_s", "rad_per_s", "N_m", "rad", "N", "m", "s")
+UNITS = ("m_per_s", "rad_per_s", "N_m", "Nm", "rad", "N", "m", "s")
 """Unit suffixes of trace column names, longest first."""
 
 _GEOM = mujoco.mjtGeom
@@ -248,7 +249,8 @@ class RerunSink:
         several = len(traces) > 1
         for trace_name, trace in traces.items():
             cols = dict(trace.columns)
-            for sea in sorted({s[0] for c in cols if (s := signal_path(c))}):
+            seas = sorted({c.split("/", 1)[0] for c in cols if c.endswith("/F_l_N") and c.count("/") == 1})
+            for sea in seas:
                 if f"{sea}/x_m_m" in cols and f"{sea}/x_l_m" in cols:
                     cols[f"{sea}/spring_deflection_m"] = cols[f"{sea}/x_m_m"] - cols[f"{sea}/x_l_m"]
             index = [rr.TimeColumn(TIMELINE, duration=np.asarray(trace.t, float))]
@@ -257,7 +259,8 @@ class RerunSink:
                 if parts is None:
                     continue
                 sea, signal, unit = parts
-                base = f"sea/{rr.escape_entity_path_part(sea)}/{rr.escape_entity_path_part(signal)}"
+                base = "/".join(rr.escape_entity_path_part(p) for p in (sea, *signal.split("/")))
+                base = f"sea/{base}" if sea in seas else base
                 path = f"{base}/{rr.escape_entity_path_part(trace_name)}" if several else base
                 label = f"{signal} [{unit.replace('_per_', '/')}]" if unit else signal
                 self.rec.log(path, rr.SeriesLines(names=label + (f" {trace_name}" if several else "")),
@@ -265,7 +268,7 @@ class RerunSink:
                 self.rec.send_columns(path, indexes=index,
                                       columns=rr.Scalars.columns(scalars=np.asarray(values, float)))
                 panel = "forces" if unit == "N" else "positions" if unit == "m" else "other"
-                if f"/{base}/**" not in panels[panel]:
+                if sea in seas and f"/{base}/**" not in panels[panel]:
                     panels[panel].append(f"/{base}/**")
         return panels
 

@@ -26,6 +26,7 @@ scenario time, and no callback is left installed.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 import control
 import mujoco
@@ -35,8 +36,8 @@ from scipy.linalg import block_diag
 from .errors import SeasimError, SimulationDiverged, check
 from .trace import Trace
 
-__all__ = ["SEAChannels", "LinearController", "ControlLoop", "ControllerError", "MEASUREMENTS",
-           "simulate"]
+__all__ = ["SEAChannels", "LinearController", "LinearCore", "ControlLoop", "ControllerError",
+           "MEASUREMENTS", "simulate"]
 
 MEASUREMENTS = {
     # name: (sensor suffix, gain from sensor to signal, unit)
@@ -105,6 +106,28 @@ def _id(model, kind, name: str) -> int:
     return i
 
 
+@dataclass(frozen=True)
+class LinearCore:
+    """The linear part of a controller's update, which :class:`ControlLoop` fuses into its own.
+
+    One sample is ``[x_next; u] = M @ [x; v]`` (``v`` the inputs, SEA-major, as ``update``
+    receives them); ``on_saturation(x_next, u)``, if given, corrects ``x_next`` in place in the
+    samples where some ``|u|`` exceeds ``limit`` (a PID's anti-windup).
+    """
+
+    M: np.ndarray
+    """``(n_x + n, n_x + n * n_inputs)``: rows ``[x_next; u]``, columns ``[x; v]``."""
+
+    x: np.ndarray
+    """The controller's state vector ``(n_x,)``, written back when the loop ends."""
+
+    limit: float = float("inf")
+    """Commands within +-limit need no correction."""
+
+    on_saturation: Callable[[np.ndarray, np.ndarray], None] | None = None
+    """``(x_next, u)``: correct the next state in place after a sample with ``|u| > limit``."""
+
+
 class LinearController:
     """A discrete LTI controller, the same for every SEA, run as one block-diagonal update.
 
@@ -135,6 +158,7 @@ class LinearController:
         self.z = np.zeros(n * (self.nx + ni))
         self.w = np.zeros(n * self.nx + n)
         self.x = self.z[: n * self.nx]
+        self._w_x, self._w_u = self.w[: n * self.nx], self.w[n * self.nx:]
         self.v = self.z[n * self.nx:].reshape(n, ni)   # the runtime writes its inputs here
         self.ss = ss
 
@@ -150,11 +174,17 @@ class LinearController:
         if v is not self.v:
             self.v[:] = v
         np.dot(self.M, self.z, out=self.w)
-        self.x[:] = self.w[: self.x.size]
-        out[:] = self.w[self.x.size:]
+        self.x[:] = self._w_x
+        out[:] = self._w_u
 
     def state_vector(self, out: np.ndarray) -> None:
         out[:] = self.x.reshape(self.n, self.nx)
+
+    def linear_core(self) -> LinearCore | None:
+        """The update as a :class:`LinearCore` (None for a subclass that redefines ``update``)."""
+        if type(self).update is not LinearController.update:
+            return None
+        return LinearCore(self.M, self.x)
 
 
 class ControlLoop:
@@ -166,7 +196,8 @@ class ControlLoop:
     controller : LinearController or PIDController
         Anything with ``inputs``, ``n_states``, ``reset()``, ``update(v, out)``, ``state_vector(out)``.
         If it has an attribute ``v`` (a C-contiguous ``(n, n_inputs)`` array), the loop writes the
-        inputs there and passes it as ``v`` (no copy).
+        inputs there and passes it as ``v`` (no copy). A controller whose ``linear_core()``
+        returns a :class:`LinearCore` is fused into the loop (see Notes).
     channels : SEAChannels
     rate_hz : float
         Control rate; the control period must be a whole number of physics steps.
@@ -180,18 +211,24 @@ class ControlLoop:
     n_log : int
         Samples to record (preallocated); updates past it still run but are not recorded.
     log_states : bool
-        Also record the controller states (``state_vector``) at every sample.
+        Also record the controller states (``state_vector``) after every sample.
 
     Notes
     -----
-    The hot path (see ``docs/performance.md``) is built once, in :meth:`_build_callback`: every
-    array it touches is preallocated and bound to a closure variable, the sample test is one
-    float comparison of ``d.time`` with the next sample instant, the measurements of all SEAs are
-    gathered and calibrated by one matrix-vector product from the window of ``d.sensordata`` they
-    occupy (that window is what the log records; the trace computes the signals from it with the
-    same calibration), and the saturated command is clipped in place in its log row.
+    The hot path is built once, by :meth:`_build_callback`, as a closure over preallocated
+    arrays: the sample test is one float comparison of ``d.time`` with the next sample instant;
+    the log is one table whose row k holds ``[x_k | sensor window_k | references_k | u_k]``,
+    where the sensor window is the slice of ``d.sensordata`` that holds every SEA's sensors.
+    The measurements are gathered and calibrated from the window by a matrix with one nonzero
+    per row (so each is exactly ``gain * sensor``, the value the trace shows). For a linear
+    controller (:class:`LinearController`, :class:`~seasim.pid.PIDController`) that gather is
+    folded into the controller's matrix, and the table's layout makes one sample one
+    matrix-vector product: row k's ``[x_k, window_k, r_k]`` in, ``[u_k, x_{k+1}]`` out, which
+    is contiguous in memory across rows k and k+1. Commands within the motor limit (the common
+    case) are applied as they are; only saturated samples pay for the clip.
     :meth:`step` (used by :func:`simulate`) installs the callback only for the physics steps that
-    start at a sample instant, so the steps in between run without entering Python at all.
+    start at a sample instant, so the steps in between run in MuJoCo's C loop without entering
+    Python at all.
     """
 
     def __init__(self, model, data, controller, channels: SEAChannels, rate_hz: float,
@@ -220,7 +257,7 @@ class ControlLoop:
         meas_idx = np.concatenate(adr)
         self.meas_gain = np.concatenate(gain).astype(float)
         self.sens_lo, self.sens_hi = int(meas_idx.min()), int(meas_idx.max()) + 1
-        self.meas_col = meas_idx - self.sens_lo       # column of each measurement in the logged window
+        self.meas_col = meas_idx - self.sens_lo       # column of each measurement in the window
         ns = self.sens_hi - self.sens_lo
 
         # references: a table (n_samples, n_ref * n) in the same signal-major layout
@@ -247,7 +284,7 @@ class ControlLoop:
                   f"an array of shape (n_samples,) or (n_samples, {n})")
         self.has_disturbance = disturbance is not None
 
-        # signal vector sig = [refs..., measurements...] and the controller's input permutation
+        # controller inputs v (n, n_inputs), SEA-major: v = G @ window + ref_part[k]
         self.sig_names = self.ref_names + self.meas_names
         self.n_ref = len(self.ref_names) * n
         for name in controller.inputs:
@@ -257,16 +294,12 @@ class ControlLoop:
         v = getattr(controller, "v", None)
         if not (isinstance(v, np.ndarray) and v.shape == (n, ni) and v.flags.c_contiguous and v.dtype == float):
             v = np.zeros((n, ni))
-        self.v = v
-        self.v_flat = v.reshape(-1)
-        # v = G @ window + ref_part[k]: G picks and calibrates the measurements (one nonzero per
-        # row, so the product is exactly gain * sensor), ref_part holds the references' share
-        self.G = np.zeros((n * ni, ns))
+        self.v, self.v_flat = v, v.reshape(-1)
+        self.G = np.zeros((n * ni, ns))      # one nonzero per row: the product is exactly gain * sensor
         self.ref_part = np.zeros((n_ref_rows, n * ni))
         for i in range(n):
             for j, name in enumerate(controller.inputs):
-                row = i * ni + j
-                s = self.sig_names.index(name)
+                row, s = i * ni + j, self.sig_names.index(name)
                 if s < len(self.ref_names):
                     self.ref_part[:, row] = self.ref_table[:, s * n + i]
                 else:
@@ -277,15 +310,31 @@ class ControlLoop:
         self.motor_ids = np.asarray(channels.motor_ids)
         self.dist_ids = np.asarray(channels.disturbance_ids)
 
-        # preallocated log: time, the sensor window, the command and the saturated command
+        # a linear controller is fused: [u_k; x_{k+1}] = M_f @ [x_k; window_k; r_k]
+        core = controller.linear_core() if hasattr(controller, "linear_core") else None
+        self.core: LinearCore | None = core
+        nr = n * ni if self.uses_refs else 0
+        if core is not None:
+            nxz = core.x.size
+            M_x, M_v = core.M[:, :nxz], core.M[:, nxz:]
+            fused = np.hstack([M_x, M_v @ self.G] + ([M_v] if nr else []))
+            self.M_f = np.ascontiguousarray(np.vstack([fused[nxz:], fused[:nxz]]))   # rows [u; x']
+        else:
+            nxz = 0
+        self.nxz, self.ns, self.nr = nxz, ns, nr
+        self.row_len = L = nxz + ns + nr + n
+
+        # preallocated log: the table (one spare row holds the state after the last logged sample)
         self.n_log = max(int(n_log), 0)
         self.log_t = np.zeros(self.n_log)
-        self.log_s = np.zeros((self.n_log, ns))
-        self.log_u = np.zeros((self.n_log, n))
-        self.log_sat = np.zeros((self.n_log, n))
+        self.table = np.zeros((self.n_log + 1, L))
+        if nr:
+            k_rows = np.minimum(np.arange(self.n_log + 1), n_ref_rows - 1)
+            self.table[:, nxz + ns:nxz + ns + nr] = self.ref_part[k_rows]
         self.log_states = log_states and controller.n_states > 0
-        self.log_x = np.zeros((self.n_log if self.log_states else 0, n, max(controller.n_states, 1)))
-        self._state = [0.0, 0, 0, False, 0.0, np.zeros(n)]   # see _build_callback
+        self.log_x = np.zeros((self.n_log if self.log_states and core is None else 0, n,
+                               max(controller.n_states, 1)))
+        self._state = [0.0, 0, 0, False, 0.0, np.zeros(n)]   # see reset()
         self._callback = self._build_callback()
         self._installed = False
         self.reset()
@@ -294,8 +343,10 @@ class ControlLoop:
     def reset(self) -> None:
         """Forget all controller and loop state; the next callback is sample 0."""
         self.ctrl.reset()
+        if self.core is not None:
+            self.table[0, :self.nxz] = self.core.x
         t0 = float(self.data.time)
-        # [next sample threshold, k_next, updates, rk4 armed, t0, command applied with the delay]
+        # [next sample instant - tol, k_next, updates, rk4 armed, t0, command applied after the delay]
         self._state[:] = [t0 - self.tol, 0, 0, False, t0, np.zeros(self.ch.n)]
         self.error: ControllerError | None = None
 
@@ -314,6 +365,12 @@ class ControlLoop:
         """Controller updates since the last :meth:`reset`."""
         return self._state[2]
 
+    def _sync_controller(self) -> None:
+        """Write the fused loop's controller state back into the controller object."""
+        if self.core is not None:
+            k = self.k_next
+            self.core.x[:] = self.table[k, :self.nxz] if k <= self.n_log else self._scratch[k & 1, :self.nxz]
+
     def __enter__(self) -> "ControlLoop":
         if mujoco.get_mjcb_control() is not None:
             raise RuntimeError("another control callback is installed (one ControlLoop at a time per process)")
@@ -324,14 +381,16 @@ class ControlLoop:
     def __exit__(self, *exc) -> None:
         self._installed = False
         mujoco.set_mjcb_control(None)
+        self._sync_controller()
 
     def step(self, nstep: int) -> None:
-        """Advance ``nstep`` physics steps (inside the ``with`` block); the same result as
-        ``mj_step(model, data, nstep)`` with the callback installed throughout.
+        """Advance ``nstep`` physics steps inside the ``with`` block.
 
-        The callback is installed only for the steps that start at a sample instant; the steps in
-        between, where it would return at once, run in MuJoCo's C loop without entering Python.
-        Under RK4 the skipped last stage of the step before a sample instant is accounted for.
+        The result equals ``mj_step(model, data, nstep)`` with the callback installed
+        throughout, but the callback is installed only for the steps that start at a sample
+        instant: the steps in between, where it would return at once, run in MuJoCo's C loop
+        without entering Python. Under RK4 the callback of the last stage before a sample
+        instant (which the loop skips, as an intermediate state) is accounted for.
         """
         m, d, st = self.model, self.data, self._state
         if not self._installed or self.sps == 1:
@@ -342,15 +401,16 @@ class ControlLoop:
         while nstep > 0:
             gap = int((st[0] + tol - d.time) / h + 0.5)   # whole steps to the next sample instant
             if gap > 0:
+                gap = gap if gap < nstep else nstep
                 set_cb(None)
                 try:
-                    step(m, d, min(gap, nstep))
+                    step(m, d, gap)
                 finally:
                     set_cb(cb)
-                nstep -= min(gap, nstep)
+                nstep -= gap
             else:
-                if rk4 and st[1] > 0:
-                    st[3] = True         # the last RK4 stage at this instant ran without the callback
+                if rk4 and st[1]:
+                    st[3] = True     # RK4's last stage at this instant ran without the callback
                 step(m, d, 1)
                 nstep -= 1
 
@@ -362,55 +422,105 @@ class ControlLoop:
         window = data.sensordata[self.sens_lo:self.sens_hi]          # a view, valid while data lives
         ctrl_view, ctrl_ids = _view_or_ids(data.ctrl, self.motor_ids)
         dist_view, dist_ids = _view_or_ids(data.ctrl, self.dist_ids)
-        log_t, log_s, log_u, log_sat, n_log = self.log_t, self.log_s, self.log_u, self.log_sat, self.n_log
-        log_states, log_x, state_vector = self.log_states, self.log_x, self.ctrl.state_vector
-        n = self.ch.n
-        s_scr, u_scr, sat_scr = np.zeros(log_s.shape[1]), np.zeros(n), np.zeros((2, n))
-        G, v, v_flat, update = self.G, self.v, self.v_flat, self.ctrl.update
+        n, nxz, ns, nr, L, n_log = self.ch.n, self.nxz, self.ns, self.nr, self.row_len, self.n_log
+        T, log_t = self.table, self.log_t
+        W = T[:, nxz:nxz + ns]                               # W[k]: sensor window of sample k
+        U = T[:, L - n:]                                     # U[k]: command of sample k
+        X = T[:, :nxz]                                       # X[k]: controller state before sample k
+        Z = T[:, :nxz + ns + nr]                             # Z[k]: input of sample k (fused)
+        flat = T.reshape(-1)
+        O = np.lib.stride_tricks.as_strided(flat[L - n:], shape=(n_log, n + nxz),
+                                            strides=(L * flat.itemsize, flat.itemsize))   # O[k] = [u_k, x_k+1]
+        self._scratch = S = np.zeros((2, L))                 # rows past the log, alternating
+        o_scr, w_scr, u_scr = np.zeros(n + nxz), np.zeros(ns), np.zeros((2, n))
+        sat_scr = np.zeros((2, n))
+        core, G, v, v_flat, update = self.core, self.G, self.v, self.v_flat, self.ctrl.update
+        fused = core is not None
+        M_f = self.M_f if fused else None
+        core_limit = core.limit if fused else np.inf
+        on_sat = core.on_saturation if fused else None
         uses_refs, ref_part, n_ref_rows = self.uses_refs, self.ref_part, len(self.ref_part)
         has_w, w_table, n_w_rows = self.has_disturbance, self.w_table, len(self.w_table)
+        log_states, log_x, state_vector = self.log_states and not fused, self.log_x, self.ctrl.state_vector
         lo, hi = -self.f_max, self.f_max
+        limit = float(self.f_max.min())     # no command beyond it: nothing to clip
         dot, add, copyto, maximum, minimum = np.dot, np.add, np.copyto, np.maximum, np.minimum
+        tol2 = 2 * tol
+
+        def past_the_log(k):
+            """Fused sample k >= n_log, in the two scratch rows; returns (u_k, x_k+1)."""
+            row, nxt = S[k & 1], S[(k + 1) & 1]
+            if k == n_log:
+                row[:nxz] = X[n_log]
+            row[nxz:nxz + ns] = window
+            if nr:
+                row[nxz + ns:nxz + ns + nr] = ref_part[k if k < n_ref_rows else n_ref_rows - 1]
+            dot(M_f, row[:nxz + ns + nr], out=o_scr)
+            u = row[L - n:]
+            u[:] = o_scr[:n]
+            nxt[:nxz] = o_scr[n:]
+            return u, nxt[:nxz]
 
         def callback(m, d):
             t = d.time
             if t < st[0] or d is not data:
                 return                                   # between sample instants (or another MjData)
-            x = (t - st[4]) / period
-            k = int(x + 0.5)
-            if abs(x - k) * period > tol or k < st[1]:
-                return                                   # not a sample instant (e.g. RK4 half step)
-            if rk4 and k > 0 and not st[3]:
+            k = st[1]
+            if t > st[0] + tol2:                         # not the expected instant: which one, if any?
+                x = (t - st[4]) / period
+                k = int(x + 0.5)
+                if abs(x - k) * period > tol or k < st[1]:
+                    return                               # not a sample instant (e.g. RK4 half step)
+            if rk4 and k and not st[3]:
                 st[3] = True                             # RK4's last stage: intermediate state, skip
                 return
             st[3] = False
             try:
-                if k < n_log:
-                    s_row, u_row, sat_row = log_s[k], log_u[k], log_sat[k]
-                    log_t[k] = t
+                if fused:
+                    if k < n_log:
+                        copyto(W[k], window)
+                        dot(M_f, Z[k], out=O[k])
+                        u = U[k]
+                        log_t[k] = t
+                    else:
+                        u, x_next = past_the_log(k)
+                    us = u.tolist()
+                    u_hi, u_lo = max(us), min(us)
+                    if u_hi > core_limit or u_lo < -core_limit:
+                        on_sat(X[k + 1] if k < n_log else x_next, u)     # e.g. the PID's anti-windup
                 else:
-                    s_row, u_row, sat_row = s_scr, u_scr, sat_scr[k & 1]
-                copyto(s_row, window)
-                dot(G, s_row, out=v_flat)
-                if uses_refs:
-                    add(v_flat, ref_part[k if k < n_ref_rows else n_ref_rows - 1], out=v_flat)
-                update(v, u_row)
-                maximum(u_row, lo, out=sat_row)
-                minimum(sat_row, hi, out=sat_row)
-                applied = st[5] if delay else sat_row
+                    if k < n_log:
+                        w_row, u = W[k], U[k]
+                        log_t[k] = t
+                    else:
+                        w_row, u = w_scr, u_scr[k & 1]
+                    copyto(w_row, window)
+                    dot(G, w_row, out=v_flat)
+                    if uses_refs:
+                        add(v_flat, ref_part[k if k < n_ref_rows else n_ref_rows - 1], out=v_flat)
+                    update(v, u)
+                    if log_states and k < n_log:
+                        state_vector(log_x[k])
+                    us = u.tolist()
+                    u_hi, u_lo = max(us), min(us)
+                if u_hi > limit or u_lo < -limit:
+                    sat = sat_scr[k & 1]
+                    maximum(u, lo, out=sat)
+                    minimum(sat, hi, out=sat)
+                else:
+                    sat = u
+                applied = st[5] if delay else sat
                 if ctrl_view is not None:
                     copyto(ctrl_view, applied)
                 else:
                     d.ctrl[ctrl_ids] = applied
-                st[5] = sat_row
-                if has_w or k == 0:
+                st[5] = sat
+                if has_w or not k:
                     w = w_table[k if k < n_w_rows else n_w_rows - 1]
                     if dist_view is not None:
                         copyto(dist_view, w)
                     else:
                         d.ctrl[dist_ids] = w
-                if log_states and k < n_log:
-                    state_vector(log_x[k])
             except Exception as exc:
                 self.error = ControllerError(t, exc)
                 self.error.__cause__ = exc
@@ -425,27 +535,31 @@ class ControlLoop:
     def trace(self, meta: dict | None = None) -> Trace:
         """The recorded samples as a :class:`Trace` (only the samples reached so far)."""
         k = min(self.k_next, self.n_log)
-        n = self.ch.n
-        idx = np.minimum(np.arange(k), len(self.ref_table) - 1)
+        n, nxz, ns = self.ch.n, self.nxz, self.ns
+        T = self.table
         sig = np.empty((k, len(self.sig_names) * n))
-        sig[:, :self.n_ref] = self.ref_table[idx]
-        sig[:, self.n_ref:] = self.log_s[:k][:, self.meas_col] * self.meas_gain   # as the controller saw them
-        applied = self.log_sat[:k].copy()
+        sig[:, :self.n_ref] = self.ref_table[np.minimum(np.arange(k), len(self.ref_table) - 1)]
+        sig[:, self.n_ref:] = T[:k, nxz:nxz + ns][:, self.meas_col] * self.meas_gain   # as the controller saw them
+        u = T[:k, self.row_len - n:]
+        sat = np.minimum(np.maximum(u, -self.f_max), self.f_max)
+        applied = sat.copy()
         if self.delay and k:
-            applied[1:] = self.log_sat[:k - 1]
+            applied[1:] = sat[:-1]
             applied[0] = 0.0
         w = self.w_table[np.minimum(np.arange(k), len(self.w_table) - 1)]
+        if self.log_states:
+            states = (T[1:k + 1, :nxz].reshape(k, n, -1) if self.core is not None else self.log_x[:k])
         cols = {"t_s": self.log_t[:k].copy()}
         for i, sea in enumerate(self.ch.names):
             for j, name in enumerate(self.sig_names):
                 unit = REF_UNITS.get(name) or MEASUREMENTS[name][2]
                 cols[f"{sea}/{name}_{unit}"] = sig[:, j * n + i].copy()
-            cols[f"{sea}/F_m_cmd_N"] = self.log_u[:k, i].copy()
+            cols[f"{sea}/F_m_cmd_N"] = u[:, i].copy()
             cols[f"{sea}/F_m_N"] = applied[:, i].copy()
             cols[f"{sea}/w_N"] = w[:, i].copy()
             if self.log_states:
                 for s in range(self.ctrl.n_states):
-                    cols[f"{sea}/ctrl_x{s}"] = self.log_x[:k, i, s].copy()
+                    cols[f"{sea}/ctrl_x{s}"] = states[:, i, s].copy()
         info = {"rate_hz": self.rate_hz, "timestep_s": self.h, "delay_samples": self.delay,
                 "integrator": mujoco.mjtIntegrator(self.model.opt.integrator).name.removeprefix("mjINT_"),
                 "updates": self.updates}

@@ -8,6 +8,7 @@ import imageio_ffmpeg
 import numpy as np
 import pytest
 
+from seasim.errors import SeasimError
 from seasim.render import FrameClock, parse_size
 from seasim.scenarios import main
 from seasim.trace import load_trace
@@ -55,25 +56,25 @@ def test_traces_identical_with_and_without_video_and_rerun(tmp_path, integrator)
     base = ["--duration", "0.2", "--integrator", integrator, "--log-states"]
     assert main("pid_step", [*base, "--out", str(tmp_path / "plain")]) == 0
     assert main("pid_step", [*base, "--out", str(tmp_path / "video"), "--video", str(tmp_path / "v.mp4"),
-                             "--size", "160x120", "--fps", "100", "--rerun-save", str(tmp_path / "r.rrd")]) == 0
+                             "--size", "160x120", "--fps", "50", "--rerun-save", str(tmp_path / "r.rrd")]) == 0
     a, b = load_trace(tmp_path / "plain" / "pid_step.npz"), load_trace(tmp_path / "video" / "pid_step.npz")
     assert a.columns.keys() == b.columns.keys() and "sea/ctrl_x0" in a.columns
     for name in a.columns:
         assert np.array_equal(a[name], b[name]), name               # bit-identical
-    assert len(_frames(tmp_path / "v.mp4")[1]) == 20
+    assert len(_frames(tmp_path / "v.mp4")[1]) == 10
 
 
 def test_frame_clock_polls_finely_and_rejects_bad_fps():
     clock = FrameClock(30.0, [])
     assert clock.period_s == pytest.approx(1 / 960)
     for fps in (0, -1, float("nan"), 1e6):
-        with pytest.raises(Exception, match="--fps"):
+        with pytest.raises(SeasimError, match="--fps"):
             FrameClock(fps, [])
 
 
 @pytest.mark.parametrize("text", ["1280", "1280x", "axb", "1281x720", "8x8", "99999x720"])
 def test_bad_size_names_the_option(text):
-    with pytest.raises(Exception, match="--size.*WIDTHxHEIGHT"):
+    with pytest.raises(SeasimError, match="--size.*WIDTHxHEIGHT"):
         parse_size(text)
 
 

@@ -46,6 +46,8 @@
   <worldbody>
     <body name="pelvis" pos="0 0 1.0" childclass="exo">
       <!-- Root link: held by the body-weight-support frame (no joint). -->
+      <!-- Video camera following the exo (and the person) from the side. -->
+      <camera name="track" mode="trackcom" pos="0 -2.6 -0.3" xyaxes="1 0 0 0 0.1 1"/>
       <inertial pos="0.0 0.0 0.05" mass="6.0" fullinertia="0.052 0.052 0.09 0.0 0.0 0.0"/>
       <geom name="pelvis_frame" class="visual" type="box" size="0.06 0.15 0.03" pos="0.0 0.0 0.05" quat="1.0 0.0 0.0 0.0"/>
       <site name="pelvis_origin" class="marker"/>

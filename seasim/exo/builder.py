@@ -326,6 +326,8 @@ def build(kin: Kinematics, mounts, options: ExoOptions = ExoOptions(), meshes: d
         if joint is None:
             w(depth, f'<body name="{name}" pos="0 0 {_g(options.base_height)}" childclass="exo">')
             w(depth + 1, '<!-- Root link: held by the body-weight-support frame (no joint). -->')
+            w(depth + 1, '<!-- Video camera following the exo (and the person) from the side. -->')
+            w(depth + 1, '<camera name="track" mode="trackcom" pos="0 -2.6 -0.3" xyaxes="1 0 0 0 0.1 1"/>')
         else:
             w(depth, f'<body name="{name}" pos="{_v(joint.pos)}" quat="{_v(_mat2quat(joint.rot))}">')
             if joint.type != "fixed":

@@ -1,0 +1,143 @@
+"""From a continuous H-infinity controller to the discrete law the runtime runs.
+
+Synthesis returns controllers of the plant-plus-weights order with poles far beyond any
+sample rate (1e5 rad/s from W_u's corner, and 1e8-1e10 rad/s modes of the near-optimal
+central controller). Two steps make them implementable:
+
+1. **Reduction** (:func:`reduce_controller`): balanced reduction with matched DC gain,
+   ``control.balred(K, r, method='matchdc')`` (slycot ``ab09nd``, a singular-perturbation
+   approximation of the balanced realisation). Unlike plain truncation it keeps K(0), i.e.
+   the integral action and the steady-state error, and it turns the discarded fast modes into
+   a feedthrough instead of dropping their DC contribution.
+2. **Discretisation** (:func:`discretize`): Tustin (bilinear) at the control rate,
+   ``control.c2d(K, dt, 'tustin')``. Chosen because it maps the stable region onto the unit disc
+   (a stable K stays stable), keeps the DC gain exactly and matches K(jw) to second order in
+   wT near crossover. ZOH of a *controller* would add its own half-sample delay and a DC-exact
+   but phase-poorer fit; matched pole-zero is fragile with the near-integrator. Poles beyond
+   Nyquist are what Tustin handles worst (a 1e9 rad/s pole lands at z ~ -1, a barely damped
+   Nyquist oscillation) - which is why reduction comes first.
+
+:func:`implementation_check` then compares the sampled-data loop (ZOH plant, discrete K, a
+one-sample computation delay) with the continuous design and over the +-50 % corners.
+"""
+
+from __future__ import annotations
+
+import math
+
+import control
+import numpy as np
+
+from ..errors import check
+from .analysis import bandwidth, is_stable, sampled_loop, step_metrics
+
+__all__ = ["PHYSICS_RATE_HZ", "CONTROL_RATES_HZ", "DISCRETISATION_METHOD", "TOLERANCE",
+           "check_rate", "reduce_controller", "discretize", "implementation_check", "implementation_table"]
+
+PHYSICS_RATE_HZ = 10000
+"""MuJoCo physics rate (timestep 1e-4 s); control rates must divide it."""
+
+CONTROL_RATES_HZ = (1000, 2000, 2500, 5000, 10000)
+"""Control rates searched for the minimum rate (all divide the 10 kHz physics rate)."""
+
+DISCRETISATION_METHOD = "tustin"
+"""Controller discretisation method (see module docstring)."""
+
+TOLERANCE = 0.05
+"""Sampled-data acceptance: bandwidth within 5 % (relative) and step overshoot within 5
+percentage points (i.e. the step peak within 5 % of the final value) of the continuous loop."""
+
+
+def check_rate(rate_hz) -> float:
+    """Validate a control rate: a positive integer number of Hz dividing 10 kHz."""
+    ok = isinstance(rate_hz, (int, float)) and not isinstance(rate_hz, bool) and math.isfinite(rate_hz)
+    ok = ok and rate_hz >= 100 and float(rate_hz).is_integer() and PHYSICS_RATE_HZ % int(rate_hz) == 0
+    check(ok, "rate_hz", rate_hz, "a rate in Hz that divides the 10 kHz physics rate and is >= 100 "
+          "(e.g. " + ", ".join(str(r) for r in CONTROL_RATES_HZ) + ")")
+    return float(rate_hz)
+
+
+def reduce_controller(k, order: int) -> control.StateSpace:
+    """Balanced reduction of ``k`` to ``order`` states keeping the DC gain (balred, matchdc)."""
+    k = control.ss(k)
+    check(isinstance(order, int) and not isinstance(order, bool) and order >= 1, "order", order,
+          f"an integer >= 1 (the full order is {k.nstates})")
+    if order >= k.nstates:
+        return k
+    return control.balred(k, order, method="matchdc")
+
+
+def discretize(k, dt: float, method: str = DISCRETISATION_METHOD) -> control.StateSpace:
+    """``control.c2d(k, dt, method)``; Tustin by default."""
+    check(method in ("tustin", "zoh", "foh", "matched", "backward_diff", "euler"), "method", method,
+          "one of tustin, zoh, foh, matched, backward_diff, euler")
+    return control.c2d(control.ss(k), dt, method)
+
+
+def implementation_check(g, k_disc, dt: float, reference: dict, corner_plants=(),
+                         delay_samples: int = 1, tol: float = TOLERANCE, _zoh=None) -> dict:
+    """Sampled-data loop of plant ``g`` with ``k_disc`` (on e = r - y) against the continuous design.
+
+    Parameters
+    ----------
+    g : LTI
+        Continuous plant F_l/F_m.
+    k_disc : control.StateSpace
+        Discrete controller from e to F_m.
+    reference : dict
+        Continuous-loop ``bandwidth_rad_s`` and ``overshoot_pct``.
+    corner_plants : sequence of (label, LTI)
+        Plants whose sampled-data loops must be stable too.
+
+    Returns
+    -------
+    dict
+        Discrete bandwidth, overshoot, their errors, stability and ``passes``.
+    """
+    zoh = _zoh or {}
+    loops = sampled_loop(g, k_disc, dt, delay_samples, zoh.get(None))
+    stable = is_stable(loops["T"])
+    out = {"rate_hz": 1.0 / dt, "delay_samples": delay_samples, "stable": stable,
+           "bandwidth_rad_s": math.nan, "overshoot_pct": math.nan}
+    if stable:
+        out["bandwidth_rad_s"] = bandwidth(loops["T"], dt)
+        out["overshoot_pct"] = step_metrics(loops["T"], dt, out["bandwidth_rad_s"])["overshoot_pct"]
+    out["bandwidth_error"] = out["bandwidth_rad_s"] / reference["bandwidth_rad_s"] - 1.0
+    out["overshoot_error_pct_points"] = out["overshoot_pct"] - reference["overshoot_pct"]
+    unstable = [label for label, gc in corner_plants
+                if not is_stable(sampled_loop(gc, k_disc, dt, delay_samples, zoh.get(label))["T"])]
+    out["corners_unstable"] = unstable
+    out["corners_stable"] = not unstable
+    out["passes"] = bool(stable and not unstable and abs(out["bandwidth_error"]) <= tol
+                         and abs(out["overshoot_error_pct_points"]) <= 100.0 * tol)
+    return out
+
+
+def implementation_table(g, k_cont, reference: dict, rates=CONTROL_RATES_HZ, orders=None,
+                         corner_plants=(), delay_samples: int = 1, method: str = DISCRETISATION_METHOD) -> dict:
+    """:func:`implementation_check` for every (order, rate); minimum order and rate that pass.
+
+    Returns ``{"rows": [...], "min_order": r or None, "min_rate_hz": f or None,
+    "min_order_at_rate": {rate: r or None}}``; the minimum rate is over all orders.
+    """
+    k_cont = control.ss(k_cont)
+    orders = orders or list(range(1, k_cont.nstates + 1))
+    rows = []
+    min_order_at = {}
+    reduced = {r: reduce_controller(k_cont, r) for r in orders}
+    for rate in rates:
+        min_order_at[rate] = None
+        zoh = {label: control.c2d(control.ss(gc), 1.0 / rate, "zoh") for label, gc in corner_plants}
+        zoh[None] = control.c2d(control.ss(g), 1.0 / rate, "zoh")
+        for r in orders:
+            kd = discretize(reduced[r], 1.0 / rate, method)
+            row = implementation_check(g, kd, 1.0 / rate, reference, corner_plants, delay_samples, _zoh=zoh)
+            row["order"] = r
+            rows.append(row)
+            if row["passes"] and min_order_at[rate] is None:
+                min_order_at[rate] = r
+    passing = [row for row in rows if row["passes"]]
+    return {"rows": rows,
+            "min_order": min((row["order"] for row in passing), default=None),
+            "min_rate_hz": min((row["rate_hz"] for row in passing), default=None),
+            "min_order_at_rate": min_order_at}

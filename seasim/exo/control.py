@@ -1,0 +1,321 @@
+"""Joint-level control of the exo: joint impedance -> r(q) -> SEA force reference -> force loop.
+
+:class:`ExoController` is one controller for all six SEAs, run by
+:class:`seasim.runtime.ControlLoop` like the bench's force controllers. Per control sample, in
+one vectorised step into preallocated arrays:
+
+1. read the joint encoders and tachometers (the ``<prefix>joint_pos`` / ``joint_vel`` sensors)
+   from ``data.sensordata`` at addresses found once at construction (the loop itself gives
+   only the SEA measurements, here ``F_l``);
+2. the outer loop: the desired joint impedance (stiffness K, damping B about the reference
+   angle q_ref(t), with the reference velocity)
+   ``tau_ref = K (q_ref - q) + B (qd_ref - qd) + tau_ff``;
+3. the force reference through the moment arm, ``F_ref = tau_ref / r(q)``
+   (:meth:`~seasim.exo.moment_arm.MomentArm.r_into`), limited to +-F_max;
+4. the inner loop: any force controller with inputs ``(F_ref, F_l)`` (the paper's PID, or the
+   H-infinity law built by :func:`seasim.controllers.force_law`), for the six SEAs at once.
+
+Modes: ``"impedance"`` (above), ``"zero_force"`` (F_ref = 0: the exo tries to be transparent)
+and ``"unpowered"`` (F_m = 0: the motors are off and the person back-drives the ball screws).
+
+An optional ``world`` object (:class:`HumanDriver`, :class:`JointDisturbance`) is advanced at
+every sample before the controller: it simulates the environment (the person's muscles, an
+external push) at the control rate. It is not part of the exo's controller; it rides on the
+control callback because the runtime offers no other per-sample hook.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from ..errors import SeasimError, check
+
+__all__ = ["MODES", "ExoController", "HumanDriver", "JointDisturbance", "gravity_torque", "sensor_addresses",
+           "actuator_ids"]
+
+MODES = ("impedance", "zero_force", "unpowered")
+
+
+def sensor_addresses(model: mujoco.MjModel, names) -> np.ndarray:
+    """``sensordata`` address of each (scalar) sensor in ``names``."""
+    out = []
+    for name in names:
+        i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, name)
+        if i < 0:
+            raise SeasimError("sensor", name, "a sensor of the exo model")
+        out.append(model.sensor_adr[i])
+    return np.array(out, dtype=np.intp)
+
+
+def actuator_ids(model: mujoco.MjModel, names) -> np.ndarray:
+    """Ids of the actuators ``names``."""
+    out = []
+    for name in names:
+        i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
+        if i < 0:
+            raise SeasimError("actuator", name, "an actuator of the exo model")
+        out.append(i)
+    return np.array(out, dtype=np.intp)
+
+
+def _per_joint(value, n: int, name: str) -> np.ndarray:
+    a = np.broadcast_to(np.asarray(value, float), (n,)).copy()
+    check(bool(np.all(np.isfinite(a))) and bool(np.all(a >= 0)), name, value, f"numbers >= 0 (one or {n})")
+    return a
+
+
+def _table(value, n: int, name: str) -> np.ndarray:
+    a = np.asarray(value, float)
+    a = np.repeat(a[None], 1, 0) if a.ndim == 1 else a
+    check(a.ndim == 2 and a.shape[1] == n and len(a) >= 1 and bool(np.all(np.isfinite(a))), name, a.shape,
+          f"finite values of shape (n_samples, {n}) or ({n},)")
+    return np.ascontiguousarray(a)
+
+
+class ExoController:
+    """Cascaded joint impedance / SEA force controller for the ``n`` SEAs of an exo model.
+
+    Parameters
+    ----------
+    model, data : mujoco.MjModel, mujoco.MjData
+        The exo (the controller reads its joint sensors from ``data`` as hardware reads encoders).
+    exo : seasim.exo.builder.ExoModel
+        For the SEA order, names and the moment arms r(q).
+    inner : object
+        Force controller for ``n`` SEAs with inputs ``("F_ref", "F_l")`` and the runtime's
+        ``update(v, out)``/``reset()``/``n_states``/``state_vector`` (e.g.
+        ``force_law("pid").runtime(6, f_max)``).
+    stiffness, damping : float or array (n,)
+        Desired joint impedance K [N m/rad] and B [N m s/rad].
+    q_ref : array (n_samples, n) or (n,)
+        Reference joint angles at the sample instants, rad; the last row is held after the end.
+    qd_ref : array, optional
+        Reference joint velocities, rad/s (default 0).
+    tau_ff : array, optional
+        Feed-forward joint torque, N m, same layout (default 0).
+    mode : str
+        One of :data:`MODES`.
+    f_max : float or array (n,)
+        Limit of the force reference, N (the motors' F_max).
+    world : object, optional
+        ``world.update(k)`` is called at sample k before the controller (see module docstring).
+    log_sensors : sequence of str
+        Further scalar sensors recorded at every sample (cuff deflections, the person's joints).
+    n_log : int
+        Samples to record (preallocated).
+    """
+
+    inputs = ("F_l",)
+
+    def __init__(self, model, data, exo, inner, stiffness, damping, q_ref, qd_ref=None, tau_ff=None,
+                 mode: str = "impedance", f_max=2600.0, world=None, log_sensors=(), n_log: int = 0):
+        check(mode in MODES, "mode", mode, "one of " + ", ".join(MODES))
+        n = len(exo.mounts)
+        self.n, self.mode, self.exo, self.inner, self.world, self.data = n, mode, exo, inner, world, data
+        check(tuple(getattr(inner, "inputs", ())) == ("F_ref", "F_l"), "inner controller inputs",
+              getattr(inner, "inputs", None), "('F_ref', 'F_l')")
+        self.K = _per_joint(stiffness, n, "stiffness")
+        self.B = _per_joint(damping, n, "damping")
+        self.f_max = np.broadcast_to(np.asarray(f_max, float), (n,)).copy()
+        self.q_ref = _table(q_ref, n, "q_ref")
+        self.qd_ref = _table(np.zeros(n) if qd_ref is None else qd_ref, n, "qd_ref")
+        self.tau_ff = _table(np.zeros(n) if tau_ff is None else tau_ff, n, "tau_ff")
+        self.arms = exo.arms
+        a = exo.arms
+        self._c13, self._c2, self._c3, self._s = (np.array(x, float) for x in (a.c1 - a.c3, a.c2, a.c3, a.s))
+        self.q_adr = sensor_addresses(model, [p + "joint_pos" for p in exo.prefixes])
+        self.qd_adr = sensor_addresses(model, [p + "joint_vel" for p in exo.prefixes])
+        self.log_names = tuple(log_sensors)
+        self.x_adr = sensor_addresses(model, self.log_names)
+        self.sensordata = data.sensordata
+        # the loop writes F_l here; the inner controller's inputs are written into its own array
+        self.v = np.zeros((n, 1))
+        iv = getattr(inner, "v", None)
+        self._iv = iv if isinstance(iv, np.ndarray) and iv.shape == (n, 2) else np.zeros((n, 2))
+        self._iv_ref, self._iv_fl, self._v_fl = self._iv[:, 0], self._iv[:, 1], self.v[:, 0]
+        self.q, self.qd, self.r = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.tau, self.F_ref = np.zeros(n), np.zeros(n)
+        self._w1, self._w2 = np.zeros(n), np.zeros(n)
+        self.n_log = max(int(n_log), 0)
+        self.log_q = np.zeros((self.n_log, n))
+        self.log_qd = np.zeros((self.n_log, n))
+        self.log_tau = np.zeros((self.n_log, n))
+        self.log_F_ref = np.zeros((self.n_log, n))
+        self.log_x = np.zeros((self.n_log, len(self.log_names)))
+        self._row, self._L = np.zeros(n), np.zeros(n)
+        self.k = 0
+
+    def _r_into(self, q: np.ndarray) -> None:
+        """r(q) into ``self.r`` (:meth:`MomentArm.r`, with its coefficient differences precomputed)."""
+        c, sn, L, r = self._w1, self._w2, self._L, self.r
+        np.cos(q, out=c)
+        np.sin(q, out=sn)
+        np.multiply(self._c13, c, out=L)
+        np.multiply(self._c2, sn, out=r)
+        L += r
+        L += self._c3
+        L *= -2.0
+        L += self._s
+        np.sqrt(L, out=L)                                # L(q)
+        np.multiply(self._c13, sn, out=r)
+        c *= self._c2
+        r -= c
+        r /= L
+
+    # ------------------------------------------------------------ runtime interface
+    @property
+    def n_states(self) -> int:
+        return self.inner.n_states
+
+    def reset(self) -> None:
+        """Forget all state (the inner loop's too); the next update is sample 0."""
+        self.inner.reset()
+        self.k = 0
+
+    def state_vector(self, out: np.ndarray) -> None:
+        """The inner force controller's states."""
+        self.inner.state_vector(out)
+
+    def update(self, v: np.ndarray, out: np.ndarray) -> None:
+        """One sample: ``v`` (n, 1) = F_l of each SEA -> motor force commands ``out`` (n,)."""
+        k = self.k
+        if self.world is not None:
+            self.world.update(k)
+        sd, q, qd, tau, F = self.sensordata, self.q, self.qd, self.tau, self.F_ref
+        sd.take(self.q_adr, out=q, mode="clip")
+        sd.take(self.qd_adr, out=qd, mode="clip")
+        if self.mode == "impedance":
+            w1, row = self._w1, self._row
+            self.q_ref.take(k, axis=0, out=row, mode="clip")        # row k (the last one held after the end)
+            np.subtract(row, q, out=tau)
+            tau *= self.K
+            self.qd_ref.take(k, axis=0, out=row, mode="clip")
+            np.subtract(row, qd, out=w1)
+            w1 *= self.B
+            tau += w1
+            self.tau_ff.take(k, axis=0, out=row, mode="clip")
+            tau += row
+            self._r_into(q)
+            np.divide(tau, self.r, out=F)
+            np.minimum(F, self.f_max, out=F)
+            np.negative(self.f_max, out=self._w1)
+            np.maximum(F, self._w1, out=F)
+        else:
+            tau.fill(0.0)
+            F.fill(0.0)
+        if self.mode == "unpowered":
+            out.fill(0.0)
+        else:
+            np.copyto(self._iv_ref, F)
+            np.copyto(self._iv_fl, v[:, 0] if v is not self.v else self._v_fl)
+            self.inner.update(self._iv, out)
+        if k < self.n_log:
+            self.log_q[k] = q
+            self.log_qd[k] = qd
+            self.log_tau[k] = tau
+            self.log_F_ref[k] = F
+            if self.log_names:
+                sd.take(self.x_adr, out=self.log_x[k], mode="clip")
+        self.k = k + 1
+
+    # ------------------------------------------------------------ results
+    def columns(self, k: int) -> dict:
+        """Trace columns of the first ``k`` samples: joint angles, references, torques, logged sensors."""
+        k = min(k, self.n_log, self.k)
+        cols = {}
+        for i, name in enumerate(self.exo.names):
+            cols[f"{name}/q_rad"] = self.log_q[:k, i].copy()
+            cols[f"{name}/qd_rad_per_s"] = self.log_qd[:k, i].copy()
+            idx = np.minimum(np.arange(k), len(self.q_ref) - 1)
+            cols[f"{name}/q_ref_rad"] = self.q_ref[idx, i].copy()
+            cols[f"{name}/tau_ref_Nm"] = self.log_tau[:k, i].copy()
+            cols[f"{name}/F_ref_N"] = self.log_F_ref[:k, i].copy()
+        for j, name in enumerate(self.log_names):
+            cols[f"sensor/{name}"] = self.log_x[:k, j].copy()
+        return cols
+
+
+class HumanDriver:
+    """The person's "muscles": the human joint servos track a joint-angle reference.
+
+    Writes ``q_ref[k]`` into the ``human_<joint>`` position actuators at sample ``k`` (the
+    builder's servo: a joint torque kp (q_ref - q) - kv qd, i.e. human joint torques drive the
+    motion). With ``relaxed=True`` the servos are switched off in the model (gain and bias 0)
+    and the person is passive (only the joints' own damping).
+    """
+
+    def __init__(self, model, data, joints, q_ref=None, relaxed: bool = False):
+        self.ids = actuator_ids(model, ["human_" + j for j in joints])
+        self.data = data
+        if relaxed:
+            model.actuator_gainprm[self.ids, 0] = 0.0
+            model.actuator_biasprm[self.ids, 1:3] = 0.0
+            self.q_ref = None
+        else:
+            self.q_ref = _table(q_ref, len(joints), "human q_ref")
+        self._ctrl = data.ctrl
+
+    def update(self, k: int) -> None:
+        if self.q_ref is not None:
+            self._ctrl[self.ids] = self.q_ref[k if k < len(self.q_ref) else len(self.q_ref) - 1]
+
+
+class JointDisturbance:
+    """An external force ``w(t)`` along SEA rods, applied as the joint torque r(q) w (``qfrc_applied``).
+
+    It acts between the SEA's spring and the joint (at the SEA output), so the force loop does not
+    see it directly: the joint impedance has to hold it. ``w`` is (n_samples, n_joints) [N].
+    """
+
+    def __init__(self, model, data, exo, joints, w):
+        self.data, self.exo = data, exo
+        self.sea = np.array([exo.names.index(j) for j in joints], dtype=np.intp)
+        self.dofs = np.array([model.jnt_dofadr[model.joint(j).id] for j in joints], dtype=np.intp)
+        self.q_adr = sensor_addresses(model, [p + "joint_pos" for p in exo.prefixes])
+        self.w = _table(w, len(joints), "disturbance")
+        n = len(exo.mounts)
+        self.q, self.r, self.w1, self.w2 = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+        self.tau = np.zeros(len(joints))
+
+    def update(self, k: int) -> None:
+        np.take(self.data.sensordata, self.q_adr, out=self.q, mode="clip")
+        self.exo.arms.r_into(self.q, self.r, self.w1, self.w2)
+        np.take(self.r, self.sea, out=self.tau)
+        self.tau *= self.w[k if k < len(self.w) else len(self.w) - 1]
+        self.data.qfrc_applied[self.dofs] = self.tau
+
+
+def gravity_torque(model: mujoco.MjModel, exo, q: np.ndarray) -> np.ndarray:
+    """Joint torques [N m] that hold the exo and the person still against gravity at poses ``q``.
+
+    ``q`` is (n_samples, n) exo joint angles (the person's joints follow, as in
+    :func:`~seasim.exo.builder.pose_qpos`). The torque at joint j balances the weight of everything
+    distal of it: the exo subtree of j's child link (SEAs and cuffs mounted on it included) and
+    the person's segments below the matching human joint, whose axis coincides with the exo's.
+    A model-based feed-forward (what a designer with the exo's CAD and the wearer's anthropometry
+    would compute), evaluated offline for a reference trajectory.
+    """
+    from .builder import pose_qpos
+
+    q = np.atleast_2d(np.asarray(q, float))
+    data = mujoco.MjData(model)
+    jids = [model.joint(j.name if hasattr(j, "name") else j).id for j in exo.names]
+    child = [model.jnt_bodyid[j] for j in jids]
+    human = []
+    for name in exo.names:
+        h = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "human_" + name)
+        human.append(model.jnt_bodyid[h] if h >= 0 else -1)
+    g = model.opt.gravity.copy()
+    out = np.zeros_like(q)
+    for k, qk in enumerate(q):
+        pose_qpos(model, exo, dict(zip(exo.names, qk)), data)
+        for i, j in enumerate(jids):
+            p, a = data.xanchor[j], data.xaxis[j]
+            tau = 0.0
+            for b in (child[i], human[i]):
+                if b >= 0:
+                    M = model.body_subtreemass[b]
+                    tau += float(np.dot(np.cross(data.subtree_com[b] - p, M * g), a))
+            out[k, i] = -tau
+    return out

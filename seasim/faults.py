@@ -1,0 +1,158 @@
+"""Real-device faults, injected between the sensors and the controller (seeded, off by default).
+
+:class:`SensorFaults` describes what goes wrong; :class:`FaultyController` wraps any runtime
+controller and applies the faults to what it sees and what it commands:
+
+- potentiometer noise (Gaussian, metres of spring deflection);
+- ADC quantisation of the deflection (``adc_bits`` over +-``adc_range_m``);
+- a measurement delay of ``delay_samples`` control samples;
+- a dropout: from ``dropout_start_s`` for ``dropout_duration_s`` the reading is stuck at its
+  last value;
+- a motor force limit ``f_max_N`` lower than the one designed for.
+
+The force the controller sees stays F_l = K_s * deflection, computed from the faulty reading.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .errors import check
+
+__all__ = ["SensorFaults", "FaultyController", "FAULT_PRESETS"]
+
+
+@dataclass(frozen=True)
+class SensorFaults:
+    """Faults of one run; the defaults are a healthy device."""
+
+    noise_std_m: float = 0.0
+    """Standard deviation of the potentiometer noise, m of spring deflection."""
+
+    adc_bits: int = 0
+    """ADC resolution of the deflection reading, bits; 0 = ideal (no quantisation)."""
+
+    adc_range_m: float = 0.03
+    """ADC input range, +- m of deflection (readings beyond it clip)."""
+
+    delay_samples: int = 0
+    """Extra measurement delay, control samples (on top of the runtime's computation delay)."""
+
+    dropout_start_s: float = math.inf
+    """Time at which the reading freezes, s (inf = never)."""
+
+    dropout_duration_s: float = 0.0
+    """How long the reading stays frozen, s."""
+
+    f_max_N: float = math.inf
+    """Motor force limit actually available, N (inf = as designed)."""
+
+    seed: int = 0
+    """Seed of the noise generator."""
+
+    def validate(self) -> "SensorFaults":
+        check(math.isfinite(self.noise_std_m) and self.noise_std_m >= 0, "faults.noise_std_m", self.noise_std_m,
+              "a standard deviation >= 0 m")
+        check(isinstance(self.adc_bits, int) and 0 <= self.adc_bits <= 32, "faults.adc_bits", self.adc_bits,
+              "an integer number of bits in [0, 32] (0 = off)")
+        check(self.adc_range_m > 0, "faults.adc_range_m", self.adc_range_m, "a range > 0 m")
+        check(isinstance(self.delay_samples, int) and 0 <= self.delay_samples <= 1000, "faults.delay_samples",
+              self.delay_samples, "an integer in [0, 1000]")
+        check(self.dropout_start_s >= 0, "faults.dropout_start_s", self.dropout_start_s, "a time >= 0 s")
+        check(math.isfinite(self.dropout_duration_s) and self.dropout_duration_s >= 0, "faults.dropout_duration_s",
+              self.dropout_duration_s, "a duration >= 0 s")
+        check(self.f_max_N > 0, "faults.f_max_N", self.f_max_N, "a force limit > 0 N")
+        return self
+
+    @property
+    def active(self) -> bool:
+        return self != SensorFaults(seed=self.seed, adc_range_m=self.adc_range_m)
+
+    def to_dict(self) -> dict:
+        return {k: (None if isinstance(v, float) and math.isinf(v) else v) for k, v in asdict(self).items()}
+
+
+FAULT_PRESETS = {
+    "none": SensorFaults(),
+    "noise": SensorFaults(noise_std_m=2e-6),                 # 0.16 N rms of F_l at K_s = 78.9 kN/m
+    "adc8": SensorFaults(adc_bits=8, adc_range_m=0.03),     # 0.23 mm steps = 18.5 N of F_l
+    "adc12": SensorFaults(adc_bits=12, adc_range_m=0.03),   # 14.6 um steps = 1.16 N of F_l
+    "delay3": SensorFaults(delay_samples=3),                # 1.5 ms more at 2 kHz
+    "dropout": SensorFaults(dropout_start_s=0.02, dropout_duration_s=0.01),
+    "weak_motor": SensorFaults(f_max_N=200.0),
+}
+"""Named fault cases used by the reproduce tables and ``--faults``."""
+
+
+class FaultyController:
+    """Wrap a runtime controller so that it sees a faulty potentiometer and drives a weaker motor.
+
+    Parameters
+    ----------
+    inner
+        Controller with ``inputs`` containing ``"F_l"``, ``update(v, out)``.
+    faults : SensorFaults
+    k_s : array_like
+        Spring stiffness per SEA (N/m), to turn F_l into the deflection the ADC reads and back.
+    dt : float
+        Control period, s.
+    """
+
+    def __init__(self, inner, faults: SensorFaults, k_s, dt: float):
+        self.inner, self.faults, self.dt = inner, faults.validate(), float(dt)
+        check("F_l" in inner.inputs, "controller inputs", inner.inputs, "a controller that reads F_l")
+        self.inputs = inner.inputs
+        self.j = inner.inputs.index("F_l")
+        self.n = getattr(inner, "n", np.size(k_s))
+        self.k_s = np.broadcast_to(np.asarray(k_s, float), (self.n,)).copy()
+        self.rng = np.random.default_rng(faults.seed)
+        self.noise = np.zeros(self.n)
+        self.defl = np.zeros(self.n)
+        self.held = np.zeros(self.n)
+        self.ring = np.zeros((faults.delay_samples + 1, self.n))
+        self.q = 2 * faults.adc_range_m / 2**faults.adc_bits if faults.adc_bits else 0.0
+        self.k0 = int(math.floor(faults.dropout_start_s / dt)) if math.isfinite(faults.dropout_start_s) else -1
+        self.k1 = self.k0 + int(round(faults.dropout_duration_s / dt))
+        self.k = 0
+
+    @property
+    def n_states(self) -> int:
+        return self.inner.n_states
+
+    def reset(self) -> None:
+        self.inner.reset()
+        self.rng = np.random.default_rng(self.faults.seed)
+        self.ring[:] = 0.0
+        self.k = 0
+
+    def update(self, v: np.ndarray, out: np.ndarray) -> None:
+        f = self.faults
+        d = self.defl
+        np.divide(v[:, self.j], self.k_s, out=d)
+        if f.noise_std_m:
+            self.rng.standard_normal(out=self.noise)
+            self.noise *= f.noise_std_m
+            d += self.noise
+        if self.q:
+            np.clip(d, -f.adc_range_m, f.adc_range_m - self.q, out=d)
+            d /= self.q
+            np.round(d, out=d)
+            d *= self.q
+        if f.delay_samples:
+            self.ring[self.k % len(self.ring)] = d
+            d[:] = self.ring[(self.k + 1) % len(self.ring)] if self.k >= f.delay_samples else 0.0
+        if self.k0 <= self.k < self.k1:
+            d[:] = self.held
+        else:
+            self.held[:] = d
+        np.multiply(d, self.k_s, out=v[:, self.j])
+        self.inner.update(v, out)
+        if math.isfinite(f.f_max_N):
+            np.clip(out, -f.f_max_N, f.f_max_N, out=out)
+        self.k += 1
+
+    def state_vector(self, out: np.ndarray) -> None:
+        self.inner.state_vector(out)

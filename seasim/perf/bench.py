@@ -1,0 +1,343 @@
+"""``seasim bench``: speed figures measured in one process and one run.
+
+Every figure whose target is a ratio is measured as interleaved pairs (a chunk without, then a
+chunk with the controller, repeated), and the ratio reported is the median of the pairs'
+ratios: on a shared, noisy machine both halves of a pair see the same load, and the median
+drops the pairs a burst of other work hit. Physics and controller-update times are the CPU time
+of the calling thread (``time.thread_time``): the work is single-threaded and never waits, so
+on an idle machine that is the wall time, and on a shared one it leaves out the time other
+processes took the core (the wall-clock figures are reported too, under ``wall_clock``).
+Sweep throughput and render rate are wall-clock (several processes, or the GL driver's threads).
+
+What is measured (keys of :data:`KEYS`):
+
+- ``bench_step_us`` / ``exo_step_us``: microseconds per physics step of MuJoCo's own loop,
+  ``mj_step(m, d, nstep)`` with no callback and the motor commands held constant;
+- ``bench_step_ctrl_us`` / ``exo_step_ctrl_us``: the same with the controllers in the control
+  callback at the default rate (2 kHz, physics 10 kHz), stepping as :func:`seasim.runtime.simulate`
+  does (:meth:`seasim.runtime.ControlLoop.step`); ``*_overhead_ratio`` their ratio;
+  ``exo_realtime_factor`` simulated seconds per wall second with the controllers;
+- ``ctrl_update_us_1`` / ``ctrl_update_us_6``: one complete control update at a sample instant
+  (sensors -> force controller -> saturation -> ``d.ctrl`` -> log) on the bench (1 SEA) and the
+  exo (6 SEAs), physics frozen;
+- ``design_s``: design time of the H-infinity force and impedance controllers;
+- ``sweep_runs_per_s_1`` / ``_2``, ``sweep_efficiency_2``: a 64-sample Monte Carlo of the
+  ``step`` study (m, b, k uniform in [0.5, 1.5]) through :func:`seasim.sweep.run_many` with 1
+  and 2 workers, pool start-up included; efficiency = (rate_2 / rate_1) / 2;
+- ``render_fps_640x480``: off-screen frames per second of the bench scene at 640x480.
+
+Parts that need something seasim does not have yet (the exo model, the H-infinity design) are
+imported inside ``try``: their keys are ``null`` with a ``notes`` entry saying why, and are
+measured automatically once the modules exist.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import statistics
+import time
+
+import mujoco
+import numpy as np
+
+from ..errors import check
+
+__all__ = ["KEYS", "TARGETS", "run_bench", "DEFAULT_RATE_HZ"]
+
+KEYS = ("bench_step_us", "bench_step_ctrl_us", "bench_overhead_ratio", "exo_step_us", "exo_step_ctrl_us",
+        "exo_overhead_ratio", "exo_realtime_factor", "ctrl_update_us_1", "ctrl_update_us_6", "design_s",
+        "sweep_runs_per_s_1", "sweep_runs_per_s_2", "sweep_efficiency_2", "render_fps_640x480")
+"""The figures ``seasim bench --json`` prints, in order."""
+
+TARGETS = {"exo_overhead_ratio": ("<=", 1.25), "bench_overhead_ratio": ("<=", 1.5),
+           "sweep_efficiency_2": (">=", 0.9), "design_s": ("<=", 0.5)}
+"""Issue 7's targets (checked by ``seasim bench``, never by unit tests)."""
+
+DEFAULT_RATE_HZ = 2000.0
+"""The default control rate, Hz (physics at 10 kHz)."""
+
+STEP_N = 10.0
+
+
+def _force_controller(n: int, f_max, rate_hz: float, notes: list):
+    """The default force controller for ``n`` SEAs: the H-infinity law if designed, else the PID."""
+    try:
+        from ..controllers import force_law
+        law = force_law("hinf", "paper", rate_hz)
+        return law.runtime(n, f_max), "H-infinity (paper weights)"
+    except Exception as exc:  # the design package is not there yet, or cannot design
+        note = f"force controller: the paper's PID (H-infinity design unavailable: {type(exc).__name__}: {exc})"
+        if note not in notes:
+            notes.append(note)
+        from ..pid import PAPER_PID, PIDController
+
+        return PIDController(n, 1.0 / rate_hz, f_max, PAPER_PID), "PID"
+
+
+# --------------------------------------------------------------------------- physics
+def _bench_setup():
+    from ..model import load_bench
+    from ..runtime import SEAChannels
+
+    m = load_bench()
+    return m, SEAChannels.from_model(m)
+
+
+def _exo_setup():
+    """(model, channels, exo) of the shipped exo with its default person."""
+    from ..exo import load_exo
+    from ..runtime import SEAChannels
+
+    m, exo = load_exo()
+    return m, SEAChannels.from_model(m, names=exo.names, prefixes=exo.prefixes), exo
+
+
+def _exo_controller(m, d, exo, channels, rate_hz, notes):
+    """The exo's controller: joint impedance around the current pose with the force loop inside."""
+    inner, label = _force_controller(channels.n, channels.f_max, rate_hz, notes)
+    try:
+        from ..exo.control import ExoController
+
+        mujoco.mj_forward(m, d)
+        q0 = np.array([d.sensor(p + "joint_pos").data[0] for p in exo.prefixes])
+        ctrl = ExoController(m, d, exo, inner, stiffness=50.0, damping=2.0, q_ref=q0, f_max=channels.f_max)
+        return ctrl, {}, f"ExoController (joint impedance K = 50 N m/rad, B = 2 N m s/rad, inner {label})"
+    except Exception as exc:
+        notes.append(f"exo controller: force control of the 6 SEAs at F_ref = 0 "
+                     f"(ExoController unavailable: {type(exc).__name__}: {exc})")
+        return inner, {"F_ref": np.zeros(1)}, f"{label} force control, F_ref = 0"
+
+
+def _step_pair(m, channels, make_controller, chunk: int, repeats: int, rate_hz: float):
+    """Interleaved (bare, controlled) chunks: medians of each and of the pairs' ratios."""
+    from ..runtime import ControlLoop
+
+    d_bare = mujoco.MjData(m)
+    d_bare.ctrl[channels.motor_ids] = STEP_N     # the commands held constant, as after a step
+    d = mujoco.MjData(m)
+    controller, refs = make_controller(m, d)
+    sps = round(1.0 / (rate_hz * m.opt.timestep))
+    n_log = (repeats + 1) * chunk // sps + 2
+    loop = ControlLoop(m, d, controller, channels, rate_hz, refs, n_log=n_log)
+    bare, ctrl, wall = [], [], []
+    cpu, clock = time.thread_time, time.perf_counter
+    for r in range(repeats + 1):                 # the first pair warms up and is dropped
+        w, t = clock(), cpu()
+        mujoco.mj_step(m, d_bare, chunk)
+        tb, wb = cpu() - t, clock() - w
+        with loop:
+            w, t = clock(), cpu()
+            loop.step(chunk)
+            tc, wc = cpu() - t, clock() - w
+        if r:
+            bare.append(tb / chunk * 1e6)
+            ctrl.append(tc / chunk * 1e6)
+            wall.append((wb / chunk * 1e6, wc / chunk * 1e6))
+    check(loop.updates == (repeats + 1) * chunk // sps, "bench", loop.updates, "one update per control period")
+    ratio = statistics.median(c / b for b, c in zip(bare, ctrl))
+    wall_fig = {"step_us": statistics.median(b for b, _ in wall), "step_ctrl_us": statistics.median(c for _, c in wall),
+                "overhead_ratio": statistics.median(c / b for b, c in wall)}
+    return statistics.median(bare), statistics.median(ctrl), ratio, wall_fig
+
+
+def _update_us(m, channels, controller, refs, rate_hz: float, count: int) -> float:
+    """Microseconds of one control update at a sample instant (physics frozen)."""
+    from ..runtime import ControlLoop
+
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    loop = ControlLoop(m, d, controller, channels, rate_hz, refs, n_log=count + 1)
+    cb, period, t0 = loop._callback, 1.0 / rate_hz, d.time
+
+    def noop(m_, d_):
+        pass
+
+    best = []
+    for fn in (cb, noop):
+        d.time = t0
+        loop.reset()
+        t = time.thread_time()
+        for k in range(count):
+            d.time = t0 + k * period
+            fn(m, d)
+        best.append(time.thread_time() - t)
+        if fn is cb:
+            check(loop.updates == count, "bench", loop.updates, "one update per call")
+    return max(best[0] - best[1], 0.0) / count * 1e6
+
+
+# --------------------------------------------------------------------------- design, sweep, render
+def _design_s(notes: list, repeats: int):
+    try:
+        from ..design import design_force, design_impedance
+    except ImportError as exc:
+        notes.append(f"design_s: null: the H-infinity design (seasim.design) is not available yet ({exc})")
+        return None
+    from ..params import PAPER_SEA
+
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        design_force(PAPER_SEA, "paper", DEFAULT_RATE_HZ)
+        design_impedance(PAPER_SEA, "paper", DEFAULT_RATE_HZ)
+        times.append(time.perf_counter() - t)
+    return statistics.median(times)
+
+
+def _sweep(samples: int, duration_s: float, notes: list, repeats: int = 1):
+    from ..sweep import parse_spec, run_many, run_row
+
+    controller = "pid"
+    try:
+        from ..controllers import force_law
+        force_law("hinf", "paper", DEFAULT_RATE_HZ)
+        controller = "hinf"
+    except Exception:
+        pass
+    uniform = {"distribution": "uniform", "low": 0.5, "high": 1.5}
+    spec = parse_spec({"scenario": "step", "seed": 1, "samples": samples,
+                       "options": {"controller": controller, "duration_s": duration_s},
+                       "parameters": {"m": uniform, "b": uniform, "k": uniform}})
+    tasks = [(spec.scenario, {p: r[p] for p in spec.parameter_names}, spec.options, spec.metrics)
+             for r in spec.rows()]
+    run_row(tasks[0])                                 # imports and caches, before any fork
+    pairs, results = [], []
+    for _ in range(repeats):                          # interleaved (1 worker, 2 workers) pairs
+        rates = []
+        for workers in (1, 2):
+            t = time.perf_counter()
+            results.append(run_many(run_row, tasks, workers=workers, progress=False))
+            rates.append(len(tasks) / (time.perf_counter() - t))
+        pairs.append(rates)
+    if any(_rows_differ(results[0], r) for r in results[1:]):
+        notes.append("sweep: the rows with 1 and 2 workers differ (they must not)")
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    if (cpus or 1) < 2:
+        notes.append(f"sweep: this process may use {cpus} CPU: 2 workers cannot run in parallel")
+    notes.append(f"sweep: {samples} runs of {duration_s:g} s simulated, step study with the "
+                 f"{'H-infinity law' if controller == 'hinf' else 'PID'}, m, b, k uniform in [0.5, 1.5]")
+    if repeats > 1:
+        notes.append(f"sweep: medians of {repeats} interleaved (1 worker, 2 workers) pairs")
+    return (statistics.median(p[0] for p in pairs), statistics.median(p[1] for p in pairs),
+            statistics.median(p[1] / p[0] / 2 for p in pairs))
+
+
+def _rows_differ(a: list, b: list) -> bool:
+    import json
+
+    return json.dumps(a, sort_keys=True) != json.dumps(b, sort_keys=True)
+
+
+def _render_fps(frames: int, notes: list):
+    try:
+        from ..render import OffscreenRenderer
+    except ImportError:
+        OffscreenRenderer = None
+    from ..model import load_bench
+
+    m = load_bench(width=640, height=480)
+    d = mujoco.MjData(m)
+    try:
+        if OffscreenRenderer is not None:
+            r = OffscreenRenderer(m, 640, 480)
+            render = r.render
+        else:  # pragma: no cover - seasim.render is part of seasim
+            r = mujoco.Renderer(m, 480, 640)
+
+            def render(data):
+                r.update_scene(data)
+                return r.render()
+    except Exception as exc:
+        notes.append(f"render_fps_640x480: null: no off-screen OpenGL here ({type(exc).__name__}: {exc}; "
+                     f"MUJOCO_GL={os.environ.get('MUJOCO_GL')})")
+        return None
+    try:
+        d.ctrl[0] = STEP_N
+        mujoco.mj_forward(m, d)
+        render(d)                                      # first frame: context warm-up
+        t = time.perf_counter()
+        for _ in range(frames):
+            mujoco.mj_step(m, d, 10)
+            mujoco.mj_forward(m, d)
+            render(d)
+        fps = frames / (time.perf_counter() - t)
+    finally:
+        r.close()
+    notes.append(f"render: bench scene, MUJOCO_GL={os.environ.get('MUJOCO_GL')}, one mj_forward per frame")
+    return fps
+
+
+# --------------------------------------------------------------------------- all
+def run_bench(quick: bool = False, progress=None) -> dict:
+    """Measure every figure of :data:`KEYS` (``quick``: tiny sizes, for tests; the numbers then
+    mean little). ``progress(message)`` is called before each part."""
+    say = progress or (lambda message: None)
+    notes: list[str] = []
+    rate = DEFAULT_RATE_HZ
+    out = dict.fromkeys(KEYS)
+    chunk, repeats = (500, 2) if quick else (5000, 15)
+
+    say("bench: physics with and without the controller")
+    m, ch = _bench_setup()
+    labels = {}
+
+    def bench_ctrl(model, data):
+        c, labels["bench"] = _force_controller(ch.n, ch.f_max, rate, notes)
+        return c, {"F_ref": np.full(1, STEP_N)}
+
+    wall = {}
+    out["bench_step_us"], out["bench_step_ctrl_us"], out["bench_overhead_ratio"], wall["bench"] = _step_pair(
+        m, ch, bench_ctrl, chunk, repeats, rate)
+    notes.append(f"bench: fixed-load SEA bench, dt = {m.opt.timestep:g} s, "
+                 f"{mujoco.mjtIntegrator(m.opt.integrator).name.removeprefix('mjINT_')}, "
+                 f"{labels['bench']} at {rate:g} Hz, 10 N step")
+    ctrl1, _ = _force_controller(ch.n, ch.f_max, rate, notes)
+    # at rest with F_ref = 0: the common, unsaturated path (frozen physics with an error would wind up)
+    out["ctrl_update_us_1"] = _update_us(m, ch, ctrl1, {"F_ref": np.zeros(1)}, rate, 300 if quick else 20000)
+
+    say("exo: physics with and without the controllers")
+    try:
+        m6, ch6, exo = _exo_setup()
+    except Exception as exc:
+        m6 = None
+        notes.append(f"exo_*, ctrl_update_us_6: null: the exo model is not available yet "
+                     f"({type(exc).__name__}: {exc})")
+    if m6 is not None:
+        def exo_ctrl(model, data):
+            c, refs, labels["exo"] = _exo_controller(model, data, exo, ch6, rate, notes)
+            return c, refs
+
+        ex_chunk, ex_rep = (200, 2) if quick else (2000, 11)
+        out["exo_step_us"], out["exo_step_ctrl_us"], out["exo_overhead_ratio"], wall["exo"] = _step_pair(
+            m6, ch6, exo_ctrl, ex_chunk, ex_rep, rate)
+        out["exo_realtime_factor"] = m6.opt.timestep / (out["exo_step_ctrl_us"] * 1e-6)
+        notes.append(f"exo: the shipped exo with the default person, {m6.nq} qpos, dt = {m6.opt.timestep:g} s, "
+                     f"{labels['exo']} at {rate:g} Hz")
+        ctrl6, _ = _force_controller(ch6.n, ch6.f_max, rate, notes)
+        out["ctrl_update_us_6"] = _update_us(m6, ch6, ctrl6, {"F_ref": np.zeros(1)}, rate,
+                                             300 if quick else 20000)
+
+    say("design")
+    out["design_s"] = _design_s(notes, 1 if quick else 5)
+
+    say("sweep: 1 and 2 workers")
+    out["sweep_runs_per_s_1"], out["sweep_runs_per_s_2"], out["sweep_efficiency_2"] = _sweep(
+        4 if quick else 64, 0.05 if quick else 0.4, notes, 1 if quick else 3)
+
+    say("render")
+    out["render_fps_640x480"] = _render_fps(3 if quick else 60, notes)
+
+    targets = {}
+    for key, (op, limit) in TARGETS.items():
+        value = out[key]
+        met = None if value is None else (value <= limit if op == "<=" else value >= limit)
+        targets[key] = {"target": f"{op} {limit:g}", "value": value, "met": met}
+    out["targets"] = targets
+    out["wall_clock"] = wall
+    out["load_average"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None
+    out["notes"] = notes
+    out["quick"] = quick
+    out["machine"] = {"python": platform.python_version(), "mujoco": mujoco.__version__, "numpy": np.__version__,
+                      "cpus": os.cpu_count(), "platform": platform.platform()}
+    return out

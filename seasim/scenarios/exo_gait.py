@@ -1,0 +1,281 @@
+"""``exo_gait``: the exo with the person inside tracks a CPG walking reference for N gait cycles.
+
+The pelvis is held by the body-weight-support frame (the exo's root link is fixed to the world)
+at a height where the lowest sole point over the reference clears the floor by ``--clearance``:
+the legs step in the air above the floor, as in a gait trainer's air-stepping; there is no
+ground reaction. The person is relaxed (the human joint servos are off): the exo carries and
+moves the legs through the cuffs.
+
+Control per joint (:class:`seasim.exo.control.ExoController`): joint impedance (``--stiffness``,
+``--damping``) about the CPG reference (:mod:`seasim.exo.gait`, synthetic, not data), plus an
+optional model-based gravity feed-forward (``--gravity-ff``), mapped to a force reference by
+r(q); each SEA runs the inner force loop ``--inner`` (the paper's PID or the H-infinity design).
+
+Metrics: joint-angle RMS error per joint (after the first gait cycle), peak SEA and motor
+forces, spring deflection against its travel, time in motor saturation, peak cuff interaction
+forces, the SEAs' energy balance (:mod:`seasim.exo.energy`), MuJoCo warnings, and the real-time
+factor (simulated s per wall s) with the controllers and without (plain ``mj_step``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import mujoco
+import numpy as np
+
+from ..controllers import DEFAULT_RATE_HZ, force_law
+from ..errors import SeasimError, check
+from ..exo import load_exo
+from ..exo.builder import CUFFS, pose_qpos
+from ..exo.control import ExoController, HumanDriver, gravity_torque
+from ..exo.energy import energy_balance
+from ..exo.gait import CPG, gait_reference
+from ..metrics import peak, rms
+from ..plotting import plt, save_figure
+from ..runtime import SEAChannels, simulate
+from . import Scenario, ScenarioResult
+
+__all__ = ["SCENARIO", "DEFAULT_STIFFNESS", "DEFAULT_DAMPING", "add_exo_arguments", "build_exo",
+           "make_controller", "cuff_forces", "per_joint_option", "lowest_sole", "INNER_KINDS"]
+
+DEFAULT_STIFFNESS = (400.0, 400.0, 200.0)
+"""Desired joint stiffness of hip, knee, ankle, N m/rad (seasim's choice)."""
+DEFAULT_DAMPING = (60.0, 30.0, 6.0)
+"""Desired joint damping of hip, knee, ankle, N m s/rad (about critical with the limb inertias)."""
+INNER_KINDS = ("pid", "hinf")
+
+
+def per_joint_option(text, name: str) -> np.ndarray:
+    """``"h,k,a"`` (hip, knee, ankle) -> the six SEAs' values (left leg, right leg)."""
+    try:
+        vals = [float(x) for x in str(text).split(",")]
+    except ValueError:
+        vals = []
+    check(len(vals) == 3 and all(math.isfinite(v) and v >= 0 for v in vals), name, text,
+          "three numbers >= 0 for hip, knee, ankle, e.g. 400,400,200")
+    return np.array(vals * 2)
+
+
+def add_exo_arguments(parser, impedance: bool = True) -> None:
+    """Options shared by the exo scenarios."""
+    parser.add_argument("--rate", type=float, default=DEFAULT_RATE_HZ, help="control rate, Hz (default 2000)")
+    parser.add_argument("--inner", choices=INNER_KINDS, default="pid",
+                        help="inner SEA force loop: the paper's PID or the H-infinity design (default pid)")
+    parser.add_argument("--weights", choices=("paper", "tuned"), default="paper", help="H-infinity weight set")
+    if impedance:
+        parser.add_argument("--stiffness", default=",".join(f"{v:g}" for v in DEFAULT_STIFFNESS),
+                            help="desired joint stiffness hip,knee,ankle, N m/rad (default 400,400,200)")
+        parser.add_argument("--damping", default=",".join(f"{v:g}" for v in DEFAULT_DAMPING),
+                            help="desired joint damping hip,knee,ankle, N m s/rad (default 60,30,6)")
+
+
+def lowest_sole(model, exo, q) -> float:
+    """Lowest z [m] of the two sole boxes over the poses ``q`` (n, 6)."""
+    d = mujoco.MjData(model)
+    gids = [model.geom(f"foot_{s}_sole").id for s in "lr"]
+    corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], float)
+    low = np.inf
+    for qk in np.atleast_2d(q):
+        pose_qpos(model, exo, dict(zip(exo.names, qk)), d)
+        for g in gids:
+            pts = d.geom_xpos[g] + (corners * model.geom_size[g]) @ d.geom_xmat[g].reshape(3, 3).T
+            low = min(low, float(pts[:, 2].min()))
+    return low
+
+
+def build_exo(q_poses, clearance: float):
+    """(model, exo) with the pelvis at the height where the lowest sole over ``q_poses`` is at ``clearance``."""
+    m, exo = load_exo(person=True)
+    low = lowest_sole(m, exo, q_poses)
+    base = exo.options.base_height - low + clearance
+    return load_exo(person=True, base_height=float(base))
+
+
+def make_controller(options, model, data, exo, channels, q_ref, qd_ref=None, tau_ff=None, mode="impedance",
+                    world=None, n_log=0):
+    """The exo controller of the options (inner loop ``--inner``), logging the cuffs and the person."""
+    if options.inner == "hinf":
+        try:
+            law = force_law("hinf", options.weights, options.rate)
+        except ImportError as exc:
+            raise SeasimError("--inner", "hinf", f"pid (the H-infinity design is not available: {exc})") from None
+    else:
+        law = force_law("pid", None, options.rate)
+    inner = law.runtime(channels.n, channels.f_max)
+    K = per_joint_option(getattr(options, "stiffness", "0,0,0"), "--stiffness")
+    B = per_joint_option(getattr(options, "damping", "0,0,0"), "--damping")
+    log = [f"cuff_{c}_{s}_{ax}_{kind}" for s in "lr" for c in CUFFS for ax in "xz" for kind in ("pos", "vel")]
+    log += [f"human_{j}_pos" for j in exo.names]
+    ctrl = ExoController(model, data, exo, inner, K, B, q_ref, qd_ref, tau_ff, mode, channels.f_max, world, log,
+                         n_log)
+    return ctrl, law
+
+
+def cuff_forces(columns: dict, exo) -> dict:
+    """Interaction force magnitude [N] of each cuff, from the logged strap deflections and rates."""
+    cp = exo.options.cuff
+    out = {}
+    for s in "lr":
+        for c in CUFFS:
+            f = [cp.stiffness * columns[f"sensor/cuff_{c}_{s}_{ax}_pos"] + cp.damping * columns[f"sensor/cuff_{c}_{s}_{ax}_vel"]
+                 for ax in "xz"]
+            out[f"{c}_{s}"] = np.hypot(*f)
+    return out
+
+
+def _warnings(data) -> list:
+    return [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
+
+
+def add_arguments(parser) -> None:
+    add_exo_arguments(parser)
+    parser.add_argument("--cycles", type=float, default=10.0, help="gait cycles to walk (default 10)")
+    parser.add_argument("--period", type=float, default=1.6, help="gait cycle period, s (default 1.6)")
+    parser.add_argument("--clearance", type=float, default=0.02,
+                        help="lowest sole point above the floor over the reference, m (default 0.02)")
+    parser.add_argument("--gravity-ff", action=argparse.BooleanOptionalAction, default=True,
+                        help="model-based gravity feed-forward on (default) or off (--no-gravity-ff)")
+    parser.add_argument("--rtf-s", type=float, default=2.0,
+                        help="simulated seconds of the run without controllers, for its real-time factor (default 2)")
+
+
+def run(options, out, observers=()) -> ScenarioResult:
+    check(0 < options.cycles <= 100, "--cycles", options.cycles, "a number of gait cycles in (0, 100]")
+    check(0.0 <= options.clearance <= 0.3, "--clearance", options.clearance, "metres in [0, 0.3]")
+    check(0 <= options.rtf_s <= 60, "--rtf-s", options.rtf_s, "seconds in [0, 60]")
+    cpg = CPG(options.period).validate()
+    duration = options.cycles * options.period
+    rate = options.rate
+    n = int(round(duration * rate))
+    names = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
+    q_ref, qd_ref = gait_reference(n, rate, cpg, names)
+    model, exo = build_exo(q_ref[:: max(1, int(rate * options.period / 200))], options.clearance)
+    check(exo.names == names, "exo SEAs", exo.names, ", ".join(names))
+    data = mujoco.MjData(model)
+    pose_qpos(model, exo, dict(zip(names, q_ref[0])), data)
+    channels = SEAChannels.from_model(model, exo.names, exo.prefixes)
+    tau_ff = None
+    if options.gravity_ff:
+        stride = 10
+        tau_ff = np.repeat(gravity_torque(model, exo, q_ref[::stride]), stride, axis=0)[:n]
+    human = HumanDriver(model, data, names, relaxed=True)
+    ctrl, law = make_controller(options, model, data, exo, channels, q_ref, qd_ref, tau_ff, world=human, n_log=n)
+    wall = time.perf_counter()
+    trace = simulate(model, ctrl, duration, rate, {}, channels=channels, data=data,
+                     meta={"scenario": "exo_gait", "period_s": options.period, "cycles": options.cycles,
+                           "inner": law.label, "reference": "CPG (synthetic, seasim.exo.gait)"},
+                     log_states=getattr(options, "log_states", False), observers=observers)
+    wall = time.perf_counter() - wall
+    warnings = _warnings(data)
+    trace.columns.update(ctrl.columns(len(trace)))
+    # the same model and start without any controller: plain mj_step in MuJoCo's C loop
+    rtf_off = None
+    if options.rtf_s > 0:
+        d0 = mujoco.MjData(model)
+        pose_qpos(model, exo, dict(zip(names, q_ref[0])), d0)
+        steps = int(round(options.rtf_s / model.opt.timestep))
+        w0 = time.perf_counter()
+        mujoco.mj_step(model, d0, steps)
+        rtf_off = steps * model.opt.timestep / (time.perf_counter() - w0)
+        warnings += [f"(no controller) {w}" for w in _warnings(d0)]
+    metrics = gait_metrics(trace, exo, names, options.period, law.label)
+    metrics.update({"real_time_factor_with_controllers": duration / wall,
+                    "real_time_factor_without_controllers": rtf_off, "mujoco_warnings": warnings,
+                    "duration_s": duration, "period_s": options.period, "cycles": options.cycles,
+                    "pelvis_height_m": exo.options.base_height, "gravity_feedforward": bool(options.gravity_ff),
+                    "floor_contacts_at_end": int(data.ncon)})
+    figures = gait_figures(trace, exo, names, metrics, out)
+    return ScenarioResult({"exo_gait": trace}, metrics, figures)
+
+
+def gait_metrics(trace, exo, names, period: float, label: str) -> dict:
+    """The exo_gait metrics of ``trace`` (see the module docstring)."""
+    t = trace.t
+    after = t >= min(period, 0.5 * t[-1])            # skip the first cycle (start-up ramp)
+    p = exo.mounts[0].params
+    joints, cuffs = {}, {}
+    for i, name in enumerate(names):
+        e = trace[f"{name}/q_rad"] - trace[f"{name}/q_ref_rad"]
+        F_cmd, F_l = trace[f"{name}/F_m_cmd_N"], trace[f"{name}/F_l_N"]
+        fmax = exo.mounts[i].params.f_max
+        travel = exo.mounts[i].params.spring_travel
+        sat = np.abs(F_cmd) >= fmax
+        joints[name] = {"rms_error_deg": math.degrees(rms(e[after])), "peak_error_deg": math.degrees(peak(e[after])),
+                        "rms_error_deg_whole_run": math.degrees(rms(e)),
+                        "peak_F_l_N": peak(F_l), "peak_F_m_N": peak(trace[f"{name}/F_m_N"]),
+                        "peak_spring_deflection_mm": 1e3 * peak(F_l) / exo.mounts[i].params.k_s,
+                        "spring_travel_mm": 1e3 * travel,
+                        "spring_deflection_pct_of_travel": 100 * peak(F_l) / exo.mounts[i].params.k_s / travel,
+                        "saturation_time_s": float(sat.sum() / trace.meta["rate_hz"]),
+                        "saturation_pct": 100.0 * float(sat.mean()),
+                        "peak_nut_speed_m_per_s": peak(trace[f"{name}/v_m_m_per_s"]),
+                        "peak_joint_speed_rad_per_s": peak(trace[f"{name}/qd_rad_per_s"])}
+    for cuff, f in cuff_forces(trace.columns, exo).items():
+        cuffs[cuff] = {"peak_N": float(f.max()), "rms_N": rms(f)}
+    energy = energy_balance(trace, names, p)
+    return {"inner_loop": label, "joints": joints, "cuffs": cuffs, "energy": energy,
+            "rms_error_deg": {n: joints[n]["rms_error_deg"] for n in names},
+            "peak_F_l_N_max": max(j["peak_F_l_N"] for j in joints.values()),
+            "peak_cuff_force_N_max": max(c["peak_N"] for c in cuffs.values()),
+            "motor_work_J": energy["total"]["motor_work_J"],
+            "motor_dissipation_J": energy["total"]["motor_dissipation_J"],
+            "work_on_joints_J": energy["total"]["work_on_joint_J"],
+            "energy_residual_pct": energy["total"]["residual_pct_of_motor_positive_work"],
+            "v_max_m_per_s": p.v_max}
+
+
+def gait_figures(trace, exo, names, metrics, out) -> list:
+    t = trace.t
+    fig, axes = plt.subplots(3, 2, figsize=(10, 7.5), sharex=True)
+    for i, name in enumerate(names):
+        ax = axes[i % 3, i // 3]
+        ax.plot(t, np.degrees(trace[f"{name}/q_ref_rad"]), "k--", lw=1, label="CPG reference")
+        ax.plot(t, np.degrees(trace[f"{name}/q_rad"]), "C0", lw=1.2,
+                label=f"exo (RMS err {metrics['joints'][name]['rms_error_deg']:.2f} deg)")
+        ax.set_ylabel(f"{name} [deg]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(f"exo_gait: joint angles, inner loop {metrics['inner_loop']}, period {metrics['period_s']:g} s")
+    paths = [save_figure(fig, out / "exo_gait_joints.png")]
+    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
+    for i, name in enumerate(names):
+        a1.plot(t, trace[f"{name}/F_l_N"], f"C{i}", lw=1, label=name)
+        a2.plot(t, 1e3 * trace[f"{name}/F_l_N"] / exo.mounts[i].params.k_s, f"C{i}", lw=1)
+    fmax = exo.mounts[0].params.f_max
+    a1.axhline(fmax, color="k", lw=0.8, ls=":")
+    a1.axhline(-fmax, color="k", lw=0.8, ls=":", label="F_max")
+    a1.set_ylabel("SEA force F_l [N]")
+    a1.legend(fontsize=7, ncol=4)
+    trav = 1e3 * exo.mounts[0].params.spring_travel
+    a2.axhline(trav, color="k", lw=0.8, ls=":")
+    a2.axhline(-trav, color="k", lw=0.8, ls=":")
+    a2.set_ylabel("spring deflection [mm]\n(dotted: travel)")
+    for cuff, f in cuff_forces(trace.columns, exo).items():
+        a3.plot(t, f, lw=1, label=cuff)
+    a3.set_ylabel("cuff force [N]")
+    a3.set_xlabel("time [s]")
+    a3.legend(fontsize=7, ncol=3)
+    for a in (a1, a2, a3):
+        a.grid(True, alpha=0.3)
+    paths.append(save_figure(fig, out / "exo_gait_forces.png"))
+    fig, ax = plt.subplots(figsize=(8, 3.5))
+    keys = ("motor_positive_work_J", "motor_work_J", "motor_dissipation_J", "work_on_joint_J", "residual_J")
+    x = np.arange(len(names))
+    for j, k in enumerate(keys):
+        ax.bar(x + (j - 2) * 0.16, [metrics["energy"][n][k] for n in names], 0.16, label=k.removesuffix("_J"))
+    ax.set_xticks(x, names)
+    ax.set_ylabel("energy [J]")
+    ax.set_title("SEA energy balance over the run")
+    ax.legend(fontsize=7)
+    ax.grid(True, alpha=0.3, axis="y")
+    paths.append(save_figure(fig, out / "exo_gait_energy.png"))
+    return paths
+
+
+SCENARIO = Scenario("exo_gait", "exo with the person tracks a CPG walking reference, pelvis held above the floor",
+                    add_arguments, run)

@@ -1,0 +1,103 @@
+"""``exo_transparency``: the person walks the legs; the exo follows in zero-force mode or unpowered.
+
+The pelvis is held as in ``exo_gait`` (legs stepping above the floor). The person's joint
+servos (:class:`seasim.exo.control.HumanDriver`: human joint torques kp (q_ref - q) - kv qd)
+drive the CPG gait of :mod:`seasim.exo.gait`. Two runs with the same person and reference:
+
+- ``zero_force``: every SEA's force loop tracks F_ref = 0 (the exo tries not to be felt);
+- ``unpowered``: the motors are off (F_m = 0); the person back-drives the ball screws, i.e. the
+  70 kg reflected mass and the 13 kN s/m motor damping of each SEA, through the springs.
+
+Metrics per run: RMS and peak cuff interaction force (per cuff and over all six), the person's
+joint-angle RMS error against the reference; and the unpowered / zero-force ratio of the
+all-cuff RMS force, which shows the benefit of force control.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from ..errors import check
+from ..exo.builder import pose_qpos
+from ..exo.control import HumanDriver
+from ..exo.gait import CPG, gait_reference
+from ..metrics import peak, rms
+from ..plotting import plt, save_figure
+from ..runtime import SEAChannels, simulate
+from . import Scenario, ScenarioResult
+from .exo_gait import add_exo_arguments, build_exo, cuff_forces, make_controller
+
+__all__ = ["SCENARIO", "MODES_RUN"]
+
+MODES_RUN = ("zero_force", "unpowered")
+
+
+def add_arguments(parser) -> None:
+    add_exo_arguments(parser, impedance=False)
+    parser.add_argument("--cycles", type=float, default=5.0, help="gait cycles (default 5)")
+    parser.add_argument("--period", type=float, default=1.6, help="gait cycle period, s (default 1.6)")
+    parser.add_argument("--clearance", type=float, default=0.02, help="lowest sole point above the floor, m")
+
+
+def run(options, out, observers=()) -> ScenarioResult:
+    check(0 < options.cycles <= 100, "--cycles", options.cycles, "a number of gait cycles in (0, 100]")
+    check(0.0 <= options.clearance <= 0.3, "--clearance", options.clearance, "metres in [0, 0.3]")
+    cpg = CPG(options.period).validate()
+    duration = options.cycles * options.period
+    rate = options.rate
+    n = int(round(duration * rate))
+    names = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
+    q_ref, _ = gait_reference(n, rate, cpg, names)
+    model, exo = build_exo(q_ref[:: max(1, int(rate * options.period / 200))], options.clearance)
+    after = np.arange(n) / rate >= min(options.period, 0.5 * duration)
+    traces, metrics, cuffs_by_mode = {}, {}, {}
+    for mode in MODES_RUN:
+        data = mujoco.MjData(model)
+        pose_qpos(model, exo, dict(zip(names, q_ref[0])), data)
+        channels = SEAChannels.from_model(model, names, exo.prefixes)
+        human = HumanDriver(model, data, names, q_ref)
+        ctrl, law = make_controller(options, model, data, exo, channels, q_ref, mode=mode, world=human, n_log=n)
+        trace = simulate(model, ctrl, duration, rate, {}, channels=channels, data=data,
+                         meta={"scenario": "exo_transparency", "mode": mode, "inner": law.label},
+                         log_states=getattr(options, "log_states", False),
+                         observers=observers if mode == "zero_force" else ())
+        trace.columns.update(ctrl.columns(len(trace)))
+        k = len(trace)
+        cf = cuff_forces(trace.columns, exo)
+        cuffs_by_mode[mode] = cf
+        sel = after[:k]
+        allc = np.concatenate([f[sel] for f in cf.values()])
+        human_err = {nm: math.degrees(rms(trace[f"sensor/human_{nm}_pos"][sel] - q_ref[:k][sel, i]))
+                     for i, nm in enumerate(names)}
+        metrics[mode] = {"cuff_rms_N": {c: rms(f[sel]) for c, f in cf.items()},
+                         "cuff_peak_N": {c: peak(f[sel]) for c, f in cf.items()},
+                         "cuff_rms_all_N": rms(allc), "cuff_peak_all_N": float(allc.max()),
+                         "human_rms_error_deg": human_err,
+                         "peak_F_l_N": {nm: peak(trace[f"{nm}/F_l_N"]) for nm in names},
+                         "mujoco_warnings": [mujoco.mjtWarning(i).name for i, x in enumerate(data.warning) if x.number]}
+        traces[f"exo_transparency_{mode}"] = trace
+    metrics["inner_loop"] = law.label
+    metrics["rms_ratio_unpowered_to_zero_force"] = (metrics["unpowered"]["cuff_rms_all_N"]
+                                                    / metrics["zero_force"]["cuff_rms_all_N"])
+    metrics.update({"period_s": options.period, "cycles": options.cycles, "duration_s": duration})
+    fig, axes = plt.subplots(3, 2, figsize=(10, 7), sharex=True)
+    for j, cuff in enumerate(cuffs_by_mode["zero_force"]):
+        ax = axes[j % 3, j // 3]
+        t = traces["exo_transparency_zero_force"].t
+        for i, mode in enumerate(MODES_RUN):
+            ax.plot(t, cuffs_by_mode[mode][cuff], f"C{i}", lw=1,
+                    label=f"{mode} (RMS {metrics[mode]['cuff_rms_N'][cuff]:.1f} N)")
+        ax.set_ylabel(f"{cuff} cuff [N]")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    fig.suptitle(f"exo_transparency: cuff interaction forces, zero-force ({law.label}) vs motors unpowered")
+    return ScenarioResult(traces, metrics, [save_figure(fig, out / "exo_transparency.png")])
+
+
+SCENARIO = Scenario("exo_transparency", "the person walks; exo in zero-force mode vs motors unpowered (cuff forces)",
+                    add_arguments, run)

@@ -1,0 +1,173 @@
+"""Sweepable studies: what one row of a sweep runs.
+
+A :class:`Study` names its parameters (the values a sweep draws or grids, one set per row),
+its options (fixed for the whole sweep) and its metrics (the columns a row returns). Rows run
+through :func:`run_row`, a top-level function of plain data, so any worker process or Dask
+worker can run them.
+
+``step``: one force step on the fixed-load bench. The SEA is the paper's with its motor mass,
+damping and spring stiffness scaled by the row's ``m``, ``b`` and ``k``
+(:meth:`~seasim.params.SEAParams.scaled`: the paper's +-50 % uncertainty is 0.5 to 1.5); the
+controller stays the one designed for the nominal SEA (the PID of section 5, or the H-infinity
+law of :mod:`seasim.design` through :func:`seasim.controllers.force_law` once that exists). Metrics
+are :func:`seasim.metrics.step_metrics` of F_l and the peak motor force.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..errors import SeasimError, SimulationDiverged, check
+from ..metrics import step_metrics
+from ..model import BenchOptions, load_bench
+from ..params import PAPER_SEA
+from ..pid import PAPER_PID, PIDController
+from ..runtime import SEAChannels, simulate
+
+__all__ = ["Option", "Study", "STUDIES", "get_study", "run_row", "STATUS_OK"]
+
+STATUS_OK = "ok"
+"""``status`` of a row that ran to the end; otherwise ``"diverged: ..."`` or ``"invalid: ..."``."""
+
+
+@dataclass(frozen=True)
+class Option:
+    """A study option: fixed for a whole sweep (``[options]`` of the spec file)."""
+
+    default: object
+    """Value when the spec does not give one; its type is the option's type."""
+    help: str
+    """What it is, with its unit."""
+    choices: tuple = ()
+    """Allowed values (strings); empty: any value of the default's type."""
+    low: float | None = None
+    """Smallest allowed value (numbers)."""
+    high: float | None = None
+    """Largest allowed value (numbers)."""
+
+    def validate(self, field: str, value):
+        """``value`` converted to the option's type; our error naming ``field`` otherwise."""
+        if self.choices:
+            check(value in self.choices, field, value, "one of " + ", ".join(map(str, self.choices)))
+            return value
+        if isinstance(self.default, float):
+            ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+            rng = f"a number in [{self.low}, {self.high}]" if self.low is not None else "a number"
+            check(ok, field, value, rng)
+            value = float(value)
+            check((self.low is None or value >= self.low) and (self.high is None or value <= self.high), field,
+                  value, rng)
+            return value
+        check(isinstance(value, type(self.default)), field, value, f"a {type(self.default).__name__}")
+        return value
+
+
+@dataclass(frozen=True)
+class Study:
+    """What a sweep row runs."""
+
+    name: str
+    summary: str
+    parameters: dict
+    """Parameter name -> (default value, help): the values a sweep varies per row."""
+    options: dict
+    """Option name -> :class:`Option`."""
+    metrics: tuple
+    """Result columns of a row, in order."""
+    run: Callable[[dict, dict], dict]
+    """``run(parameters, options) -> {metric: value}``."""
+    prepare: Callable[[dict], None] | None = None
+    """``prepare(options)``, called once before the rows run (in the parent process, so that
+    forked workers inherit its work, e.g. a controller design); raises our error early for
+    options that cannot run."""
+
+
+def _hinf_law(options: dict):
+    """The H-infinity law for the nominal SEA (cached per process by seasim.controllers)."""
+    try:
+        from ..controllers import force_law
+        return force_law("hinf", options["weights"], options["rate_hz"])
+    except ImportError as exc:
+        raise SeasimError("options.controller", "hinf",
+                          f"'pid' (the H-infinity design is not available in this version: {exc})") from None
+
+
+def _controller(options: dict, channels):
+    rate = options["rate_hz"]
+    if options["controller"] == "pid":
+        return PIDController(channels.n, 1.0 / rate, channels.f_max, PAPER_PID)
+    return _hinf_law(options).runtime(channels.n, channels.f_max)
+
+
+def _prepare_step(options: dict) -> None:
+    if options["controller"] == "hinf":
+        _hinf_law(options)
+
+
+def _run_step(params: dict, options: dict) -> dict:
+    p = PAPER_SEA.scaled(m=params["m"], b=params["b"], k=params["k"]).validate()
+    model = load_bench(p, BenchOptions(integrator=options["integrator"]))
+    channels = SEAChannels.from_model(model)
+    rate, step = options["rate_hz"], options["step_N"]
+    n = int(round(options["duration_s"] * rate))
+    trace = simulate(model, _controller(options, channels), n / rate, rate, {"F_ref": np.full(n, step)},
+                     channels=channels, delay_samples=options["delay"])
+    out = step_metrics(trace.t, trace["sea/F_l_N"], step)
+    out["peak_motor_force_N"] = float(np.abs(trace["sea/F_m_N"]).max())
+    return out
+
+
+STEP = Study(
+    name="step",
+    summary="a force step on the fixed-load bench, SEA parameters m_m, b_m, K_s scaled by m, b, k",
+    parameters={"m": (1.0, "scale of the motor mass m_m (1 = paper)"),
+                "b": (1.0, "scale of the motor damping b_m (1 = paper)"),
+                "k": (1.0, "scale of the spring stiffness K_s (1 = paper)")},
+    options={"controller": Option("pid", "force controller, designed for the nominal SEA", ("pid", "hinf")),
+             "weights": Option("paper", "H-infinity weight set (controller = hinf)", ("paper", "tuned")),
+             "step_N": Option(10.0, "force step F_ref, N", low=-1000.0, high=1000.0),
+             "duration_s": Option(0.4, "simulated time, s", low=0.01, high=60.0),
+             "rate_hz": Option(2000.0, "control rate, Hz", low=1.0, high=1e5),
+             "delay": Option(1, "computation delay, samples (0 or 1)", (0, 1)),
+             "integrator": Option("implicitfast", "MuJoCo integrator", ("Euler", "implicitfast", "implicit", "RK4"))},
+    metrics=("rise_time_s", "overshoot_pct", "settling_time_s", "final_value", "stable", "peak_motor_force_N"),
+    run=_run_step,
+    prepare=_prepare_step,
+)
+
+STUDIES = {s.name: s for s in (STEP,)}
+"""The sweepable studies by name."""
+
+
+def get_study(name: str, field: str = "scenario") -> Study:
+    """The study ``name``; an unknown name raises our error naming ``field`` and the known ones."""
+    if name not in STUDIES:
+        raise SeasimError(field, name, "one of " + ", ".join(STUDIES))
+    return STUDIES[name]
+
+
+def run_row(task: tuple) -> dict:
+    """Run one sweep row: ``task = (study, parameters, options, metrics)``.
+
+    Returns ``{metric: value}`` for the requested metrics plus ``status``: ``"ok"``, or
+    ``"diverged: ..."`` (the simulation left the physical range) or ``"invalid: ..."`` (the row's
+    parameters are not a valid SEA), with the metrics NaN. Other exceptions propagate.
+    """
+    name, params, options, metrics = task
+    study = get_study(name)
+    try:
+        values = study.run(params, options)
+        status = STATUS_OK
+    except SimulationDiverged as exc:
+        values, status = {}, f"diverged: {exc}"
+    except SeasimError as exc:
+        if exc.field == "options.controller":
+            raise
+        values, status = {}, f"invalid: {exc}"
+    row = {m: values.get(m, float("nan")) for m in metrics}
+    row["status"] = status
+    return row

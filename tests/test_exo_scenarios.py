@@ -1,0 +1,64 @@
+"""The exo scenarios in shortened form (one gait cycle, ~2-3 s simulated): outputs and metrics in range."""
+
+from __future__ import annotations
+
+import pytest
+
+from seasim.errors import SeasimError
+from seasim.scenarios import parser_for, run_scenario
+
+
+def _run(name, tmp_path, *args):
+    options = parser_for(name).parse_args(["--out", str(tmp_path / name), *args])
+    return run_scenario(name, options), tmp_path / name
+
+
+def test_exo_gait_one_cycle(tmp_path):
+    res, out = _run("exo_gait", tmp_path, "--cycles", "1", "--rtf-s", "0.2")
+    m = res.metrics
+    assert (out / "exo_gait.npz").is_file() and (out / "metrics.json").is_file()
+    assert len(res.figures) == 3 and all(p.is_file() for p in res.figures)
+    assert m["mujoco_warnings"] == [] and m["floor_contacts_at_end"] == 0
+    assert m["inner_loop"] in ("PID", "H-inf (paper)")
+    for name, e in m["rms_error_deg"].items():
+        assert 0.05 < e < (12.0 if name.startswith("hip") else 6.0 if name.startswith("knee") else 2.0), (name, e)
+    for name, j in m["joints"].items():
+        assert j["peak_F_l_N"] <= 2600.0 * 1.05
+        assert j["spring_deflection_pct_of_travel"] < 100.0
+        assert 0.0 <= j["saturation_pct"] < 60.0
+    assert 1.0 < m["peak_cuff_force_N_max"] < 300.0
+    e = m["energy"]["total"]
+    assert e["motor_positive_work_J"] > 0 and e["motor_dissipation_J"] > 0
+    assert m["energy_residual_pct"] < 2.0                       # the balance closes
+    assert m["real_time_factor_with_controllers"] > 0 and m["real_time_factor_without_controllers"] > 0
+
+
+def test_exo_disturbance_matches_the_desired_impedance(tmp_path):
+    res, _ = _run("exo_disturbance", tmp_path, "--duration", "3", "--t-f", "2", "--sigma", "0.3", "--omega", "6",
+                  "--amplitude", "200")
+    m = res.metrics
+    for ch in ("output", "input"):
+        assert m[ch]["mujoco_warnings"] == [] and m[ch]["floor_contacts"] > 0     # standing on the floor
+    for knee in ("knee_l", "knee_r"):
+        out = m["output"][knee]
+        assert out["predicted_peak_deviation_deg"] > 0.2
+        # the knee yields, but no more than the desired impedance predicts: the foot on the floor
+        # closes the chain (hip and ankle impedance and the floor add stiffness), it can only stiffen
+        assert 0.1 < out["ratio_measured_to_predicted"] < 1.2, out
+        # at the nut the force loop rejects the disturbance: far less deviation than at the output
+        assert m["input"][knee]["peak_deviation_deg"] < 0.5 * out["peak_deviation_deg"]
+
+
+def test_exo_transparency_force_control_beats_unpowered(tmp_path):
+    res, _ = _run("exo_transparency", tmp_path, "--cycles", "1")
+    m = res.metrics
+    assert m["zero_force"]["mujoco_warnings"] == [] and m["unpowered"]["mujoco_warnings"] == []
+    assert m["zero_force"]["cuff_rms_all_N"] > 1.0
+    assert m["rms_ratio_unpowered_to_zero_force"] > 1.5
+
+
+def test_exo_bad_options_name_the_option(tmp_path):
+    with pytest.raises(SeasimError, match="--stiffness"):
+        _run("exo_disturbance", tmp_path, "--stiffness", "400,400")
+    with pytest.raises(SeasimError, match="--period"):
+        _run("exo_gait", tmp_path, "--period", "0.1")
