@@ -200,6 +200,16 @@ def test_malformed_spec_names_the_field(change, field):
     ('scenario = "step"\nsamples = -4\n', "samples"),
     ('scenario = "step"\nsamples = \n', "sweep file"),
 ])
+def test_malformed_spec_file_names_the_field(tmp_path, text, field):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(SeasimError) as info:
+        load_spec(path)
+    assert info.value.field == field and field in str(info.value)
+
+
+@pytest.mark.parametrize("text, field", [('scenario = "walk"\n', "scenario"),
+                                         ('scenario = "step"\nsamples = -4\n', "samples")])
 def test_malformed_spec_file_exits_2_with_one_line(cli, tmp_path, text, field):
     path = tmp_path / "bad.toml"
     path.write_text(text)
@@ -210,11 +220,11 @@ def test_malformed_spec_file_exits_2_with_one_line(cli, tmp_path, text, field):
     assert not (tmp_path / "r.csv").exists()
 
 
-def test_missing_spec_file_and_bad_out_are_our_errors(cli, tmp_path, spec_file):
-    r = cli("sweep", tmp_path / "nope.toml", "--no-progress")
-    assert r.returncode == 2 and "sweep file" in r.stderr
-    r = cli("sweep", spec_file, "--out", tmp_path / "r.xlsx", "--no-progress")
-    assert r.returncode == 2 and "--out" in r.stderr
+def test_missing_spec_file_and_bad_out_are_our_errors(tmp_path, spec_file):
+    with pytest.raises(SeasimError, match="sweep file"):
+        load_spec(tmp_path / "nope.toml")
+    with pytest.raises(SeasimError, match="--out"):
+        run_sweep(load_spec(spec_file), tmp_path / "r.xlsx", workers=1, progress=False)
 
 
 def test_journal_lines_are_json_rows(spec_file, tmp_path):

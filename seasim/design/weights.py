@@ -45,7 +45,8 @@ class Weights:
     """eps, low-frequency bound on |S| relative to M_s (|W_e^-1(0)| = M_s eps), dimensionless. Table 1: 0.0015."""
 
     mu_db: float = 50.0
-    """M_u, the low-frequency bound on |KS| (|W_u^-1(0)|), dB (of the controller gain unit). Table 1: 50 dB."""
+    """M_u, the low-frequency bound on |KS| (|W_u^-1(0)|), dB of the controller's gain unit (N/N for force,
+    N/mm for impedance). Table 1: 50 dB."""
 
     wbc: float = 1e5
     """w_bc, controller bandwidth corner of W_u, rad/s. Table 1: 1e5 rad/s."""
@@ -54,7 +55,7 @@ class Weights:
     """eps_1, high-frequency bound on |KS| relative to M_u (|W_u^-1(inf)| = M_u eps_1), dimensionless. Table 1: 0.01."""
 
     w_d: float = 1.0
-    """Gain of the input-disturbance channel w_1 in eq. 7 (B_1p = w_d B_2p), dimensionless. Paper: 1."""
+    """Gain of the input-disturbance channel w_1 of eq. 7 (B_1p = w_d B_2p), dimensionless. Paper: 1."""
 
     name: str = "custom"
     """Label used in reports and controller files (``paper``, ``tuned``, ...)."""
@@ -81,12 +82,14 @@ class Weights:
         return control.tf([1.0, self.wbc], [self.mu * self.eps1, self.mu * self.wbc])
 
     def we_inv(self) -> control.TransferFunction:
-        """The bound on |S|: W_e^-1(s) (paper Figure 5)."""
-        return control.tf(self.we().den[0][0], self.we().num[0][0])
+        """The bound on |S|: W_e^-1(s) = M_s (s + w_b eps) / (s + w_b) (paper Figure 5)."""
+        self.validate()
+        return control.tf([self.ms, self.ms * self.wb * self.eps], [1.0, self.wb])
 
     def wu_inv(self) -> control.TransferFunction:
-        """The bound on |KS|: W_u^-1(s) (paper Figure 5)."""
-        return control.tf(self.wu().den[0][0], self.wu().num[0][0])
+        """The bound on |KS|: W_u^-1(s) = M_u (eps_1 s + w_bc) / (s + w_bc) (paper Figure 5)."""
+        self.validate()
+        return control.tf([self.mu * self.eps1, self.mu * self.wbc], [1.0, self.wbc])
 
     # --------------------------------------------------------------- behaviour
     def validate(self) -> "Weights":
@@ -102,8 +105,8 @@ class Weights:
         check(self.wbc > 0, "Weights.wbc", self.wbc, "a frequency > 0 rad/s")
         check(0 < self.eps < 1, "Weights.eps", self.eps, "a number with 0 < eps < 1")
         check(0 < self.eps1 < 1, "Weights.eps1", self.eps1, "a number with 0 < eps1 < 1")
-        check(-40 <= self.ms_db <= 120, "Weights.ms_db", self.ms_db, "a peak bound in dB, -40 <= M_s <= 120")
-        check(-40 <= self.mu_db <= 160, "Weights.mu_db", self.mu_db, "a gain bound in dB, -40 <= M_u <= 160")
+        check(-40 <= self.ms_db <= 120, "Weights.ms_db", self.ms_db, "a bound in dB, -40 <= M_s <= 120")
+        check(-40 <= self.mu_db <= 160, "Weights.mu_db", self.mu_db, "a bound in dB, -40 <= M_u <= 160")
         check(0 <= self.w_d <= 1e6, "Weights.w_d", self.w_d, "a disturbance gain 0 <= w_d <= 1e6")
         return self
 
@@ -128,20 +131,20 @@ class Weights:
 PAPER_WEIGHTS = Weights(name="paper").validate()
 """Table 1 of the paper, literally (M_s = M_u = 50 dB, w_b = 600, eps = 0.0015, w_bc = 1e5, eps_1 = 0.01)."""
 
-TUNED_WEIGHTS = Weights(ms_db=6.0, wb=300.0, eps=1e-5, mu_db=50.0, wbc=3e4, eps1=0.01, w_d=8.0,
+TUNED_WEIGHTS = Weights(ms_db=6.0, wb=300.0, eps=1e-4, mu_db=50.0, wbc=1e4, eps1=0.01, w_d=6.0,
                         name="tuned").validate()
 """seasim's force-control weights, NOT the paper's (reasoning and numbers in ``docs/design.md``).
 
-- ``M_s = 6 dB``: |S| may peak at 2 (the paper's 50 dB lets |S| reach 316 above w_b);
-  the 0 dB crossing of W_e^-1 moves from ~2 rad/s to ~150 rad/s;
-- ``eps = 1e-5``: near-integral action (|W_e^-1(0)| = 2e-5), as the PID's integrator;
-- ``w_bc = 3e4`` with ``M_u = 50 dB``: |KS| <= 316 up to the control rate's range, so a 10 N
-  step asks for < 2600 N (the motor's f_max) and the controller rolls off below 10 kHz;
-- ``w_d = 8``: weights the input disturbance (eq. 7's w_1) so the controller does not cancel
-  the slow plant pole (6.3 rad/s); this is what beats the PID's disturbance rejection.
+- ``M_s = 6 dB``: |S| may peak at 2 (Table 1's 50 dB lets |S| reach 316 above w_b, and puts
+  the 0 dB crossing of W_e^-1 near w_b / M_s = 1.9 rad/s); now the crossing is near 150 rad/s;
+- ``eps = 1e-4``: near-integral action (|W_e^-1(0)| = 2e-4), as the PID's integrator;
+- ``w_bc = 1e4`` with ``M_u = 50 dB``: |KS| <= 316 N/N, so a 10 N step asks for about the
+  motor's 2600 N at most, and the controller rolls off well below the 10 kHz rate's Nyquist band;
+- ``w_d = 6``: weights eq. 7's input disturbance w_1 so that the controller does not cancel the
+  slow plant pole (6.3 rad/s), which is what makes it reject input disturbances better than the PID.
 """
 
-TUNED_IMPEDANCE_WEIGHTS = Weights(ms_db=6.0, wb=30.0, eps=1e-5, mu_db=60.0, wbc=1e4, eps1=0.01, w_d=1.0,
+TUNED_IMPEDANCE_WEIGHTS = Weights(ms_db=6.0, wb=30.0, eps=1e-4, mu_db=60.0, wbc=1e4, eps1=0.01, w_d=1.0,
                                   name="tuned").validate()
 """seasim's impedance-control weights (position error in mm, force in N), NOT the paper's."""
 
