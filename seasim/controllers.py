@@ -19,7 +19,7 @@ from .params import PAPER_SEA, SEAParams
 from .pid import PAPER_PID, PIDController, pid_runtime_ss
 from .runtime import LinearController
 
-__all__ = ["ForceLaw", "force_law", "KINDS", "WEIGHT_SETS", "DEFAULT_RATE_HZ"]
+__all__ = ["ForceLaw", "force_law", "ImpedanceLaw", "impedance_law", "KINDS", "WEIGHT_SETS", "DEFAULT_RATE_HZ"]
 
 KINDS = ("hinf", "pid")
 WEIGHT_SETS = ("paper", "tuned")
@@ -69,7 +69,53 @@ def force_law(kind: str, weights: str | None = "paper", rate_hz: float = DEFAULT
 def _hinf(weights: str, rate_hz: float, p: SEAParams) -> ForceLaw:
     from .design import design_force, runtime_ss
 
-    design = design_force(p, weights, rate_hz)
+    design = design_force(p, weights, int(rate_hz), analyse=False)
     ss = runtime_ss(design)
     assert np.isclose(ss.dt, 1.0 / rate_hz)
     return ForceLaw("hinf", weights, rate_hz, ss)
+
+
+@dataclass(frozen=True)
+class ImpedanceLaw:
+    """A discrete impedance controller F_m = K(x_ref, x_l, F_l), with its desired Z(s)."""
+
+    kind: str
+    """``"hinf"`` (the paper's section 4 design) or ``"pid"`` (PID force loop on F_ref = sigma Z^-1 (x_l - x_ref))."""
+
+    weights: str
+    """Weight set / impedance spec name (``"paper"`` or ``"tuned"``)."""
+
+    rate_hz: float
+    ss: control.StateSpace
+    """Discrete law, inputs (x_ref [m], x_l [m], F_l [N]), output F_m [N], no delay."""
+
+    spec: object
+    """The :class:`seasim.design.ImpedanceSpec` (B_v, K_v, sign sigma of Z F_l)."""
+
+    @property
+    def label(self) -> str:
+        return f"{'H-inf' if self.kind == 'hinf' else 'PID'} impedance ({self.weights})"
+
+    def runtime(self, n: int = 1) -> LinearController:
+        return LinearController(self.ss, ("x_ref", "x_l", "F_l"), n)
+
+
+def impedance_law(kind: str, weights: str = "paper", rate_hz: float = DEFAULT_RATE_HZ,
+                  p: SEAParams = PAPER_SEA) -> ImpedanceLaw:
+    """The impedance controller ``kind`` for the free-load SEA ``p`` at ``rate_hz``."""
+    check(kind in KINDS, "controller", kind, "one of " + ", ".join(KINDS))
+    check(weights in WEIGHT_SETS, "weights", weights, "one of " + ", ".join(WEIGHT_SETS))
+    return _impedance(kind, weights, float(rate_hz), p)
+
+
+@lru_cache(maxsize=16)
+def _impedance(kind: str, weights: str, rate_hz: float, p: SEAParams) -> ImpedanceLaw:
+    from .design import IMPEDANCE_SPECS, design_impedance, runtime_ss
+    from .design.impedance import pid_impedance_controller
+
+    spec = IMPEDANCE_SPECS[weights]
+    if kind == "pid":
+        ss = pid_impedance_controller(spec, 1.0 / rate_hz)
+    else:
+        ss = runtime_ss(design_impedance(p, weights, int(rate_hz), analyse=False))
+    return ImpedanceLaw(kind, weights, rate_hz, ss, spec)

@@ -14,46 +14,12 @@ import numpy as np
 
 from .params import SEAParams
 
-__all__ = ["plant_eq5", "plant_free_load", "sampled_force_loop", "sampled_impedance_loop", "predict"]
+__all__ = ["plant_eq5", "sampled_force_loop", "predict"]
 
 
 def plant_eq5(p: SEAParams) -> control.StateSpace:
     """Eq. 5 as a state space, input F_m + w [N], output F_l [N]."""
     return control.ss(control.tf([p.k_s], [p.m_m, p.b_m, p.k_s]))
-
-
-def plant_free_load(p: SEAParams) -> control.StateSpace:
-    """Eq. 1-2 with a moving load: input F_m + w [N], outputs (x_l [m], F_l [N]).
-
-    States (x_m, v_m, x_l, v_l). The load mass is the end-effector plus ``p.load_mass``, tied to
-    ground by the environment ``p.env_stiffness`` and ``p.env_damping`` (seasim's assumptions; the
-    bench's free-load model is the same chain, see ``models/sea_bench/README.md``).
-    """
-    m, b, k = p.m_m, p.b_m, p.k_s
-    ml = p.ee_mass + p.load_mass
-    ke, be = p.env_stiffness, p.env_damping
-    A = [[0, 1, 0, 0], [-k / m, -b / m, k / m, 0], [0, 0, 0, 1], [k / ml, 0, -(k + ke) / ml, -be / ml]]
-    B = [[0], [1 / m], [0], [0]]
-    C = [[0, 0, 1, 0], [k, 0, -k, 0]]
-    return control.ss(A, B, C, [[0], [0]])
-
-
-def sampled_impedance_loop(p: SEAParams, controller: control.StateSpace, delay_samples: int = 1,
-                           plant: control.StateSpace | None = None) -> control.StateSpace:
-    """Discrete closed loop from ``(x_ref, w)`` to ``(x_l, F_l, F_m)`` for an impedance controller.
-
-    ``controller`` has the runtime's inputs ``(x_ref, x_l, F_l)`` and output F_m; the plant is
-    :func:`plant_free_load` (or ``plant``) under a zero-order hold at the controller's sample time.
-    """
-    dt = controller.dt
-    plant = plant if plant is not None else plant_free_load(p)
-    Gd = control.c2d(plant, dt, "zoh")
-    G = control.ss(Gd.A, Gd.B, Gd.C, Gd.D, dt, inputs=["u_tot"], outputs=["x_l", "F_l"], name="plant")
-    K = control.ss(controller.A, controller.B, controller.C, controller.D, dt,
-                   inputs=["x_ref", "x_l", "F_l"], outputs=["u"], name="controller")
-    return control.interconnect([G, K, _delay(dt, delay_samples), _sum(dt)], inplist=["x_ref", "w"],
-                                outlist=["x_l", "F_l", "F_m"], inputs=["x_ref", "w"],
-                                outputs=["x_l", "F_l", "F_m"], dt=dt)
 
 
 def _delay(dt: float, delay_samples: int) -> control.StateSpace:
@@ -92,14 +58,13 @@ def sampled_force_loop(p: SEAParams, controller: control.StateSpace, delay_sampl
 def predict(loop: control.StateSpace, ref: np.ndarray, w: np.ndarray | None = None) -> dict:
     """Simulate a sampled loop on sample sequences (reference, disturbance).
 
-    Returns ``t_s`` and one array per loop output, named ``<output>_<unit>`` (``F_l_N``, ``F_m_N``,
-    and ``x_l_m`` for an impedance loop).
+    Returns ``t_s`` and one array per loop output, named ``<output>_<unit>`` (``F_l_N``, ``F_m_N``).
     """
     ref = np.asarray(ref, float)
     w = np.zeros_like(ref) if w is None else np.asarray(w, float)
     t = np.arange(len(ref)) * loop.dt
     res = control.forced_response(loop, t, np.vstack([ref, w]))
-    units = {"F_l": "N", "F_m": "N", "x_l": "m"}
+    units = {"F_l": "N", "F_m": "N"}
     out = {"t_s": t}
     for i, name in enumerate(loop.output_labels):
         out[f"{name}_{units[name]}"] = res.outputs[i]

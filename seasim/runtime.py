@@ -77,12 +77,17 @@ class SEAChannels:
     f_max: np.ndarray
 
     @classmethod
-    def from_model(cls, model: mujoco.MjModel, names=("sea",), prefixes=("",)) -> "SEAChannels":
+    def from_model(cls, model: mujoco.MjModel, names=("sea",), prefixes=("",),
+                   disturbance: str = "disturbance") -> "SEAChannels":
+        """Find the SEAs; ``disturbance`` names the actuator the disturbance w drives: ``"disturbance"``
+        (a force at the plant input, on the nut) or, on the bench, ``"load_force"`` (on the load)."""
+        check(disturbance in ("disturbance", "load_force"), "disturbance", disturbance,
+              "'disturbance' (at the plant input) or 'load_force' (on the load)")
         motors, dists, ks, fmax = [], [], [], []
         for prefix in prefixes:
             motor = _id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + "motor")
             motors.append(motor)
-            dists.append(_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + "disturbance"))
+            dists.append(_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + disturbance))
             spring = _id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + "spring")
             ks.append(model.jnt_stiffness[spring])
             fmax.append(model.actuator_ctrlrange[motor, 1])
@@ -393,7 +398,9 @@ class ControlLoop:
         instant (which the loop skips, as an intermediate state) is accounted for.
         """
         m, d, st = self.model, self.data, self._state
-        if not self._installed or self.sps == 1:
+        if not self._installed:
+            raise RuntimeError("ControlLoop.step() runs inside the loop's with block")
+        if self.sps == 1:
             mujoco.mj_step(m, d, nstep)
             return
         cb, h, tol, rk4 = self._callback, self.h, self.tol, self.rk4

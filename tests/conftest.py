@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+import seasim  # noqa: F401  (first: sets MUJOCO_GL for headless rendering before mujoco is imported)
+
 ROOT = Path(__file__).resolve().parent.parent
 
 

@@ -5,6 +5,7 @@ No timing assertions: the speed targets are checked by ``seasim bench`` on a qui
 
 import json
 
+import seasim  # noqa: F401  (first: it picks MUJOCO_GL before mujoco is imported)
 import mujoco
 import numpy as np
 import pytest
@@ -120,7 +121,9 @@ def test_renderer_forward_calls_and_other_data_never_advance_the_loop():
             for _ in range(2):
                 mujoco.mj_forward(m, d)
             mujoco.mj_step(m, other, 3)           # another simulation in the same process
-    assert loop.updates == 200
+    # the forward calls at t = 0.1 s are the first callback at sample 200 (the committed state),
+    # which the next mj_step would otherwise have run: one more update, the same 200 before it
+    assert plain.updates == 200 and loop.updates == 201
     for name in plain.trace().columns:
         assert loop.trace()[name].tobytes() == plain.trace()[name].tobytes(), name
     assert not np.any(other.ctrl)

@@ -38,12 +38,12 @@ def _unnamed(m):
 @pytest.mark.parametrize("integrator", ["implicitfast", "Euler", "RK4"])
 def test_bench_loads_and_steps(load, integrator):
     m = load_bench(opts=BenchOptions(load=load, integrator=integrator))
-    _step_without_warnings(m, ctrl=[50.0, 0.0])
+    _step_without_warnings(m, ctrl=[50.0, 0.0, 0.0])
 
 
 def test_committed_files_load_and_step():
     m = mujoco.MjModel.from_xml_path(str(BENCH_DIR / "scene.xml"))
-    _step_without_warnings(m, ctrl=[50.0, 0.0])
+    _step_without_warnings(m, ctrl=[50.0, 0.0, 0.0])
     mujoco.MjModel.from_xml_path(str(BENCH_DIR / "sea_bench.xml"))
 
 
@@ -66,7 +66,7 @@ def test_sensor_names_follow_joint_quantity():
 
 def test_fixture_holds_the_load():
     # paper x_l = 0: with the weld on, a 500 N motor force moves the end-effector by < 1 um
-    d = _step_without_warnings(load_bench(), seconds=0.5, ctrl=[500.0, 0.0])
+    d = _step_without_warnings(load_bench(), seconds=0.5, ctrl=[500.0, 0.0, 0.0])
     assert abs(d.sensor("ee_pos").data[0]) < 1e-6
-    d = _step_without_warnings(load_bench(opts=BenchOptions(load="free")), seconds=0.05, ctrl=[500.0, 0.0])
+    d = _step_without_warnings(load_bench(opts=BenchOptions(load="free")), seconds=0.05, ctrl=[500.0, 0.0, 0.0])
     assert d.sensor("ee_pos").data[0] > 1e-4

@@ -235,3 +235,13 @@ def test_journal_lines_are_json_rows(spec_file, tmp_path):
     assert header["fingerprint"] == load_spec(spec_file).fingerprint
     assert [json.loads(line)["index"] for line in lines[1:]] == [0, 1]
     assert os.path.getsize(journal_path(out)) > 0
+
+
+def test_step_study_runs_the_hinf_law(tmp_path):
+    pytest.importorskip("seasim.design")
+    spec = parse_spec({"scenario": "step", "samples": 1,
+                       "options": {"controller": "hinf", "duration_s": 0.1},
+                       "parameters": {"m": 1.5, "b": 0.5, "k": 1.5}})
+    result = run_sweep(spec, tmp_path / "h.csv", workers=1, progress=False)
+    row = result.rows[0]
+    assert row["status"] == "ok" and row["stable"] and 0 < row["rise_time_s"] < 0.1

@@ -132,6 +132,9 @@
     <!-- External disturbance w(t) at the plant input (paper section 5), a force on the nut, N.
          Not a motor: unlimited, and no controller writes it. -->
     <motor name="disturbance" joint="nut" gear="1"/>
+    <!-- External force on the load (x_l = x_m + q_s through the tendon "ee"), N: what pushes a free load
+         in impedance tests. Unlimited, written only by the scenario. -->
+    <motor name="load_force" tendon="ee" gear="1"/>
   </actuator>
 
   <sensor>

@@ -52,9 +52,17 @@ def is_stable(sys) -> bool:
 
 
 def hinf_norm(sys) -> float:
-    """||sys||_inf from :func:`control.norm` (slycot ab13dd); ``inf`` if unstable."""
+    """||sys||_inf; ``inf`` if unstable.
+
+    Continuous systems: :func:`control.norm` (slycot ab13dd). Discrete systems: the peak on a dense
+    grid (8000 log-spaced points from 1e-3 rad/s to Nyquist), because ab13dd returns inf for the
+    sampled loops' near-integrator poles at z = 1 - 1e-7.
+    """
     if not is_stable(sys):
         return math.inf
+    if control.isdtime(sys, strict=True):
+        w = np.logspace(-3, math.log10(math.pi / sys.dt), 8000)
+        return float(np.max(np.abs(np.squeeze(control.ss(sys)(np.exp(1j * w * sys.dt))))))
     return float(control.norm(control.ss(sys), "inf"))
 
 
@@ -121,18 +129,31 @@ def bandwidth(t_sys, dt: float | None = None, omega=None) -> float:
 
 
 def margins(l_sys) -> dict:
-    """Gain margin (dB), phase margin (deg) and their frequencies, from control.stability_margins."""
+    """Gain margin (dB), phase margin (deg) and their frequencies, from control.stability_margins.
+
+    Loops of more than 6 states are evaluated with python-control's ``frd`` method on a dense grid
+    (5000 points, 1e-3 rad/s to 1e7 rad/s or Nyquist): its polynomial method overflows or silently
+    finds no crossover on the 12-state impedance loops (measured). ``epsw`` keeps an integrator's
+    phase at omega -> 0 from counting as a crossover.
+    """
+    l_sys = control.ss(l_sys)
     with warnings.catch_warnings():  # discrete loops: python-control notes its switch to the frd method
         warnings.simplefilter("ignore", UserWarning)
-        # epsw: an integrator's phase at omega -> 0 is not a crossover (python-control reports one at 0)
-        gm, pm, _sm, wpc, wgc, _wms = control.stability_margins(l_sys, epsw=1e-6)
+        warnings.simplefilter("ignore", RuntimeWarning)
+        if l_sys.nstates > 6:
+            dt = l_sys.dt if control.isdtime(l_sys, strict=True) else None
+            top = math.log10(0.999 * math.pi / dt) if dt else 7.0
+            data = control.frd(l_sys, np.logspace(-3, top, 5000))
+        else:
+            data = l_sys
+        gm, pm, _sm, wpc, wgc, _wms = control.stability_margins(data, epsw=1e-6)
     gm_db = 20.0 * math.log10(gm) if (gm is not None and math.isfinite(gm) and gm > 0) else math.inf
     return {"gain_margin_db": gm_db, "phase_margin_deg": float(pm) if math.isfinite(pm) else math.inf,
             "w_phase_crossover": float(wpc) if math.isfinite(wpc) else math.nan,
             "w_gain_crossover": float(wgc) if math.isfinite(wgc) else math.nan}
 
 
-def _step(sys, tend, dt, n=4001):
+def _step(sys, tend, dt, n=2001):
     t = np.arange(0.0, tend, dt) if dt else np.linspace(0.0, tend, n)
     r = control.step_response(sys, t)
     return t, np.squeeze(np.asarray(r.outputs, dtype=float))
@@ -142,7 +163,8 @@ def step_metrics(t_sys, dt: float | None = None, bw: float | None = None) -> dic
     """Overshoot (%), 10-90 % rise time and 2 % settling time (s) of the unit step response.
 
     The final value is the DC gain (so a slow tail counts). Two windows: ``40/bandwidth`` for the
-    rise and ``6/|slowest pole|`` (capped at 20 s, 20000 samples when discrete) for late peaks.
+    rise and ``6/|slowest pole|`` (capped at 20 s; discrete: at most 3000 and 6000 samples) for
+    late peaks.
     """
     yf = float(np.real(np.squeeze(control.dcgain(t_sys))))
     bw = bandwidth(t_sys, dt) if bw is None else bw
@@ -154,8 +176,8 @@ def step_metrics(t_sys, dt: float | None = None, bw: float | None = None) -> dic
     t_fast = min(max(40.0 / bw, 0.02), 2.0)
     t_slow = min(max(6.0 / max(slow, 1e-6), t_fast), 20.0)
     if dt:
-        t_fast = max(t_fast, 200 * dt)
-        t_slow = min(t_slow, 20000 * dt)
+        t_fast = min(max(t_fast, 200 * dt), 3000 * dt)
+        t_slow = min(max(t_slow, t_fast), 6000 * dt)
     t1, y1 = _step(t_sys, t_fast, dt)
     t2, y2 = _step(t_sys, t_slow, dt)
     peak = max(float(y1.max()), float(y2.max()))
@@ -169,14 +191,19 @@ def step_metrics(t_sys, dt: float | None = None, bw: float | None = None) -> dic
             "final_value": yf, "peak": peak}
 
 
-def disturbance_metrics(gs_sys, dt: float | None = None) -> dict:
+def disturbance_metrics(gs_sys, dt: float | None = None, simulate: bool | None = None) -> dict:
     """Input disturbance -> output: |GS(j 2)| and the peak response to the paper's w(t).
 
-    ``gs_sys`` maps the disturbance added to the motor force [N] to the regulated output.
+    ``gs_sys`` maps the disturbance added to the motor force [N] to the regulated output. The
+    response is simulated on a 5 ms grid (exact for the piecewise-linear input; w(t) is a 2 rad/s
+    signal) for continuous systems; discrete ones are only simulated if ``simulate`` (slow:
+    10 s at the control rate), else ``peak_response`` is None.
     """
     d = DISTURBANCE
     h = np.squeeze(control.ss(gs_sys)(np.exp(1j * d["omega"] * dt) if dt else 1j * d["omega"]))
-    step = dt if dt else 1e-3
+    if dt and not simulate:
+        return {"gain_at_2rad_s": float(abs(h)), "peak_response": None}
+    step = dt if dt else 5e-3
     t = np.arange(0.0, d["duration"], step)
     w = d["amplitude"] * np.exp(-(t - d["t_f"]) ** 2 / (2 * d["sigma"] ** 2)) * np.sin(d["omega"] * t)
     y = np.squeeze(control.forced_response(gs_sys, t, w).outputs)

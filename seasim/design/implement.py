@@ -12,10 +12,12 @@ central controller). Two steps make them implementable:
 2. **Discretisation** (:func:`discretize`): Tustin (bilinear) at the control rate,
    ``control.c2d(K, dt, 'tustin')``. Chosen because it maps the stable region onto the unit disc
    (a stable K stays stable), keeps the DC gain exactly and matches K(jw) to second order in
-   wT near crossover. ZOH of a *controller* would add its own half-sample delay and a DC-exact
-   but phase-poorer fit; matched pole-zero is fragile with the near-integrator. Poles beyond
-   Nyquist are what Tustin handles worst (a 1e9 rad/s pole lands at z ~ -1, a barely damped
-   Nyquist oscillation) - which is why reduction comes first.
+   wT near crossover. ZOH of a *controller* adds its own half-sample lag: measured on the
+   sampled-data loops (order 3, one-sample delay) it moved the bandwidth 1.5-2x as far as Tustin
+   did (paper weights at 2.5 kHz: +8.3 % against +4.6 %; tuned at 10 kHz: +6.3 % against
+   +4.6 %). python-control's c2d offers matched pole-zero only for transfer functions. Poles
+   beyond Nyquist are what Tustin handles worst (a 1e9 rad/s pole lands at z ~ -1, a barely
+   damped Nyquist oscillation) - which is why reduction comes first.
 
 :func:`implementation_check` then compares the sampled-data loop (ZOH plant, discrete K, a
 one-sample computation delay) with the continuous design and over the +-50 % corners.
@@ -26,10 +28,9 @@ from __future__ import annotations
 import math
 
 import control
-import numpy as np
 
 from ..errors import check
-from .analysis import bandwidth, is_stable, sampled_loop, step_metrics
+from .analysis import bandwidth, hinf_norm, is_stable, sampled_loop, step_metrics
 
 __all__ = ["PHYSICS_RATE_HZ", "CONTROL_RATES_HZ", "DISCRETISATION_METHOD", "TOLERANCE",
            "check_rate", "reduce_controller", "discretize", "implementation_check", "implementation_table"]
@@ -44,15 +45,16 @@ DISCRETISATION_METHOD = "tustin"
 """Controller discretisation method (see module docstring)."""
 
 TOLERANCE = 0.05
-"""Sampled-data acceptance: bandwidth within 5 % (relative) and step overshoot within 5
-percentage points (i.e. the step peak within 5 % of the final value) of the continuous loop."""
+"""Sampled-data acceptance: bandwidth within 5 % (relative), step overshoot within 5 percentage
+points (i.e. the step peak within 5 % of the final value) and peak sensitivity ||S||inf (the
+inverse of the stability margin min|1 + L|) at most 5 % above the continuous loop's."""
 
 
-def check_rate(rate_hz) -> float:
-    """Validate a control rate: a positive integer number of Hz dividing 10 kHz."""
+def check_rate(rate_hz, field: str = "rate_hz") -> float:
+    """Validate a control rate: a positive integer number of Hz dividing 10 kHz (``field`` names it)."""
     ok = isinstance(rate_hz, (int, float)) and not isinstance(rate_hz, bool) and math.isfinite(rate_hz)
     ok = ok and rate_hz >= 100 and float(rate_hz).is_integer() and PHYSICS_RATE_HZ % int(rate_hz) == 0
-    check(ok, "rate_hz", rate_hz, "a rate in Hz that divides the 10 kHz physics rate and is >= 100 "
+    check(ok, field, rate_hz, "a rate in Hz that divides the 10 kHz physics rate and is >= 100 "
           "(e.g. " + ", ".join(str(r) for r in CONTROL_RATES_HZ) + ")")
     return float(rate_hz)
 
@@ -69,13 +71,14 @@ def reduce_controller(k, order: int) -> control.StateSpace:
 
 def discretize(k, dt: float, method: str = DISCRETISATION_METHOD) -> control.StateSpace:
     """``control.c2d(k, dt, method)``; Tustin by default."""
-    check(method in ("tustin", "zoh", "foh", "matched", "backward_diff", "euler"), "method", method,
-          "one of tustin, zoh, foh, matched, backward_diff, euler")
+    check(method in ("tustin", "zoh", "foh", "backward_diff", "euler"), "method", method,
+          "one of tustin, zoh, foh, backward_diff, euler")
     return control.c2d(control.ss(k), dt, method)
 
 
 def implementation_check(g, k_disc, dt: float, reference: dict, corner_plants=(),
-                         delay_samples: int = 1, tol: float = TOLERANCE, _zoh=None) -> dict:
+                         delay_samples: int = 1, tol: float = TOLERANCE, _zoh=None,
+                         skip_corners_if_failing: bool = False) -> dict:
     """Sampled-data loop of plant ``g`` with ``k_disc`` (on e = r - y) against the continuous design.
 
     Parameters
@@ -85,31 +88,44 @@ def implementation_check(g, k_disc, dt: float, reference: dict, corner_plants=()
     k_disc : control.StateSpace
         Discrete controller from e to F_m.
     reference : dict
-        Continuous-loop ``bandwidth_rad_s`` and ``overshoot_pct``.
+        Continuous-loop ``bandwidth_rad_s``, ``overshoot_pct`` and (optional) ``hinf_norm_S``.
     corner_plants : sequence of (label, LTI)
         Plants whose sampled-data loops must be stable too.
 
     Returns
     -------
     dict
-        Discrete bandwidth, overshoot, their errors, stability and ``passes``.
+        Discrete bandwidth, overshoot, their errors, stability and ``passes``. With
+        ``skip_corners_if_failing`` a loop that already fails on its bandwidth gets no overshoot
+        and one that fails nominally no corner check (None), since neither could change the verdict.
     """
     zoh = _zoh or {}
     loops = sampled_loop(g, k_disc, dt, delay_samples, zoh.get(None))
     stable = is_stable(loops["T"])
     out = {"rate_hz": 1.0 / dt, "delay_samples": delay_samples, "stable": stable,
-           "bandwidth_rad_s": math.nan, "overshoot_pct": math.nan}
+           "bandwidth_rad_s": math.nan, "overshoot_pct": math.nan, "hinf_norm_S": math.inf}
     if stable:
         out["bandwidth_rad_s"] = bandwidth(loops["T"], dt)
-        out["overshoot_pct"] = step_metrics(loops["T"], dt, out["bandwidth_rad_s"])["overshoot_pct"]
+        bw_ok = abs(out["bandwidth_rad_s"] / reference["bandwidth_rad_s"] - 1.0) <= tol
+        if bw_ok or not skip_corners_if_failing:
+            out["overshoot_pct"] = step_metrics(loops["T"], dt, out["bandwidth_rad_s"])["overshoot_pct"]
+            out["hinf_norm_S"] = hinf_norm(loops["S"])
     out["bandwidth_error"] = out["bandwidth_rad_s"] / reference["bandwidth_rad_s"] - 1.0
     out["overshoot_error_pct_points"] = out["overshoot_pct"] - reference["overshoot_pct"]
-    unstable = [label for label, gc in corner_plants
-                if not is_stable(sampled_loop(gc, k_disc, dt, delay_samples, zoh.get(label))["T"])]
-    out["corners_unstable"] = unstable
-    out["corners_stable"] = not unstable
-    out["passes"] = bool(stable and not unstable and abs(out["bandwidth_error"]) <= tol
-                         and abs(out["overshoot_error_pct_points"]) <= 100.0 * tol)
+    s_ref = reference.get("hinf_norm_S")
+    out["S_peak_error"] = out["hinf_norm_S"] / s_ref - 1.0 if s_ref else math.nan
+    nominal_ok = bool(stable and abs(out["bandwidth_error"]) <= tol
+                      and abs(out["overshoot_error_pct_points"]) <= 100.0 * tol  # NaN compares False
+                      and (not s_ref or out["S_peak_error"] <= tol))
+    if nominal_ok or not skip_corners_if_failing:
+        unstable = [label for label, gc in corner_plants
+                    if not is_stable(sampled_loop(gc, k_disc, dt, delay_samples, zoh.get(label))["T"])]
+        out["corners_unstable"] = unstable
+        out["corners_stable"] = not unstable
+    else:  # already failing: the corners would not change the verdict
+        out["corners_unstable"] = None
+        out["corners_stable"] = None
+    out["passes"] = bool(nominal_ok and out["corners_stable"])
     return out
 
 
@@ -131,7 +147,8 @@ def implementation_table(g, k_cont, reference: dict, rates=CONTROL_RATES_HZ, ord
         zoh[None] = control.c2d(control.ss(g), 1.0 / rate, "zoh")
         for r in orders:
             kd = discretize(reduced[r], 1.0 / rate, method)
-            row = implementation_check(g, kd, 1.0 / rate, reference, corner_plants, delay_samples, _zoh=zoh)
+            row = implementation_check(g, kd, 1.0 / rate, reference, corner_plants, delay_samples, _zoh=zoh,
+                                       skip_corners_if_failing=True)
             row["order"] = r
             rows.append(row)
             if row["passes"] and min_order_at[rate] is None:

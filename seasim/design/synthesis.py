@@ -22,6 +22,7 @@ import control
 import numpy as np
 
 from ..errors import SeasimError
+from .blas import single_threaded
 
 __all__ = ["HinfResult", "InfeasibleDesign", "synthesize", "fixed_gamma", "bisect_gamma", "closed_loop"]
 
@@ -129,6 +130,7 @@ def bisect_gamma(plant: control.StateSpace, nmeas: int = 1, ncon: int = 1, *, rt
     return HinfResult(k_hi, gamma, "bisection", tries)
 
 
+@single_threaded
 def synthesize(plant: control.StateSpace, nmeas: int = 1, ncon: int = 1, *, method: str = "auto",
                rtol: float = 1e-3) -> HinfResult:
     """H-infinity controller for ``plant`` (inputs ``[w, u]``, outputs ``[z, y]``).

@@ -146,7 +146,13 @@ TUNED_WEIGHTS = Weights(ms_db=6.0, wb=300.0, eps=1e-4, mu_db=50.0, wbc=1e4, eps1
 
 TUNED_IMPEDANCE_WEIGHTS = Weights(ms_db=6.0, wb=30.0, eps=1e-4, mu_db=60.0, wbc=1e4, eps1=0.01, w_d=1.0,
                                   name="tuned").validate()
-"""seasim's impedance-control weights (position error in mm, force in N), NOT the paper's."""
+"""seasim's impedance-control weights (position error in mm, force in N), NOT the paper's.
+
+Rendering K_v = 60 N/mm through a 78.9 N/mm spring needs a position loop of several hundred N/mm
+well past Z's corner (60 rad/s): ``M_u = 60 dB`` (|KS| <= 1000 N/mm), |S| <= 2 above
+``w_b / M_s = 15 rad/s``, near-integral action (``eps = 1e-4``). Table 1's 50 dB / 600 rad/s form
+asks for ~2 rad/s and leaves |K(0)| far below the ~3.4 K_v that a 3 dB fit needs.
+"""
 
 WEIGHT_SETS = {"paper": PAPER_WEIGHTS, "tuned": TUNED_WEIGHTS}
 """Force-control weight sets by name."""

@@ -20,10 +20,12 @@ What is measured (keys of :data:`KEYS`):
 - ``ctrl_update_us_1`` / ``ctrl_update_us_6``: one complete control update at a sample instant
   (sensors -> force controller -> saturation -> ``d.ctrl`` -> log) on the bench (1 SEA) and the
   exo (6 SEAs), physics frozen;
-- ``design_s``: design time of the H-infinity force and impedance controllers;
+- ``design_s``: CPU seconds to design the H-infinity force and impedance controllers
+  (``design_force`` + ``design_impedance``, paper weights, 2 kHz, without their reports);
 - ``sweep_runs_per_s_1`` / ``_2``, ``sweep_efficiency_2``: a 64-sample Monte Carlo of the
   ``step`` study (m, b, k uniform in [0.5, 1.5]) through :func:`seasim.sweep.run_many` with 1
-  and 2 workers, pool start-up included; efficiency = (rate_2 / rate_1) / 2;
+  and 2 workers, pool start-up included; efficiency = (rate_2 / rate_1) / 2, median of 5
+  interleaved pairs; ``extra`` has the share of the CPUs the sweep got and its CPU per run;
 - ``render_fps_640x480``: off-screen frames per second of the bench scene at 640x480.
 
 Parts that need something seasim does not have yet (the exo model, the H-infinity design) are
@@ -60,12 +62,27 @@ DEFAULT_RATE_HZ = 2000.0
 STEP_N = 10.0
 
 
+def _hinf_ss(rate_hz: float):
+    """The H-infinity force law (paper weights) at ``rate_hz``, designed once per process."""
+    key = float(rate_hz)
+    if key not in _HINF_CACHE:
+        from ..design import design_force, runtime_ss
+        from ..params import PAPER_SEA
+
+        _HINF_CACHE[key] = runtime_ss(design_force(PAPER_SEA, "paper", key, analyse=False))
+    return _HINF_CACHE[key]
+
+
+_HINF_CACHE: dict = {}
+
+
 def _force_controller(n: int, f_max, rate_hz: float, notes: list):
     """The default force controller for ``n`` SEAs: the H-infinity law if designed, else the PID."""
     try:
-        from ..controllers import force_law
-        law = force_law("hinf", "paper", rate_hz)
-        return law.runtime(n, f_max), "H-infinity (paper weights)"
+        from ..runtime import LinearController
+
+        ss = _hinf_ss(rate_hz)
+        return LinearController(ss, ("F_ref", "F_l"), n), f"H-infinity (paper weights, {ss.nstates} states)"
     except Exception as exc:  # the design package is not there yet, or cannot design
         note = f"force controller: the paper's PID (H-infinity design unavailable: {type(exc).__name__}: {exc})"
         if note not in notes:
@@ -168,7 +185,8 @@ def _update_us(m, channels, controller, refs, rate_hz: float, count: int) -> flo
 
 
 # --------------------------------------------------------------------------- design, sweep, render
-def _design_s(notes: list, repeats: int):
+def _design_s(notes: list, repeats: int, extra: dict):
+    """CPU seconds to design the force and the impedance controller (median of ``repeats``)."""
     try:
         from ..design import design_force, design_impedance
     except ImportError as exc:
@@ -176,25 +194,46 @@ def _design_s(notes: list, repeats: int):
         return None
     from ..params import PAPER_SEA
 
-    times = []
+    def timed(fn, **kw):
+        t = time.thread_time()
+        d = fn(PAPER_SEA, "paper", DEFAULT_RATE_HZ, analyse=False, **kw)
+        return time.thread_time() - t, d
+
+    force, imp, fixed = [], [], []
     for _ in range(repeats):
-        t = time.perf_counter()
-        design_force(PAPER_SEA, "paper", DEFAULT_RATE_HZ)
-        design_impedance(PAPER_SEA, "paper", DEFAULT_RATE_HZ)
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
+        tf, df = timed(design_force)
+        ti, di = timed(design_impedance)
+        force.append(tf)
+        imp.append(ti)
+        fixed.append(timed(design_force, order=df.k_discrete.nstates)[0]
+                     + timed(design_impedance, order=di.k_discrete.nstates)[0])
+    extra.update({"design_force_s": statistics.median(force), "design_impedance_s": statistics.median(imp),
+                  "design_fixed_order_s": statistics.median(fixed)})
+    notes.append("design_s: design_force + design_impedance (paper weights, 2 kHz, analyse=False: the "
+                 "controllers without their report), automatic order selection; design_fixed_order_s: the "
+                 "same with the order given (the order selection's re-analysis of each candidate is most of the time)")
+    return statistics.median(f + i for f, i in zip(force, imp))
 
 
-def _sweep(samples: int, duration_s: float, notes: list, repeats: int = 1):
+def _cpu_s() -> float:
+    """CPU seconds of this process and its finished children (pool workers are joined)."""
+    import resource
+
+    own, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def _sweep(samples: int, duration_s: float, notes: list, extra: dict, repeats: int = 1, hinf: bool = True):
     from ..sweep import parse_spec, run_many, run_row
 
     controller = "pid"
-    try:
-        from ..controllers import force_law
-        force_law("hinf", "paper", DEFAULT_RATE_HZ)
-        controller = "hinf"
-    except Exception:
-        pass
+    if hinf:
+        try:
+            from ..controllers import force_law
+            force_law("hinf", "paper", DEFAULT_RATE_HZ)     # designed here, inherited by the workers
+            controller = "hinf"
+        except Exception as exc:
+            notes.append(f"sweep: the PID (H-infinity law unavailable: {type(exc).__name__}: {exc})")
     uniform = {"distribution": "uniform", "low": 0.5, "high": 1.5}
     spec = parse_spec({"scenario": "step", "seed": 1, "samples": samples,
                        "options": {"controller": controller, "duration_s": duration_s},
@@ -202,21 +241,29 @@ def _sweep(samples: int, duration_s: float, notes: list, repeats: int = 1):
     tasks = [(spec.scenario, {p: r[p] for p in spec.parameter_names}, spec.options, spec.metrics)
              for r in spec.rows()]
     run_row(tasks[0])                                 # imports and caches, before any fork
-    pairs, results = [], []
+    pairs, results, acct = [], [], {1: [], 2: []}
     for _ in range(repeats):                          # interleaved (1 worker, 2 workers) pairs
         rates = []
         for workers in (1, 2):
-            t = time.perf_counter()
+            c0, t = _cpu_s(), time.perf_counter()
             results.append(run_many(run_row, tasks, workers=workers, progress=False))
-            rates.append(len(tasks) / (time.perf_counter() - t))
+            wall, cpu = time.perf_counter() - t, _cpu_s() - c0
+            rates.append(len(tasks) / wall)
+            acct[workers].append((cpu / (workers * wall), cpu / len(tasks)))
         pairs.append(rates)
+    for w in (1, 2):       # the share of its CPUs the sweep got, and the CPU seconds per run
+        extra[f"sweep_cpu_share_{w}"] = statistics.median(a for a, _ in acct[w])
+        extra[f"sweep_cpu_s_per_run_{w}"] = statistics.median(b for _, b in acct[w])
     if any(_rows_differ(results[0], r) for r in results[1:]):
         notes.append("sweep: the rows with 1 and 2 workers differ (they must not)")
     cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     if (cpus or 1) < 2:
         notes.append(f"sweep: this process may use {cpus} CPU: 2 workers cannot run in parallel")
     notes.append(f"sweep: {samples} runs of {duration_s:g} s simulated, step study with the "
-                 f"{'H-infinity law' if controller == 'hinf' else 'PID'}, m, b, k uniform in [0.5, 1.5]")
+                 f"{'H-infinity law' if controller == 'hinf' else 'PID'}, m, b, k uniform in [0.5, 1.5]; "
+                 "extra.sweep_cpu_share_W is the share of its W CPUs the sweep's processes got (below 1: other "
+                 "processes had the cores), extra.sweep_cpu_s_per_run_W the CPU seconds per run; "
+                 "efficiency ~ (share_2 / share_1) * (cpu_per_run_1 / cpu_per_run_2)")
     if repeats > 1:
         notes.append(f"sweep: medians of {repeats} interleaved (1 worker, 2 workers) pairs")
     return (statistics.median(p[0] for p in pairs), statistics.median(p[1] for p in pairs),
@@ -319,11 +366,12 @@ def run_bench(quick: bool = False, progress=None) -> dict:
                                              300 if quick else 20000)
 
     say("design")
-    out["design_s"] = _design_s(notes, 1 if quick else 5)
+    extra: dict = {}
+    out["design_s"] = _design_s(notes, 1 if quick else 5, extra)
 
     say("sweep: 1 and 2 workers")
     out["sweep_runs_per_s_1"], out["sweep_runs_per_s_2"], out["sweep_efficiency_2"] = _sweep(
-        4 if quick else 64, 0.05 if quick else 0.4, notes, 1 if quick else 3)
+        4 if quick else 64, 0.05 if quick else 0.4, notes, extra, 1 if quick else 5, hinf=not quick)
 
     say("render")
     out["render_fps_640x480"] = _render_fps(3 if quick else 60, notes)
@@ -335,6 +383,7 @@ def run_bench(quick: bool = False, progress=None) -> dict:
         targets[key] = {"target": f"{op} {limit:g}", "value": value, "met": met}
     out["targets"] = targets
     out["wall_clock"] = wall
+    out["extra"] = extra
     out["load_average"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None
     out["notes"] = notes
     out["quick"] = quick

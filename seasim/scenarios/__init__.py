@@ -22,8 +22,8 @@ from ..trace import Trace
 __all__ = ["Scenario", "ScenarioResult", "SCENARIO_MODULES", "get", "names", "run_scenario", "main",
            "common_arguments"]
 
-SCENARIO_MODULES = ("pid_step", "step_uncertainty", "closed_loop_bode", "force_disturbance", "exo_gait",
-                    "exo_disturbance", "exo_transparency")
+SCENARIO_MODULES = ("pid_step", "step_uncertainty", "closed_loop_bode", "force_disturbance",
+                    "impedance_trapezoid", "impedance_zero_ref", "exo_gait", "exo_disturbance", "exo_transparency")
 """Modules of this package that define a scenario, in listing order."""
 
 

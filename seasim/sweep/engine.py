@@ -58,10 +58,10 @@ def _progress(total: int, progress: bool, desc: str):
 
 
 def _pool_context():
-    """``fork`` where the platform has it (workers inherit the imported modules: no start-up
-    import), else ``spawn``."""
-    methods = multiprocessing.get_all_start_methods()
-    return multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    """``fork`` on Linux (workers inherit the imported modules and what the parent computed: no
+    start-up import), else ``spawn`` (macOS's system libraries are not fork-safe)."""
+    fork = sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("fork" if fork else "spawn")
 
 
 def run_many(func: Callable[[Any], Any], tasks: Iterable, workers: int | None = None, dask=None,
@@ -106,6 +106,8 @@ def run_many(func: Callable[[Any], Any], tasks: Iterable, workers: int | None = 
     if workers is not None:
         check(isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1, "workers", workers,
               "an integer >= 1")
+    if not tasks:
+        return []
     if dask is not None:
         return _run_dask(func, tasks, dask, workers, progress, desc, on_result)
     workers = default_workers() if workers is None else workers
@@ -156,7 +158,7 @@ def _run_dask(func, tasks, dask, workers, progress, desc, on_result) -> list:
             client = Client(cluster)
         else:
             try:
-                client = Client(dask, timeout="30s")
+                client = Client(dask, timeout="10s")
             except (OSError, TimeoutError) as exc:
                 raise SeasimError("dask", dask, f"the address of a running Dask scheduler ({exc})") from None
         own = True

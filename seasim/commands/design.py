@@ -1,0 +1,94 @@
+"""``seasim design force|impedance``: design an H-infinity controller and print its report.
+
+Options: ``--weights paper|tuned`` (Table 1 literally, or seasim's documented tuned set),
+``--rate HZ`` (control rate, must divide 10 kHz), ``--order N`` (implemented order; default the
+smallest that keeps the sampled-data loop within 5 %), ``--out FILE`` (controller file, JSON),
+``--json`` (the report as JSON on stdout), ``--plots DIR`` (Figures 5 and 7 as PNG).
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+__all__ = ["register", "run"]
+
+
+def register(sub) -> None:
+    """Add the ``design`` subcommand to the CLI's subparsers."""
+    from ..design.pipeline import DEFAULT_RATE_HZ
+    p = sub.add_parser("design", help="design an H-infinity force or impedance controller",
+                       description="Design the paper's H-infinity force or impedance controller "
+                                   "(weights -> augmented plant -> hinfsyn -> reduction -> Tustin) "
+                                   "and report it side by side with the PID baseline.")
+    p.add_argument("kind", choices=("force", "impedance"), help="controller to design")
+    p.add_argument("--weights", default="paper", choices=("paper", "tuned"),
+                   help="weight set: 'paper' (Table 1 literally) or 'tuned' (seasim's, see docs/design.md)")
+    p.add_argument("--rate", type=int, default=DEFAULT_RATE_HZ, metavar="HZ",
+                   help=f"control rate in Hz, dividing 10000 (default {DEFAULT_RATE_HZ})")
+    p.add_argument("--order", type=int, default=None, metavar="N",
+                   help="order of the implemented controller (default: smallest that keeps the result)")
+    p.add_argument("--out", default=None, metavar="FILE", help="write the controller file (JSON)")
+    p.add_argument("--json", action="store_true", help="print the design report as JSON")
+    p.add_argument("--plots", default=None, metavar="DIR", help="write Figures 5 and 7 (PNG) into DIR")
+    p.set_defaults(func=run)
+
+
+def _fmt(x, spec=".4g"):
+    return "inf" if x is None else format(x, spec)
+
+
+def _summary(r: dict) -> str:
+    pid = r["pid"]
+    lines = [f"{r['kind']} controller, weights '{r['weights']}': gamma = {r['gamma']:.4g}, "
+             f"order {r['order']} -> {r['order_reduced']} at {r['rate_hz']:g} Hz"]
+    rows = [("bandwidth [rad/s]", "bandwidth_rad_s"), ("||S||inf", "hinf_norm_S"), ("||KS||inf", "hinf_norm_KS"),
+            ("gain margin [dB]", "gain_margin_db"), ("phase margin [deg]", "phase_margin_deg"),
+            ("step overshoot [%]", "overshoot_pct"), ("weights met", "weights_met")]
+    if r["kind"] == "force":
+        rows.append(("disturbance peak [N]", "disturbance_peak_N"))
+    else:
+        rows.append(("Z fit up to [rad/s]", "z_fit_rad_s"))
+    lines.append(f"  {'':24s} {'H-inf':>12s} {'PID':>12s}")
+
+    def cell(m, key):
+        v = m.get(key)
+        if not m.get("stable", True) and key != "weights_met":
+            return "unstable"
+        return str(v) if isinstance(v, bool) else _fmt(v)
+    for label, key in rows:
+        lines.append(f"  {label:24s} {cell(r, key):>12s} {cell(pid, key):>12s}")
+    s = r["sampled"]
+    lines.append(f"  sampled ({s.get('rate_hz', r['rate_hz']):g} Hz, 1-sample delay): stable {s['stable']}, "
+                 f"bandwidth {_fmt(s.get('bandwidth_rad_s'))} rad/s, overshoot {_fmt(s.get('overshoot_pct'))} %")
+    imp = r.get("implementation", {})
+    lines.append(f"  minimum order {imp.get('min_order')}, minimum rate {imp.get('min_rate_hz')} Hz "
+                 f"(within {100 * imp.get('tolerance', 0.05):g} % of the continuous design)")
+    for name, c in r.get("paper_claims", {}).items():
+        lines.append(f"  claim {name}: {'holds' if c['holds'] else 'does NOT hold'}")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    """Handler: design, then print/write what the options ask for. Returns the exit code."""
+    from ..design.ctrlfile import save_controller
+    from ..design.pipeline import design
+    from ..design.plots import write_plots
+    from ..design.implement import check_rate
+    from ..params import PAPER_SEA
+
+    check_rate(args.rate, "--rate")
+    if args.order is not None and args.order < 1:
+        from ..errors import SeasimError
+        raise SeasimError("--order", args.order, "an integer >= 1")
+    d = design(args.kind, PAPER_SEA, args.weights, args.rate, order=args.order)
+    if args.out:
+        save_controller(d, args.out)
+    if args.plots:
+        for path in write_plots(d, args.plots):
+            print(f"wrote {path}", file=sys.stderr)
+    if args.json:
+        print(json.dumps(d.report, indent=2, allow_nan=False))
+    else:
+        print(_summary(d.report))
+    return 0

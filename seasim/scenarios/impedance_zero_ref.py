@@ -1,0 +1,27 @@
+"""``impedance_zero_ref`` (paper Figure 13): zero position reference, the disturbance kept; the
+end-effector should follow the trajectory x_d = sigma Z(s) F_l that the desired impedance generates
+from the measured force (about F/K_v).
+
+By default the disturbance acts on the load (an external force on the end-effector): only then is
+the measured force the disturbance force, as the paper's "proportional to the disturbance force by a
+factor of K_v" implies. With ``--disturbance-at input`` (on the nut, as section 5 prints it) a free
+load feels almost no force (F_l = m_L x_l''), the desired trajectory is ~0, and the test measures
+disturbance rejection instead.
+"""
+
+from __future__ import annotations
+
+from . import Scenario
+from ._impedance import add_impedance_options, run_case
+
+
+def add_arguments(parser) -> None:
+    add_impedance_options(parser, at_default="load")
+
+
+def run(options, out, observers=()):
+    return run_case(options, out, observers, "zero_ref", False, 13, "impedance control, zero position reference")
+
+
+SCENARIO = Scenario("impedance_zero_ref", "Figure 13: impedance control, zero reference, end-effector follows Z(s) F_l",
+                    add_arguments, run)
