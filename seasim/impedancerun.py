@@ -52,13 +52,13 @@ def run_impedance(law: ImpedanceLaw, x_ref: np.ndarray, w: np.ndarray | None = N
     t = np.arange(len(trace)) * dt
     zd = control.c2d(control.ss(impedance_tf(law.spec)), dt, "tustin")
     zf = control.forced_response(zd, t, trace["sea/F_l_N"]).outputs
-    trace.columns["sea/x_d_m"] = trace["sea/x_ref_m"] + law.spec.z_sign * np.ravel(zf)
+    trace.columns["sea/x_d_m"] = trace["sea/x_ref_m"] + law.spec.z_sign * np.array(zf, dtype=float).ravel()
     loop = impedance_closed_loop(p, law.ss, dt, delay)
     w_arr = np.zeros(len(x_ref)) if w is None else np.asarray(w, float)
     u = np.vstack([x_ref, w_arr if at == "load" else 0 * w_arr, w_arr if at == "input" else 0 * w_arr])
     res = control.forced_response(loop, t, u)
-    trace.columns["sea/x_l_lti_m"] = res.outputs[0]
-    trace.columns["sea/F_l_lti_N"] = res.outputs[1]
+    trace.columns["sea/x_l_lti_m"] = np.array(res.outputs[0], dtype=float)
+    trace.columns["sea/F_l_lti_N"] = np.array(res.outputs[1], dtype=float)
     return trace
 
 

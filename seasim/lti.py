@@ -67,5 +67,5 @@ def predict(loop: control.StateSpace, ref: np.ndarray, w: np.ndarray | None = No
     units = {"F_l": "N", "F_m": "N"}
     out = {"t_s": t}
     for i, name in enumerate(loop.output_labels):
-        out[f"{name}_{units[name]}"] = res.outputs[i]
+        out[f"{name}_{units[name]}"] = np.array(res.outputs[i], dtype=float)
     return out

@@ -76,12 +76,15 @@ def render(metrics: dict, weights: list[str], figures: dict[str, list[str]]) -> 
             if test in mW:
                 lines.append(f"| {label} | {_f(mW[test]['hinf'].get(key), scale)} | {_f(mW[test]['pid'].get(key), scale)} |")
         for case, c in mW.get("impedance", {}).items():
-            lines.append(f"| impedance {case}: RMS / peak error of x_l against x_ref + Z(s) F_l (mm) | "
-                         f"{_f(c['rms_error_mm'])} / {_f(c['peak_error_mm'])} | n/a |")
-        d = mW.get("design", {})
-        if d:
-            lines += ["", "Design: " + ", ".join(f"{k} = {_f(v) if isinstance(v, (int, float)) else v}"
-                                                 for k, v in d.items() if not isinstance(v, (dict, list))), ""]
+            pid = c.get("pid", {})
+            lines.append(f"| impedance {case} (disturbance at the {c.get('disturbance_at', '?')}): RMS / peak error of "
+                         f"x_l against x_ref + sigma Z(s) F_l (mm) | {_f(c['rms_error_mm'])} / {_f(c['peak_error_mm'])} | "
+                         f"{_f(pid.get('rms_error_mm'))} / {_f(pid.get('peak_error_mm'))} |")
+        for kind, d in mW.get("design", {}).items():
+            keys = ("gamma", "order", "order_reduced", "rate_hz", "hinf_norm_S", "hinf_norm_KS", "weights_met",
+                    "bandwidth_rad_s", "gain_margin_db", "phase_margin_deg", "min_rate_hz")
+            items = ", ".join(f"{k} = {_f(d[k]) if not isinstance(d[k], str) else d[k]}" for k in keys if k in d)
+            lines += ["", f"Design of the {kind} controller (`seasim design {kind} --weights {W}`): {items}."]
         lines += ["", "### Figures", ""]
         lines += [f"![{p}]({p})" for p in figures.get(W, [])]
         lines += ["", "### Physics against theory", "",

@@ -26,7 +26,8 @@ from .atomic import write_json, write_text
 from .claims import THRESHOLDS, judge
 from .controllers import DEFAULT_RATE_HZ, WEIGHT_SETS
 from .errors import check
-from .scenarios import get
+from .params import PAPER_SEA
+from .scenarios import get, parser_for
 
 __all__ = ["reproduce", "parse_weights", "QUICK", "FULL"]
 
@@ -43,8 +44,13 @@ def parse_weights(text: str) -> list[str]:
     return names
 
 
-def _ns(**kw) -> argparse.Namespace:
-    return argparse.Namespace(**kw)
+def _options(name: str, **overrides) -> argparse.Namespace:
+    """Scenario ``name``'s options: its own defaults, with ``overrides``."""
+    ns = parser_for(name).parse_args([])
+    for key, value in overrides.items():
+        check(hasattr(ns, key), f"{name} option", key, "an option of the scenario")
+        setattr(ns, key, value)
+    return ns
 
 
 def _save_traces(result, traces_dir: Path, prefix: str) -> None:
@@ -57,8 +63,6 @@ def _save_traces(result, traces_dir: Path, prefix: str) -> None:
 def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int | None = None,
               rate_hz: float = DEFAULT_RATE_HZ) -> dict:
     """Run everything; returns the metrics dict that is also written to ``out/metrics.json``."""
-    from .design import design_report_for_reproduce
-
     cfg = QUICK if quick else FULL
     out = Path(out)
     figures, traces = out / "figures", out / "traces"
@@ -75,37 +79,35 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
         bar.set_postfix_str(f"{W}: {stage}")
         mW = metrics.setdefault(W, {"agreement": {}})
         if stage == "design":
-            rep, paths = design_report_for_reproduce(W, rate_hz, figures)
+            rep, paths = design_stage(W, rate_hz, figures)
             mW["design"] = rep
             figs[W] += paths
         elif stage == "step":
             res = get("step_uncertainty").run(
-                _ns(weights=W, rate=rate_hz, delay=1, samples=cfg["samples"], seed=0, duration=0.5, workers=workers),
-                figures)
+                _options("step_uncertainty", weights=W, rate=rate_hz, samples=cfg["samples"], workers=workers), figures)
             _save_traces(res, traces, W)
             mW["step"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["step_uncertainty"] = max(res.metrics["hinf"]["agreement_pct"],
                                                       res.metrics["pid"]["agreement_pct"])
             figs[W] += res.figures
         elif stage == "bandwidth":
-            res = get("closed_loop_bode").run(_ns(weights=W, rate=rate_hz, delay=1, frequencies=cfg["frequencies"],
-                                                  amplitude=0.5, settle=1.0), figures)
+            res = get("closed_loop_bode").run(
+                _options("closed_loop_bode", weights=W, rate=rate_hz, frequencies=cfg["frequencies"]), figures)
             _save_traces(res, traces, W)
             mW["bandwidth"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["closed_loop_bode_db"] = max(res.metrics[c]["max_err_db"] for c in ("hinf", "pid"))
             figs[W] += res.figures
         elif stage == "disturbance":
-            res = get("force_disturbance").run(_ns(weights=W, rate=rate_hz, delay=1, amplitude=50.0, omega=2.0,
-                                                   duration=12.0), figures)
+            res = get("force_disturbance").run(_options("force_disturbance", weights=W, rate=rate_hz), figures)
             _save_traces(res, traces, W)
             mW["disturbance"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["force_disturbance"] = max(res.metrics[c]["agreement_pct"] for c in ("hinf", "pid"))
             figs[W] += res.figures
         else:
             case = stage.removeprefix("impedance_")
-            res = get(stage).run(_ns(weights=W, rate=rate_hz, delay=1), figures)
+            res = get(stage).run(_options(stage, weights=W, rate=rate_hz), figures)
             _save_traces(res, traces, W)
-            mW.setdefault("impedance", {})[case] = res.metrics["impedance"]
+            mW.setdefault("impedance", {})[case] = {**res.metrics["impedance"], "pid": res.metrics["pid"]}
             mW["agreement"][stage] = res.metrics["agreement_pct"]
             figs[W] += res.figures
     metrics["claims"] = [c for W in weights for c in judge(W, metrics[W])]
@@ -113,6 +115,19 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
     write_json(out / "metrics.json", metrics)
     write_text(out / "report.md", report_markdown(metrics, weights, figs, out))
     return metrics
+
+
+def design_stage(W: str, rate_hz: float, figures: Path) -> tuple[dict, list[Path]]:
+    """Design the force and impedance controllers of weight set ``W``; Figures 5 and 7."""
+    from .design import design_force, design_impedance
+    from .design.plots import figure5, figure7
+
+    force = design_force(PAPER_SEA, W, int(rate_hz))
+    imp = design_impedance(PAPER_SEA, W, int(rate_hz))
+    paths = [figure5(force.weights, figures / f"fig05_weights_{W}.png",
+                     title=f"Figure 5: weighting functions ({W} weights)"),
+             figure7(force, figures / f"fig07_sensitivity_{W}.png")]
+    return {"force": force.report, "impedance": imp.report}, paths
 
 
 def report_markdown(metrics: dict, weights: list[str], figs: dict, out: Path) -> str:

@@ -54,15 +54,30 @@ def is_stable(sys) -> bool:
 def hinf_norm(sys) -> float:
     """||sys||_inf; ``inf`` if unstable.
 
-    Continuous systems: :func:`control.norm` (slycot ab13dd). Discrete systems: the peak on a dense
-    grid (8000 log-spaced points from 1e-3 rad/s to Nyquist), because ab13dd returns inf for the
-    sampled loops' near-integrator poles at z = 1 - 1e-7.
+    Continuous systems: :func:`control.norm` (slycot ab13dd). Discrete systems: the peak on a grid
+    (1500 log-spaced points from 1e-3 rad/s to Nyquist, 200 per decade) refined by a bounded scalar
+    search around the largest point, because ab13dd returns inf for the sampled loops'
+    near-integrator poles at z = 1 - 1e-7.
     """
     if not is_stable(sys):
         return math.inf
     if control.isdtime(sys, strict=True):
-        w = np.logspace(-3, math.log10(math.pi / sys.dt), 8000)
-        return float(np.max(np.abs(np.squeeze(control.ss(sys)(np.exp(1j * w * sys.dt))))))
+        from scipy.optimize import minimize_scalar
+        s = control.ss(sys)
+        top = math.log10(math.pi / s.dt)
+        lw = np.linspace(-3.0, top, 1500)
+
+        def mag(x):
+            return float(abs(complex(np.squeeze(s(np.exp(1j * 10.0 ** x * s.dt))))))
+        m = np.abs(np.squeeze(s(np.exp(1j * 10.0 ** lw * s.dt))))
+        i = int(np.argmax(m))
+        lo, hi = lw[max(i - 1, 0)], lw[min(i + 1, lw.size - 1)]
+        best = float(m[i])
+        if hi > lo:
+            res = minimize_scalar(lambda x: -mag(x), bounds=(lo, hi), method="bounded",
+                                  options={"xatol": 1e-7})
+            best = max(best, -float(res.fun))
+        return best
     return float(control.norm(control.ss(sys), "inf"))
 
 

@@ -267,12 +267,14 @@ Z_OMEGA = np.logspace(-1, 3, 400)
 
 
 def impedance_analysis(p: SEAParams, controller, spec: ImpedanceSpec, weights: Weights | None = None,
-                       dt: float | None = None, delay_samples: int = 1, robustness: bool = True) -> dict:
+                       dt: float | None = None, delay_samples: int = 1, robustness: bool = True,
+                       with_margins: bool = True) -> dict:
     """Metrics of an impedance controller (runtime form) on the free-load plant.
 
     ``bandwidth_rad_s`` and the step are x_ref -> x_l; S and KS are those of the loop broken at
     F_m (KS from x_ref to F_m in N per ``position_unit``); ``z_fit_rad_s`` is the highest frequency
     up to which X_l/F_l (response to a force on the load) stays within 3 dB and 30 deg of sigma Z.
+    ``with_margins=False`` skips the (slow, frd-based) gain and phase margins.
     """
     cl = impedance_closed_loop(p, controller, dt, delay_samples)
     out = {"stable": is_stable(cl)}
@@ -289,7 +291,7 @@ def impedance_analysis(p: SEAParams, controller, spec: ImpedanceSpec, weights: W
         one = control.ss([], [], [], [[1.0]], dt if dt else 0)
         s_sys = control.feedback(one, lu)
         ks_sys = control.ss(cl.A, cl.B[:, :1], cl.C[2:3, :], cl.D[2:3, :1], cl.dt) * spec.position_unit
-        m = margins(lu)
+        m = margins(lu) if with_margins else {"gain_margin_db": math.nan, "phase_margin_deg": math.nan}
         out.update({"bandwidth_rad_s": bw, "overshoot_pct": st["overshoot_pct"], "rise_time_s": st["rise_time_s"],
                     "gain_margin_db": m["gain_margin_db"], "phase_margin_deg": m["phase_margin_deg"],
                     "hinf_norm_S": hinf_norm(s_sys), "hinf_norm_KS": hinf_norm(ks_sys)})

@@ -75,8 +75,8 @@ def design_force(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DEFAULT
         Order of the implemented controller; None picks the smallest order whose sampled-data
         loop (with ``delay_samples``) passes :func:`~seasim.design.implement.implementation_check`
         (bandwidth, overshoot, ||S||inf within 5 % of the continuous design). If none passes at
-        this rate, the order with the smallest violation (:func:`violation`; ties: the lower order)
-        is used and ``synthesis["order_passes_sampled_check"]`` is False.
+        this rate, the order with the smallest violation (:func:`violation`; within 1 %: the lower
+        order) is used and ``synthesis["order_passes_sampled_check"]`` is False.
     plant : {"paper", "augw"}
         Augmented plant for the synthesis: eq. 7 as printed, or python-control's augw.
     max_gamma : float
@@ -105,7 +105,7 @@ def design_force(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DEFAULT
         if chosen is None:
             checks = {r: implementation_check(g, discretize(reduce_controller(k, r), dt), dt, ref, (), delay_samples)
                       for r in range(1, k.nstates + 1)}
-            chosen = min(checks, key=lambda r: (violation(checks[r]), r))
+            chosen = _least_violating({r: violation(c) for r, c in checks.items()})
     else:
         chosen, passed = order, None
     k_red = reduce_controller(k, chosen)
@@ -119,6 +119,12 @@ def design_force(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DEFAULT
         from .report import force_report
         d = _with_report(d, force_report(d))
     return d
+
+
+def _least_violating(v: dict) -> int:
+    """Lowest order whose violation is within 1 % of the smallest (a near-tie keeps the fast modes out)."""
+    best = min(v.values())
+    return min(r for r, x in v.items() if x <= best * 1.01 or x == best)
 
 
 def violation(check: dict, tol: float = TOLERANCE) -> float:
@@ -161,18 +167,18 @@ def design_impedance(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DEF
     _check_gamma(res, w, max_gamma)
     k = control.ss(res.controller)
     if order is None:
-        ref = impedance_analysis(p, impedance_controller(k, spec), spec, None, robustness=False)
+        ref = impedance_analysis(p, impedance_controller(k, spec), spec, None, robustness=False, with_margins=False)
         chosen, passed, got_all = None, False, {}
         for r in range(1, k.nstates + 1):
             kd = discretize(reduce_controller(k, r), dt)
             got = impedance_analysis(p, impedance_controller(kd, spec, dt), spec, None, dt, delay_samples,
-                                     robustness=False)
+                                     robustness=False, with_margins=False)
             got_all[r] = got
             if impedance_sampled_passes(ref, got):
                 chosen, passed = r, True
                 break
         if chosen is None:
-            chosen = min(got_all, key=lambda r: (impedance_violation(ref, got_all[r]), r))
+            chosen = _least_violating({r: impedance_violation(ref, g2) for r, g2 in got_all.items()})
     else:
         chosen, passed = order, None
     k_red = reduce_controller(k, chosen)

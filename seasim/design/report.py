@@ -195,7 +195,7 @@ def _impedance_implementation(d: ControllerDesign, ref: dict) -> dict:
         out[str(rate)] = None
         for r, kr in reduced.items():
             kd = impedance_controller(discretize(kr, dt), d.spec, dt)
-            got = impedance_analysis(d.params, kd, d.spec, None, dt, delay, robustness=False)
+            got = impedance_analysis(d.params, kd, d.spec, None, dt, delay, robustness=False, with_margins=False)
             if impedance_sampled_passes(ref, got):
                 out[str(rate)] = r
                 break
