@@ -3,9 +3,11 @@ discrete controller file.
 
 Typical use::
 
-    from seasim.design import design_force, runtime_ss
-    d = design_force(PAPER_SEA, weights="tuned", rate_hz=10000)
-    k = runtime_ss(d)          # discrete StateSpace, inputs (F_ref, F_l) -> F_m
+    from seasim.params import PAPER_SEA
+    from seasim.design import design_force, design_impedance, runtime_ss
+    d = design_force(PAPER_SEA, weights="tuned", rate_hz=10000, analyse=False)
+    k = runtime_ss(d)          # discrete StateSpace, inputs (F_ref, F_l) -> F_m, no delay inside
+    z = runtime_ss(design_impedance(PAPER_SEA, "tuned", 10000, analyse=False))  # (x_ref, x_l, F_l) -> F_m
 
 See ``docs/design.md`` for the choices and the numbers.
 """

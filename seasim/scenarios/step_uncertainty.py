@@ -115,7 +115,7 @@ def run(options, out, observers=()) -> ScenarioResult:
     fig_path = save_figure(fig, out / f"fig08_step_{options.weights}.png")
     metrics["weights"] = options.weights
     metrics["mc_seed"] = options.seed
-    return ScenarioResult(traces, metrics, [fig_path], tables)
+    return ScenarioResult(traces, metrics, [fig_path], tables=tables)
 
 
 SCENARIO = Scenario("step_uncertainty", "Figure 8: 10 N force step, nominal, 8 corners and Monte Carlo of +-50 %",
