@@ -51,14 +51,15 @@ def run_case(options, out, observers, case: str, reference: bool, fig_no: int, t
         tr = traces[f"impedance_{case}_{kind}"]
         label = tr.meta["controller"]
         x_l, x_d, x_lti = (1e3 * tr[c] for c in ("sea/x_l_m", "sea/x_d_m", "sea/x_l_lti_m"))
-        if np.all(np.abs(x_l) < 1e3):
+        bound = 10 * max(1.0, np.abs(x_d).max(), 1e3 * np.abs(x_ref).max())
+        if np.abs(x_l).max() < bound:
             a1.plot(tr.t, x_l, f"C{i}", lw=1.4, label=f"{label}: x_l, MuJoCo")
             a1.plot(tr.t, x_d, f"C{i}--", lw=1, label=f"{label}: x_ref + sigma Z(s) F_l (desired)")
-            if np.all(np.isfinite(x_lti)) and np.abs(x_lti).max() < 1e3:
+            if np.all(np.isfinite(x_lti)) and np.abs(x_lti).max() < bound:
                 a1.plot(tr.t, x_lti, f"C{i}:", lw=2, label=f"{label}: x_l, LTI prediction")
             a2.plot(tr.t, x_l - x_d, f"C{i}", lw=1.2, label=f"{label}: RMS {per[kind]['rms_error_mm']:.3f} mm")
         else:
-            a1.plot([], [], f"C{i}", label=f"{label}: diverged (|x_l| > 1 m), not drawn")
+            a1.plot([], [], f"C{i}", label=f"{label}: ran away (max |x_l| = {np.abs(x_l).max():.0f} mm), not drawn")
     a1.set_ylabel("end-effector position [mm]")
     a1.legend(fontsize=7)
     a1.grid(True, alpha=0.3)
