@@ -30,15 +30,46 @@ class SeasimError(ValueError):
 
 
 class SimulationDiverged(RuntimeError):
-    """The simulation left the physically meaningful range (NaN, Inf, MuJoCo warning).
+    """The simulation left the physically meaningful range (NaN, Inf, MuJoCo warning, energy growth).
 
-    The partial trace is attached as :attr:`trace` so that nothing is lost.
+    The partial trace is attached as :attr:`trace` (marked ``complete = False``) so that
+    nothing is lost.
+
+    Parameters
+    ----------
+    message : str
+        The diagnosis (what went wrong, with the offending value).
+    time : float
+        Simulated time at which the divergence was detected, s.
+    trace : seasim.trace.Trace, optional
+        The samples recorded up to that time.
+    sea : str, optional
+        Name of the SEA whose state diverged first (None: not attributable to one SEA).
+    quantity : str, optional
+        What diverged: ``"qpos[3]"``, ``"mujoco warning mjWARN_BADQACC"``, ``"mechanical energy"``.
+    last_state : numpy.ndarray, optional
+        MuJoCo's ``mjSTATE_FULLPHYSICS`` state at the last check that passed (``mj_setState``
+        restores it), so the run can be replayed from just before the divergence.
+    last_good_time : float, optional
+        Simulated time of ``last_state``, s.
     """
 
-    def __init__(self, message: str, time: float, trace=None):
+    def __init__(self, message: str, time: float, trace=None, sea: str | None = None,
+                 quantity: str | None = None, last_state=None, last_good_time: float | None = None):
         self.time = time
         self.trace = trace
-        super().__init__(f"simulation diverged at t = {time:.6f} s: {message}")
+        self.sea = sea
+        self.quantity = quantity
+        self.last_state = last_state
+        self.last_good_time = last_good_time
+        where = f" (SEA {sea})" if sea else ""
+        good = f"; last good state at t = {last_good_time:.6f} s" if last_good_time is not None else ""
+        super().__init__(f"simulation diverged at t = {time:.6f} s{where}: {message}{good}")
+
+    def diagnosis(self) -> dict:
+        """The diagnosis as a JSON-ready dict (time, SEA, quantity, message, last good time)."""
+        return {"time_s": float(self.time), "sea": self.sea, "quantity": self.quantity,
+                "message": str(self), "last_good_time_s": self.last_good_time}
 
 
 def check(ok: bool, field: str, value: object, allowed: str) -> None:

@@ -12,8 +12,10 @@ ASSUMPTIONS = [
     "Physical design behind the paper's lumped m_m, b_m, K_s (ball-screw lead 3 mm, rotor inertia, nut "
     "0.5 kg, end-effector 0.3 kg, F_max = 2600 N so that V_max = F_max / b_m = 0.2 m/s): "
     "`models/sea_bench/README.md`.",
-    "The control runs at 2 kHz with a one-sample computation delay and a zero-order hold; the physics at "
-    "10 kHz (implicitfast). The paper gives no sample rate (its results are continuous-time simulations).",
+    "The controllers run at the control rate given above (default 10 kHz, the physics rate) with a one-sample "
+    "computation delay and a zero-order hold; the physics at 10 kHz (implicitfast). The paper gives no sample "
+    "rate (its results are continuous-time simulations); at 10 kHz both designs' sampled loops stay within "
+    "5 % of the continuous ones (docs/design.md).",
     "PID: the paper's gains (K_p = 21.6, K_v = 0.1, K_i = 1000) with a 0.5 ms derivative filter and "
     "back-calculation anti-windup (the paper gives neither); e = F_ref - F_l for all three terms.",
     "Force sensing: F_l = K_s (x_m - x_l) from the spring deflection, with the spring's calibrated K_s "
@@ -80,11 +82,11 @@ def render(metrics: dict, weights: list[str], figures: dict[str, list[str]]) -> 
             lines.append(f"| impedance {case} (disturbance at the {c.get('disturbance_at', '?')}): RMS / peak error of "
                          f"x_l against x_ref + sigma Z(s) F_l (mm) | {_f(c['rms_error_mm'])} / {_f(c['peak_error_mm'])} | "
                          f"{_f(pid.get('rms_error_mm'))} / {_f(pid.get('peak_error_mm'))} |")
-        for kind, d in mW.get("design", {}).items():
-            keys = ("gamma", "order", "order_reduced", "rate_hz", "hinf_norm_S", "hinf_norm_KS", "weights_met",
-                    "bandwidth_rad_s", "gain_margin_db", "phase_margin_deg", "min_rate_hz")
-            items = ", ".join(f"{k} = {_f(d[k]) if not isinstance(d[k], str) else d[k]}" for k in keys if k in d)
-            lines += ["", f"Design of the {kind} controller (`seasim design {kind} --weights {W}`): {items}."]
+        d = mW.get("design", {})
+        if d:
+            keys = [k for k in d if not isinstance(d[k], (dict, list))]
+            lines += ["", f"Design (`seasim design force|impedance --weights {W} --rate {metrics['rate_hz']:g}`): "
+                      + ", ".join(f"{k} = {_f(d[k]) if not isinstance(d[k], str) else d[k]}" for k in keys) + "."]
         lines += ["", "### Figures", ""]
         lines += [f"![{p}]({p})" for p in figures.get(W, [])]
         lines += ["", "### Physics against theory", "",

@@ -24,12 +24,12 @@ from tqdm import tqdm
 from . import __version__
 from .atomic import write_json, write_text
 from .claims import THRESHOLDS, judge
-from .controllers import DEFAULT_RATE_HZ, WEIGHT_SETS
+from .controllers import WEIGHT_SETS
+from .design import design_report_for_reproduce
 from .errors import check
-from .params import PAPER_SEA
 from .scenarios import get, parser_for
 
-__all__ = ["reproduce", "parse_weights", "QUICK", "FULL"]
+__all__ = ["reproduce", "parse_weights", "QUICK", "FULL", "REPRODUCE_RATE_HZ"]
 
 FULL = {"samples": 200, "frequencies": 20}
 QUICK = {"samples": 16, "frequencies": 15}
@@ -60,8 +60,14 @@ def _save_traces(result, traces_dir: Path, prefix: str) -> None:
         write_text(traces_dir / f"{prefix}_{name}.csv", text)
 
 
+REPRODUCE_RATE_HZ = 10000.0
+"""Control rate of the reproduction, Hz. The paper's results are continuous-time; at 10 kHz the sampled
+loop (with its one-sample delay) stays within 5 % of the continuous design for both weight sets, at 2 kHz
+the tuned force design does not (docs/design.md, section 5)."""
+
+
 def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int | None = None,
-              rate_hz: float = DEFAULT_RATE_HZ) -> dict:
+              rate_hz: float = REPRODUCE_RATE_HZ) -> dict:
     """Run everything; returns the metrics dict that is also written to ``out/metrics.json``."""
     cfg = QUICK if quick else FULL
     out = Path(out)
@@ -79,7 +85,7 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
         bar.set_postfix_str(f"{W}: {stage}")
         mW = metrics.setdefault(W, {"agreement": {}})
         if stage == "design":
-            rep, paths = design_stage(W, rate_hz, figures)
+            rep, paths = design_report_for_reproduce(W, int(rate_hz), figures)
             mW["design"] = rep
             figs[W] += paths
         elif stage == "step":
@@ -115,19 +121,6 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
     write_json(out / "metrics.json", metrics)
     write_text(out / "report.md", report_markdown(metrics, weights, figs, out))
     return metrics
-
-
-def design_stage(W: str, rate_hz: float, figures: Path) -> tuple[dict, list[Path]]:
-    """Design the force and impedance controllers of weight set ``W``; Figures 5 and 7."""
-    from .design import design_force, design_impedance
-    from .design.plots import figure5, figure7
-
-    force = design_force(PAPER_SEA, W, int(rate_hz))
-    imp = design_impedance(PAPER_SEA, W, int(rate_hz))
-    paths = [figure5(force.weights, figures / f"fig05_weights_{W}.png",
-                     title=f"Figure 5: weighting functions ({W} weights)"),
-             figure7(force, figures / f"fig07_sensitivity_{W}.png")]
-    return {"force": force.report, "impedance": imp.report}, paths
 
 
 def report_markdown(metrics: dict, weights: list[str], figs: dict, out: Path) -> str:

@@ -37,7 +37,7 @@ from .errors import SeasimError, SimulationDiverged, check
 from .trace import Trace
 
 __all__ = ["SEAChannels", "LinearController", "LinearCore", "ControlLoop", "ControllerError",
-           "MEASUREMENTS", "simulate"]
+           "MEASUREMENTS", "simulate", "mechanical_energy"]
 
 MEASUREMENTS = {
     # name: (sensor suffix, gain from sensor to signal, unit)
@@ -583,30 +583,103 @@ def _view_or_ids(arr: np.ndarray, ids: np.ndarray):
     return None, ids
 
 
-def _diverged(m, d) -> str | None:
-    """A diagnosis if the state is not finite or MuJoCo raised a warning, else None."""
+_DOF_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC")
+_ACTUATOR_WARNINGS = ("mjWARN_BADCTRL",)
+
+
+def _sea_of_joint(m, channels: SEAChannels | None, joint: int) -> str | None:
+    """The SEA whose joint ``joint`` is (by the SEA's name prefix), or None."""
+    if channels is None or joint < 0:
+        return None
+    name = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, int(joint)) or ""
+    best = None
+    for sea, prefix in zip(channels.names, channels.prefixes):
+        if prefix and name.startswith(prefix) and (best is None or len(prefix) > len(best[1])):
+            best = (sea, prefix)
+    if best is not None:
+        return best[0]
+    if "" in channels.prefixes and not any(p and name.startswith(p) for p in channels.prefixes):
+        # the bench: one SEA with unprefixed names owns every joint
+        return channels.names[channels.prefixes.index("")] if len(channels.names) == 1 else None
+    return None
+
+
+def _sea_of_actuator(m, channels: SEAChannels | None, actuator: int) -> str | None:
+    if channels is None:
+        return None
+    for i, sea in enumerate(channels.names):
+        if actuator in (int(channels.motor_ids[i]), int(channels.disturbance_ids[i])):
+            return sea
+    if 0 <= actuator < m.nu:
+        return _sea_of_joint(m, channels, int(m.actuator_trnid[actuator, 0]))
+    return None
+
+
+def _diverged(m, d, channels: SEAChannels | None = None) -> tuple[str, str, str | None] | None:
+    """A diagnosis ``(message, quantity, sea)`` if the state is not finite or MuJoCo warned, else None.
+
+    ``sea`` is the SEA the offending dof, joint or actuator belongs to (found through the name
+    prefixes of ``channels``), None when it belongs to none (a person's joint) or is unknown.
+    """
     for i, w in enumerate(d.warning):
         if w.number:
-            return f"MuJoCo warning {mujoco.mjtWarning(i).name} (count {w.number}, info {w.lastinfo})"
+            name = mujoco.mjtWarning(i).name
+            sea, where = None, ""
+            if name in _DOF_WARNINGS and 0 <= w.lastinfo < m.nv:
+                j = int(m.dof_jntid[w.lastinfo])
+                sea = _sea_of_joint(m, channels, j)
+                where = f", dof {w.lastinfo} = joint {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j)!r}"
+            elif name in _ACTUATOR_WARNINGS and 0 <= w.lastinfo < m.nu:
+                sea = _sea_of_actuator(m, channels, int(w.lastinfo))
+                where = f", actuator {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, int(w.lastinfo))!r}"
+            return (f"MuJoCo warning {name} (count {w.number}, info {w.lastinfo}{where})",
+                    f"mujoco warning {name}", sea)
     for name in ("qpos", "qvel", "qacc"):
         arr = getattr(d, name)
         if not np.all(np.isfinite(arr)):
             j = int(np.flatnonzero(~np.isfinite(arr))[0])
-            dof_joint = m.dof_jntid[j] if name != "qpos" else None
-            label = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, dof_joint) if dof_joint is not None else j
-            return f"{name}[{j}] ({label}) is not finite"
+            if name == "qpos":
+                joint = next((k for k in range(m.njnt - 1, -1, -1) if m.jnt_qposadr[k] <= j), -1)
+            else:
+                joint = int(m.dof_jntid[j])
+            label = mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, joint) if joint >= 0 else None
+            return (f"{name}[{j}] (joint {label!r}) is {arr[j]}", f"{name}[{j}]", _sea_of_joint(m, channels, joint))
     return None
+
+
+def mechanical_energy(m, d) -> float:
+    """Potential (gravity and joint springs) plus kinetic energy of ``d``, J.
+
+    Computed with ``mj_energyPos`` and ``mj_energyVel`` on demand, so the model needs no
+    ``energy`` flag and the physics steps pay nothing for it. The kinetic term uses the mass
+    matrix of the last ``mj_forward`` (the start of the last step): exact enough for a bound.
+    """
+    mujoco.mj_energyPos(m, d)
+    mujoco.mj_energyVel(m, d)
+    return float(d.energy[0] + d.energy[1])
 
 
 def simulate(model, controller, duration: float, rate_hz: float, references: dict,
              disturbance=None, channels: SEAChannels | None = None, delay_samples: int = 1,
              data=None, keyframe: str | None = None, meta: dict | None = None, check_s: float = 0.05,
-             log_states: bool = False, observers=()) -> Trace:
+             log_states: bool = False, observers=(), max_power_W: float | None = None,
+             energy_slack_J: float = 1.0) -> Trace:
     """Run ``model`` for ``duration`` s with ``controller`` in the control callback.
 
-    Returns the trace sampled at the control rate. Divergence (non-finite state or a MuJoCo
-    warning) raises :class:`~seasim.errors.SimulationDiverged` carrying the partial trace,
-    marked ``complete = False``; so does Ctrl-C (``KeyboardInterrupt.trace``).
+    Returns the trace sampled at the control rate. Every ``check_s`` of simulated time (between
+    ``mj_step`` calls, never inside the control loop's hot path) the state is checked; on
+    divergence it raises :class:`~seasim.errors.SimulationDiverged` carrying the partial trace
+    (``complete = False``, ``stop_reason``), the time, the SEA and the quantity that diverged,
+    and the state at the last check that passed (``mjSTATE_FULLPHYSICS``). Ctrl-C raises
+    ``KeyboardInterrupt`` with the partial trace as ``.trace``. Divergence is:
+
+    - a MuJoCo warning (``d.warning``: bad qacc/ctrl, contact or constraint buffers full, ...);
+    - a non-finite ``qpos``, ``qvel`` or ``qacc``;
+    - with ``max_power_W``: mechanical energy (:func:`mechanical_energy`) growing faster than the
+      actuators could supply, ``E(t) - E(t0) > max_power_W * (t - t0) + energy_slack_J``. A physical
+      system cannot gain more energy than its sources deliver, so this catches a numerical
+      blow-up before it reaches Inf. The bound is the caller's physical choice (the bench uses
+      F_max V_max per SEA, four times what a DC motor with the line F = F_max - b_m v can deliver).
 
     ``observers`` (video writers, live viewers, progress bars) have a ``period_s`` and are
     called as ``observer(model, data, loop)`` at t0 and every ``period_s`` of simulated time,
@@ -614,6 +687,8 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
     advances the controller. They read the state; they must not change it.
     """
     check(duration > 0, "duration", duration, "a positive number of seconds")
+    check(check_s > 0, "check_s", check_s, "a check period > 0 s")
+    check(max_power_W is None or max_power_W >= 0, "max_power_W", max_power_W, "None or a power >= 0 W")
     channels = channels or SEAChannels.from_model(model)
     data = data if data is not None else mujoco.MjData(model)
     if keyframe is not None:
@@ -627,6 +702,12 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
     periods = [max(1, int(round(check_s / h)))] + [max(1, int(round(o.period_s / h))) for o in observers]
     due = list(periods)
     meta = dict(meta or {})
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    good = np.zeros(mujoco.mj_stateSize(model, spec))    # state at the last check that passed
+    mujoco.mj_getState(model, data, good, spec)
+    good_t = float(data.time)
+    t0 = float(data.time)
+    e0 = mechanical_energy(model, data) if max_power_W is not None else 0.0
     done = 0
     with loop:
         try:
@@ -637,10 +718,23 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
                 loop.step(nxt - done)
                 done = nxt
                 if done >= due[0] or done == n_steps:
-                    why = _diverged(model, data)
+                    why = _diverged(model, data, channels)
+                    if why is None and max_power_W is not None:
+                        e = mechanical_energy(model, data)
+                        bound = max_power_W * (data.time - t0) + energy_slack_J
+                        if not (e - e0 <= bound):
+                            why = (f"mechanical energy grew by {e - e0:.6g} J since t0, more than the "
+                                   f"{bound:.6g} J the actuators can supply ({max_power_W:g} W)",
+                                   "mechanical energy", channels.names[0] if channels.n == 1 else None)
                     if why:
-                        trace = loop.trace({**meta, "complete": False, "stop_reason": why})
-                        raise SimulationDiverged(why, data.time, trace)
+                        message, quantity, sea = why
+                        trace = loop.trace({**meta, "complete": False, "stop_reason": message,
+                                            "diverged": {"time_s": float(data.time), "sea": sea,
+                                                         "quantity": quantity, "last_good_time_s": good_t}})
+                        raise SimulationDiverged(message, float(data.time), trace, sea=sea, quantity=quantity,
+                                                 last_state=good.copy(), last_good_time=good_t)
+                    mujoco.mj_getState(model, data, good, spec)
+                    good_t = float(data.time)
                 for i, o in enumerate(observers, start=1):
                     if done >= due[i]:
                         o(model, data, loop)
@@ -648,6 +742,7 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
                     while due[i] <= done:
                         due[i] += periods[i]
         except KeyboardInterrupt as exc:
-            exc.trace = loop.trace({**meta, "complete": False, "stop_reason": "interrupted"})
+            exc.trace = loop.trace({**meta, "complete": False, "stop_reason": "interrupted",
+                                    "interrupted_at_s": float(data.time)})
             raise
     return loop.trace({**meta, "complete": True})

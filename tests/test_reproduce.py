@@ -10,13 +10,12 @@ import pytest
 from seasim.claims import judge
 from seasim.trace import load_trace
 
-FIGURES = [f"fig05_weights_{W}.png" for W in ("paper", "tuned")] + \
-          [f"fig07_sensitivity_{W}.png" for W in ("paper", "tuned")] + \
-          [f"fig08_step_{W}.png" for W in ("paper", "tuned")] + \
-          [f"fig09_bode_{W}.png" for W in ("paper", "tuned")] + ["fig10_disturbance.png"] + \
-          [f"fig11_disturbance_{W}.png" for W in ("paper", "tuned")] + \
-          [f"fig12_impedance_trapezoid_{W}.png" for W in ("paper", "tuned")] + \
-          [f"fig13_impedance_zero_ref_{W}.png" for W in ("paper", "tuned")]
+FIGURES = [f"figure{n}_{kind}_{W}.png" for n in (5, 7) for kind in ("force", "impedance") for W in ("paper", "tuned")] + \
+          [f"figure8_step_{W}.png" for W in ("paper", "tuned")] + \
+          [f"figure9_bode_{W}.png" for W in ("paper", "tuned")] + ["figure10_disturbance.png"] + \
+          [f"figure11_disturbance_{W}.png" for W in ("paper", "tuned")] + \
+          [f"figure12_impedance_trapezoid_{W}.png" for W in ("paper", "tuned")] + \
+          [f"figure13_impedance_zero_ref_{W}.png" for W in ("paper", "tuned")]
 
 # MuJoCo against the LTI prediction of the same discrete loop. The physics matches eq. 5 to 0.07 dB /
 # 1.1 deg up to 500 rad/s (seasim validate), so the time-domain loops agree to far better than 2 % of

@@ -14,6 +14,8 @@ def register(sub) -> None:
                         help="fewer Monte Carlo samples and Bode frequencies (what the tests run)")
     parser.add_argument("--weights", default="paper,tuned", help="weight sets, comma-separated (paper,tuned)")
     parser.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    parser.add_argument("--rate", type=float, default=None,
+                        help="control rate, Hz (default 10000: see docs/design.md on the sampled loop)")
     parser.set_defaults(func=_handler)
 
 
@@ -23,7 +25,10 @@ def _handler(args) -> int:
 
     weights = parse_weights(args.weights)
     check(args.workers is None or args.workers >= 1, "--workers", args.workers, "an integer >= 1")
-    metrics = reproduce(args.out, weights, quick=args.quick, workers=args.workers)
+    from ..reproduce import REPRODUCE_RATE_HZ
+
+    rate = REPRODUCE_RATE_HZ if args.rate is None else args.rate
+    metrics = reproduce(args.out, weights, quick=args.quick, workers=args.workers, rate_hz=rate)
     print(f"\nseasim reproduce: wrote {args.out}/report.md, metrics.json, figures/ and traces/ "
           f"in {metrics['wall_time_s']:.1f} s")
     width = max(len(c["id"]) for c in metrics["claims"]) if metrics["claims"] else 10

@@ -68,5 +68,5 @@ def run_case(options, out, observers, case: str, reference: bool, fig_no: int, t
     a2.legend(fontsize=8)
     a2.grid(True, alpha=0.3)
     fig.suptitle(f"Figure {fig_no}: {title} ({options.weights} weights, disturbance at the {at})")
-    path = save_figure(fig, out / f"fig{fig_no}_impedance_{case}_{options.weights}.png")
+    path = save_figure(fig, out / f"figure{fig_no}_impedance_{case}_{options.weights}.png")
     return ScenarioResult(traces, metrics, [path])

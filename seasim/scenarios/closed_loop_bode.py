@@ -101,7 +101,7 @@ def run(options, out, observers=()) -> ScenarioResult:
     ax2.grid(True, which="both", alpha=0.3)
     fig.suptitle(f"Figure 9: closed-loop frequency response (-3 dB: H-inf {metrics['hinf']['sim_rad_s']:.0f}, "
                  f"PID {metrics['pid']['sim_rad_s']:.0f} rad/s)")
-    fig_path = save_figure(fig, out / f"fig09_bode_{options.weights}.png")
+    fig_path = save_figure(fig, out / f"figure9_bode_{options.weights}.png")
     metrics["weights"] = options.weights
     return ScenarioResult(traces, metrics, [fig_path])
 

@@ -58,7 +58,7 @@ def run(options, out, observers=()) -> ScenarioResult:
     ax.set_title(f"Figure 10: w(t) = {dist.amplitude:g} exp(-(t-{dist.t_f:g})^2/(2*{dist.sigma:g}^2)) sin({dist.omega:g} t)")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    p10 = save_figure(fig10, out / "fig10_disturbance.png")
+    p10 = save_figure(fig10, out / "figure10_disturbance.png")
     fig11, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     a1.plot(t, ref, "k--", lw=1, label="F_ref")
     for i, kind in enumerate(("hinf", "pid")):
@@ -77,7 +77,7 @@ def run(options, out, observers=()) -> ScenarioResult:
     a2.legend(fontsize=8)
     a2.grid(True, alpha=0.3)
     fig11.suptitle(f"Figure 11: trapezoidal force reference with external disturbance ({options.weights} weights)")
-    p11 = save_figure(fig11, out / f"fig11_disturbance_{options.weights}.png")
+    p11 = save_figure(fig11, out / f"figure11_disturbance_{options.weights}.png")
     return ScenarioResult(traces, metrics, [p10, p11])
 
 

@@ -112,7 +112,7 @@ def run(options, out, observers=()) -> ScenarioResult:
         ax.legend(fontsize=8)
     axes[0].set_ylabel("load force F_l [N]")
     fig.suptitle("Figure 8: closed-loop 10 N step under +-50 % parametric uncertainty")
-    fig_path = save_figure(fig, out / f"fig08_step_{options.weights}.png")
+    fig_path = save_figure(fig, out / f"figure8_step_{options.weights}.png")
     metrics["weights"] = options.weights
     metrics["mc_seed"] = options.seed
     return ScenarioResult(traces, metrics, [fig_path], tables=tables)
