@@ -16,13 +16,13 @@ The force the controller sees stays F_l = K_s * deflection, computed from the fa
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
-from .errors import check
+from .errors import SeasimError, check
 
-__all__ = ["SensorFaults", "FaultyController", "FAULT_PRESETS"]
+__all__ = ["SensorFaults", "FaultyController", "FAULT_PRESETS", "parse_faults"]
 
 
 @dataclass(frozen=True)
@@ -58,9 +58,11 @@ class SensorFaults:
               "a standard deviation >= 0 m")
         check(isinstance(self.adc_bits, int) and 0 <= self.adc_bits <= 32, "faults.adc_bits", self.adc_bits,
               "an integer number of bits in [0, 32] (0 = off)")
-        check(self.adc_range_m > 0, "faults.adc_range_m", self.adc_range_m, "a range > 0 m")
+        check(math.isfinite(self.adc_range_m) and self.adc_range_m > 0, "faults.adc_range_m", self.adc_range_m, "a range > 0 m")
         check(isinstance(self.delay_samples, int) and 0 <= self.delay_samples <= 1000, "faults.delay_samples",
               self.delay_samples, "an integer in [0, 1000]")
+        check(isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0, "faults.seed",
+              self.seed, "an integer >= 0")
         check(self.dropout_start_s >= 0, "faults.dropout_start_s", self.dropout_start_s, "a time >= 0 s")
         check(math.isfinite(self.dropout_duration_s) and self.dropout_duration_s >= 0, "faults.dropout_duration_s",
               self.dropout_duration_s, "a duration >= 0 s")
@@ -69,9 +71,11 @@ class SensorFaults:
 
     @property
     def active(self) -> bool:
+        """True if any fault is on (the seed and the ADC range alone change nothing)."""
         return self != SensorFaults(seed=self.seed, adc_range_m=self.adc_range_m)
 
     def to_dict(self) -> dict:
+        """Plain dict, infinities as None (JSON)."""
         return {k: (None if isinstance(v, float) and math.isinf(v) else v) for k, v in asdict(self).items()}
 
 
@@ -85,6 +89,39 @@ FAULT_PRESETS = {
     "weak_motor": SensorFaults(f_max_N=200.0),
 }
 """Named fault cases used by the reproduce tables and ``--faults``."""
+
+
+_FIELDS = {f: t for f, t in SensorFaults.__annotations__.items()}
+
+
+def parse_faults(text: str) -> SensorFaults:
+    """``--faults`` text -> validated :class:`SensorFaults`.
+
+    ``text`` is a preset name (:data:`FAULT_PRESETS`), or comma-separated ``key=value`` pairs of
+    :class:`SensorFaults` fields, optionally after a preset: ``"delay3"``,
+    ``"noise_std_m=5e-6,seed=3"``, ``"adc8,delay_samples=2"``.
+    """
+    text = str(text).strip()
+    parts = [x.strip() for x in text.split(",")] if text else []
+    check(bool(parts) and all(parts), "--faults", text,
+          "a preset (" + ", ".join(FAULT_PRESETS) + ") or key=value pairs, e.g. noise_std_m=2e-6,seed=1")
+    base = SensorFaults()
+    if "=" not in parts[0]:
+        check(parts[0] in FAULT_PRESETS, "--faults", parts[0], "a preset: " + ", ".join(FAULT_PRESETS)
+              + " (or key=value pairs)")
+        base = FAULT_PRESETS[parts.pop(0)]
+    changes = {}
+    for part in parts:
+        key, sep, value = part.partition("=")
+        key = key.strip()
+        check(bool(sep), "--faults", part, "key=value (after an optional preset name)")
+        check(key in _FIELDS, "--faults", key, "a fault field: " + ", ".join(_FIELDS))
+        kind = _FIELDS[key]
+        try:
+            changes[key] = int(value) if kind == "int" else float(value)
+        except ValueError:
+            raise SeasimError(f"faults.{key}", value, "an integer" if kind == "int" else "a number") from None
+    return replace(base, **changes).validate()
 
 
 class FaultyController:

@@ -9,9 +9,18 @@
   constant ``saturation_s`` (an exponential moving average, so that a limit cycle that flips
   between +F_max and -F_max counts like a constant saturation), above ``saturation_duty``,
 
+and, on the exoskeleton (an :class:`ExoMonitor` passed as ``monitor``),
+
+- a joint closer than ``joint_margin_rad`` to its mechanical range (or beyond it),
+- a cuff interaction force (strap deflection and rate through the cuff's stiffness and
+  damping, as a strain-gauge cuff reads it) above ``cuff_force_N``,
+
 and on the first violation switches every motor off for good (safe torque off, F_m = 0),
-recording when, which SEA and why. The checks read only hardware signals (potentiometer,
-encoder, the controller's own command).
+recording when, which SEA (or cuff) and why. The checks read only hardware signals
+(potentiometer, encoder, the controller's own command, the cuff and joint sensors).
+
+:meth:`SafeController.annotate` writes the event into a trace: a ``safety/tripped`` column
+(0 before the trip, 1 from the sample at which the motors went off) and ``meta["safety_trip"]``.
 """
 
 from __future__ import annotations
@@ -24,9 +33,13 @@ import numpy as np
 from .errors import check
 from .params import SEAParams
 
-__all__ = ["SafetyLimits", "SafeController"]
+__all__ = ["SafetyLimits", "SafeController", "ExoMonitor", "REASONS"]
 
 EXTRA_INPUTS = ("F_l", "x_m", "v_m")
+
+REASONS = ("spring over-deflection", "nut end stop", "nut over-speed", "motor saturated too long",
+           "joint range", "cuff interaction force")
+"""Every reason a trip can give, in the order the checks run."""
 
 
 @dataclass(frozen=True)
@@ -51,37 +64,123 @@ class SafetyLimits:
     f_max_N: float = 2600.0
     """Motor force limit at which the command counts as saturated, N."""
 
+    joint_margin_rad: float = 0.02
+    """Exo only: trip when a joint comes closer than this to either end of its range, rad."""
+
+    cuff_force_N: float = 400.0
+    """Exo only: largest admissible cuff interaction force, N (seasim's choice: about three times
+    the peak of a normal gait cycle, half a body weight of a 80 kg wearer)."""
+
     def validate(self) -> "SafetyLimits":
+        """Check every field (numbers > 0; the duty in (0, 1)); returns ``self``."""
         for name, value in asdict(self).items():
-            check(isinstance(value, (int, float)) and value > 0 and not math.isnan(value), f"safety.{name}", value,
-                  "a number > 0")
+            check(isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0
+                  and not math.isnan(value), f"safety.{name}", value, "a number > 0")
+        check(0 < self.saturation_duty < 1, "safety.saturation_duty", self.saturation_duty, "a fraction in (0, 1)")
         return self
 
     @classmethod
-    def for_sea(cls, p: SEAParams, margin: float = 0.9) -> "SafetyLimits":
-        return cls(spring_deflection_m=margin * p.spring_travel, nut_travel_m=margin * p.nut_travel,
-                   nut_speed_m_s=1.25 * p.v_max, f_max_N=p.f_max).validate()
+    def for_sea(cls, p: SEAParams, margin: float = 0.9, **changes) -> "SafetyLimits":
+        """Limits at ``margin`` of the SEA's spring and nut travel, 1.25 V_max and its F_max."""
+        check(0 < margin <= 1, "safety margin", margin, "a fraction in (0, 1]")
+        return cls(**{**dict(spring_deflection_m=margin * p.spring_travel, nut_travel_m=margin * p.nut_travel,
+                             nut_speed_m_s=1.25 * p.v_max, f_max_N=p.f_max), **changes}).validate()
 
     def __post_init__(self):
         check(0 < self.saturation_duty < 1, "safety.saturation_duty", self.saturation_duty, "a fraction in (0, 1)")
 
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+class ExoMonitor:
+    """The exo's extra checks: joint range and cuff interaction forces, from the model's sensors.
+
+    Parameters
+    ----------
+    model, data : mujoco.MjModel, mujoco.MjData
+    exo : seasim.exo.builder.ExoModel
+        For the SEA joints (``exo.names``, sensors ``<prefix>joint_pos``) and the cuff compliance.
+    limits : SafetyLimits
+    """
+
+    def __init__(self, model, data, exo, limits: SafetyLimits):
+        from .exo.builder import CUFFS
+        from .exo.control import sensor_addresses
+
+        self.data, self.limits = data, limits.validate()
+        self.names = tuple(exo.names)
+        self.q_adr = sensor_addresses(model, [p + "joint_pos" for p in exo.prefixes])
+        rng = np.array([model.jnt_range[model.joint(n).id] for n in exo.names], float)
+        limited = np.array([bool(model.jnt_limited[model.joint(n).id]) for n in exo.names])
+        self.lo = np.where(limited, rng[:, 0] + limits.joint_margin_rad, -np.inf)
+        self.hi = np.where(limited, rng[:, 1] - limits.joint_margin_rad, np.inf)
+        self.cuffs = tuple(f"{c}_{s}" for s in "lr" for c in CUFFS)
+        names = [f"cuff_{c}_{s}_{ax}_{kind}" for s in "lr" for c in CUFFS for ax in "xz" for kind in ("pos", "vel")]
+        self.cuff_adr = sensor_addresses(model, names).reshape(len(self.cuffs), 2, 2)
+        cp = exo.options.cuff
+        self.k, self.b = float(cp.stiffness), float(cp.damping)
+        self.q = np.zeros(len(self.names))
+        self.c = np.zeros(self.cuff_adr.shape)
+
+    def check(self):
+        """``(reason, who, values)`` of the first violation, or None."""
+        sd = self.data.sensordata
+        np.take(sd, self.q_adr, out=self.q)
+        bad = (self.q < self.lo) | (self.q > self.hi)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            return "joint range", self.names[i], {"q_rad": float(self.q[i]), "allowed_rad": [float(self.lo[i]),
+                                                                                           float(self.hi[i])]}
+        np.take(sd, self.cuff_adr, out=self.c)
+        f = np.hypot(self.k * self.c[:, 0, 0] + self.b * self.c[:, 0, 1], self.k * self.c[:, 1, 0] + self.b * self.c[:, 1, 1])
+        if f.max() > self.limits.cuff_force_N:
+            i = int(np.argmax(f))
+            return "cuff interaction force", "cuff " + self.cuffs[i], {"cuff_force_N": float(f[i])}
+        return None
+
 
 class SafeController:
-    """Wrap ``inner`` with the checks of :class:`SafetyLimits` and a latching safe torque off."""
+    """Wrap ``inner`` with the checks of :class:`SafetyLimits` and a latching safe torque off.
 
-    REASONS = ("spring over-deflection", "nut end stop", "nut over-speed", "motor saturated too long")
+    Parameters
+    ----------
+    inner
+        Runtime controller (``inputs``, ``update(v, out)``, ``reset()``, ``n_states``, ``state_vector``).
+    limits : SafetyLimits
+    k_s : array_like
+        Calibrated spring stiffness per SEA, N/m (turns F_l back into the potentiometer's deflection).
+    dt : float
+        Control period, s.
+    names : sequence of str, optional
+        SEA names, for the trip record.
+    monitor : object, optional
+        Extra checks with ``check() -> (reason, who, values) | None`` run every sample after the
+        SEA checks (:class:`ExoMonitor`).
 
-    def __init__(self, inner, limits: SafetyLimits, k_s, dt: float, names=None):
+    Attributes
+    ----------
+    tripped : bool
+    trip : dict or None
+        ``time_s`` (controller time since the start), ``sample``, ``sea``, ``reason`` (one of
+        :data:`REASONS`) and the offending values.
+    """
+
+    REASONS = REASONS
+
+    def __init__(self, inner, limits: SafetyLimits, k_s, dt: float, names=None, monitor=None):
         self.inner, self.limits, self.dt = inner, limits.validate(), float(dt)
+        check(self.dt > 0, "dt", dt, "a control period > 0 s")
         self.inputs = tuple(inner.inputs) + tuple(i for i in EXTRA_INPUTS if i not in inner.inputs)
         self.n_inner = len(inner.inputs)
         self.idx = {name: self.inputs.index(name) for name in EXTRA_INPUTS}
         self.n = getattr(inner, "n", np.size(k_s))
         self.names = tuple(names) if names is not None else tuple(f"sea{i}" for i in range(self.n))
         self.k_s = np.broadcast_to(np.asarray(k_s, float), (self.n,)).copy()
+        self.monitor = monitor
         self.v_inner = np.zeros((self.n, self.n_inner))
         self.sat_avg = np.zeros(self.n)
-        self.sat_decay = math.exp(-dt / limits.saturation_s)
+        self.sat_decay = math.exp(-self.dt / limits.saturation_s)
         self.saturated = np.zeros(self.n)
         self.reset()
 
@@ -96,6 +195,12 @@ class SafeController:
         self.trip = None
         self.k = 0
 
+    def _trip(self, reason: str, who: str, values: dict, out: np.ndarray) -> None:
+        self.tripped = True
+        self.trip = {"time_s": self.k * self.dt, "sample": self.k, "sea": who, "reason": reason, **values}
+        out[:] = 0.0
+        self.k += 1
+
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
         if self.tripped:
             out[:] = 0.0
@@ -103,18 +208,20 @@ class SafeController:
             return
         lim = self.limits
         defl = np.abs(v[:, self.idx["F_l"]]) / self.k_s
-        bad = (defl > lim.spring_deflection_m, np.abs(v[:, self.idx["x_m"]]) > lim.nut_travel_m,
-               np.abs(v[:, self.idx["v_m"]]) > lim.nut_speed_m_s, self.sat_avg > lim.saturation_duty)
+        x_m, v_m = v[:, self.idx["x_m"]], v[:, self.idx["v_m"]]
+        bad = (defl > lim.spring_deflection_m, np.abs(x_m) > lim.nut_travel_m,
+               np.abs(v_m) > lim.nut_speed_m_s, self.sat_avg > lim.saturation_duty)
         for r, mask in enumerate(bad):
             if mask.any():
                 i = int(np.flatnonzero(mask)[0])
-                self.tripped = True
-                self.trip = {"time_s": self.k * self.dt, "sample": self.k, "sea": self.names[i],
-                             "reason": self.REASONS[r],
-                             "spring_deflection_m": float(defl[i]), "x_m_m": float(v[i, self.idx["x_m"]]),
-                             "v_m_m_per_s": float(v[i, self.idx["v_m"]])}
-                out[:] = 0.0
-                self.k += 1
+                self._trip(REASONS[r], self.names[i],
+                           {"spring_deflection_m": float(defl[i]), "x_m_m": float(x_m[i]),
+                            "v_m_m_per_s": float(v_m[i]), "saturation_duty": float(self.sat_avg[i])}, out)
+                return
+        if self.monitor is not None:
+            hit = self.monitor.check()
+            if hit is not None:
+                self._trip(*hit, out)
                 return
         self.v_inner[:] = v[:, : self.n_inner]
         self.inner.update(self.v_inner, out)
@@ -125,3 +232,23 @@ class SafeController:
 
     def state_vector(self, out: np.ndarray) -> None:
         self.inner.state_vector(out)
+
+    def annotate(self, trace):
+        """Log the trip in ``trace``: column ``safety/tripped`` and ``meta["safety_trip"]``; returns it.
+
+        ``trip["time_s"]`` is controller time; the trace's own time of the trip sample is added
+        as ``trip["trace_time_s"]``.
+        """
+        n = len(trace)
+        col = np.zeros(n)
+        trip = None
+        if self.trip is not None:
+            trip = dict(self.trip)
+            k = int(trip["sample"])
+            col[min(k, n):] = 1.0
+            if k < n:
+                trip["trace_time_s"] = float(trace.t[k])
+        trace.columns["safety/tripped"] = col
+        trace.meta["safety_trip"] = trip
+        trace.meta["safety_limits"] = self.limits.to_dict()
+        return trace

@@ -19,11 +19,10 @@ FIGURES = [f"figure{n}_{kind}_{W}.png" for n in (5, 7) for kind in ("force", "im
 
 # MuJoCo against the LTI prediction of the same discrete loop. The physics matches eq. 5 to 0.07 dB /
 # 1.1 deg up to 500 rad/s (seasim validate), so the time-domain loops agree to far better than 2 % of
-# the reference amplitude (the bench issue's limit, kept here). The Bode fit reaches 3/4 of the Nyquist
-# frequency, where the loop is 40 dB down and the integrator's phase error (2.8 deg at 1000 rad/s, growing
-# with frequency) shows: 1.5 dB there.
+# the reference amplitude (the bench issue's limit, kept here). The Bode fit reaches 5000 rad/s, where
+# the integrator's own error grows (2.8 deg at 1000 rad/s): 0.5 dB for the worst magnitude error.
 AGREEMENT_LIMITS = {"step_uncertainty": 2.0, "force_disturbance": 2.0, "impedance_trapezoid": 2.0,
-                    "impedance_zero_ref": 2.0, "closed_loop_bode_db": 1.5}
+                    "impedance_zero_ref": 2.0, "closed_loop_bode_db": 0.5}
 
 
 @pytest.fixture(scope="module")

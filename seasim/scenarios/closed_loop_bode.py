@@ -1,7 +1,7 @@
 """``closed_loop_bode`` (paper Figure 9): closed-loop F_l/F_ref measured in MuJoCo.
 
-The reference is a Schroeder-phased multisine (harmonics of ``w0`` from 2 rad/s to 3/4 of
-the Nyquist frequency); after a settling time the response is fitted by least squares at
+The reference is a Schroeder-phased multisine (harmonics of ``w0`` from 2 rad/s to
+:data:`W_MAX` or 3/4 of the Nyquist frequency, whichever is lower); after a settling time the response is fitted by least squares at
 each frequency and drawn over the LTI prediction of the same sampled loop (eq. 5 plant,
 zero-order hold, computation delay). -3 dB bandwidth from both.
 """
@@ -21,6 +21,12 @@ from ..signals import harmonic_grid, multisine
 from ..validate import phasors
 from . import Scenario, ScenarioResult
 from ._force_options import add_force_options
+
+
+W_MAX = 5000.0
+"""Highest excitation frequency, rad/s: 25 times the highest closed-loop bandwidth here, and within a decade of
+the band where the bench physics is validated against eq. 5 (1-1000 rad/s); above it the comparison measures
+the integrator (dt = 1e-4 s), not the controllers."""
 
 
 def add_arguments(parser) -> None:
@@ -55,13 +61,13 @@ def run(options, out, observers=()) -> ScenarioResult:
     check(options.settle >= 0.2, "--settle", options.settle, "a time >= 0.2 s")
     w0 = 2.0
     nyquist = np.pi * options.rate
-    w = harmonic_grid(options.frequencies, w0, w0, 0.75 * nyquist)
+    w = harmonic_grid(options.frequencies, w0, w0, min(0.75 * nyquist, W_MAX))
     duration = options.settle + 2 * np.pi / w0
     n = int(round(duration * options.rate))
     t = np.arange(n) / options.rate
     ref = multisine(t, w, options.amplitude)
     traces, metrics, curves = {}, {}, {}
-    w_dense = np.geomspace(1.0, nyquist, 600)
+    w_dense = np.geomspace(1.0, 0.99 * nyquist, 600)
     for kind, weights in (("hinf", options.weights), ("pid", None)):
         law = force_law(kind, weights, options.rate)
         tr = run_force(law, PAPER_SEA, ref, delay=options.delay, observers=observers,
@@ -72,7 +78,7 @@ def run(options, out, observers=()) -> ScenarioResult:
         H_lti = control.frequency_response(loop[0, 0], w).complex.ravel()
         H_dense = control.frequency_response(loop[0, 0], w_dense).complex.ravel()
         err_db = 20 * np.log10(np.abs(H / H_lti))
-        metrics[kind] = {"lti_rad_s": lti_bandwidth(loop, nyquist),
+        metrics[kind] = {"lti_rad_s": lti_bandwidth(loop, 0.99 * nyquist),
                          "sim_rad_s": bandwidth_from_samples(w, 20 * np.log10(np.abs(H))),
                          "max_err_db": float(np.abs(err_db).max()),
                          "max_err_deg": float(np.abs(np.degrees(np.angle(H / H_lti))).max()),
