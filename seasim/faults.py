@@ -163,6 +163,7 @@ class FaultyController:
         self.inner.reset()
         self.rng = np.random.default_rng(self.faults.seed)
         self.ring[:] = 0.0
+        self.held[:] = 0.0
         self.k = 0
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:

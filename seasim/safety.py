@@ -11,7 +11,7 @@
 
 and, on the exoskeleton (an :class:`ExoMonitor` passed as ``monitor``),
 
-- a joint closer than ``joint_margin_rad`` to its mechanical range (or beyond it),
+- a joint past its mechanical range by more than ``joint_margin_rad`` (into the end stop),
 - a cuff interaction force (strap deflection and rate through the cuff's stiffness and
   damping, as a strain-gauge cuff reads it) above ``cuff_force_N``,
 
@@ -64,8 +64,9 @@ class SafetyLimits:
     f_max_N: float = 2600.0
     """Motor force limit at which the command counts as saturated, N."""
 
-    joint_margin_rad: float = 0.02
-    """Exo only: trip when a joint comes closer than this to either end of its range, rad."""
+    joint_margin_rad: float = 0.01
+    """Exo only: trip when a joint passes either end of its range by more than this, rad (it is
+    pressing into the mechanical end stop; MuJoCo's joint limits are soft)."""
 
     cuff_force_N: float = 400.0
     """Exo only: largest admissible cuff interaction force, N (seasim's choice: about three times
@@ -113,8 +114,8 @@ class ExoMonitor:
         self.q_adr = sensor_addresses(model, [p + "joint_pos" for p in exo.prefixes])
         rng = np.array([model.jnt_range[model.joint(n).id] for n in exo.names], float)
         limited = np.array([bool(model.jnt_limited[model.joint(n).id]) for n in exo.names])
-        self.lo = np.where(limited, rng[:, 0] + limits.joint_margin_rad, -np.inf)
-        self.hi = np.where(limited, rng[:, 1] - limits.joint_margin_rad, np.inf)
+        self.lo = np.where(limited, rng[:, 0] - limits.joint_margin_rad, -np.inf)
+        self.hi = np.where(limited, rng[:, 1] + limits.joint_margin_rad, np.inf)
         self.cuffs = tuple(f"{c}_{s}" for s in "lr" for c in CUFFS)
         names = [f"cuff_{c}_{s}_{ax}_{kind}" for s in "lr" for c in CUFFS for ax in "xz" for kind in ("pos", "vel")]
         self.cuff_adr = sensor_addresses(model, names).reshape(len(self.cuffs), 2, 2)
@@ -154,6 +155,9 @@ class SafeController:
         Control period, s.
     names : sequence of str, optional
         SEA names, for the trip record.
+    f_max : array_like, optional
+        Motor force limit per SEA at which the command counts as saturated, N (default
+        ``limits.f_max_N`` for all).
     monitor : object, optional
         Extra checks with ``check() -> (reason, who, values) | None`` run every sample after the
         SEA checks (:class:`ExoMonitor`).
@@ -168,7 +172,7 @@ class SafeController:
 
     REASONS = REASONS
 
-    def __init__(self, inner, limits: SafetyLimits, k_s, dt: float, names=None, monitor=None):
+    def __init__(self, inner, limits: SafetyLimits, k_s, dt: float, names=None, monitor=None, f_max=None):
         self.inner, self.limits, self.dt = inner, limits.validate(), float(dt)
         check(self.dt > 0, "dt", dt, "a control period > 0 s")
         self.inputs = tuple(inner.inputs) + tuple(i for i in EXTRA_INPUTS if i not in inner.inputs)
@@ -178,6 +182,7 @@ class SafeController:
         self.names = tuple(names) if names is not None else tuple(f"sea{i}" for i in range(self.n))
         self.k_s = np.broadcast_to(np.asarray(k_s, float), (self.n,)).copy()
         self.monitor = monitor
+        self.f_max = np.broadcast_to(np.asarray(limits.f_max_N if f_max is None else f_max, float), (self.n,)).copy()
         self.v_inner = np.zeros((self.n, self.n_inner))
         self.sat_avg = np.zeros(self.n)
         self.sat_decay = math.exp(-self.dt / limits.saturation_s)
@@ -225,13 +230,24 @@ class SafeController:
                 return
         self.v_inner[:] = v[:, : self.n_inner]
         self.inner.update(self.v_inner, out)
-        np.greater_equal(np.abs(out), lim.f_max_N, out=self.saturated, casting="unsafe")
+        np.greater_equal(np.abs(out), self.f_max, out=self.saturated, casting="unsafe")
         self.sat_avg *= self.sat_decay
         self.sat_avg += (1.0 - self.sat_decay) * self.saturated
         self.k += 1
 
     def state_vector(self, out: np.ndarray) -> None:
         self.inner.state_vector(out)
+
+    def columns(self, k: int) -> dict:
+        """The inner controller's own trace columns (e.g. :meth:`seasim.exo.control.ExoController.columns`),
+        ``k`` rows: the samples after a trip, which the inner controller never ran, are NaN."""
+        if not hasattr(self.inner, "columns"):
+            return {}
+        cols = self.inner.columns(k)
+        for name, col in cols.items():
+            if len(col) < k:
+                cols[name] = np.concatenate([np.asarray(col, float), np.full(k - len(col), np.nan)])
+        return cols
 
     def annotate(self, trace):
         """Log the trip in ``trace``: column ``safety/tripped`` and ``meta["safety_trip"]``; returns it.

@@ -15,8 +15,12 @@ one vectorised step into preallocated arrays:
 4. the inner loop: any force controller with inputs ``(F_ref, F_l)`` (the paper's PID, or the
    H-infinity law built by :func:`seasim.controllers.force_law`), for the six SEAs at once.
 
-Modes: ``"impedance"`` (above), ``"zero_force"`` (F_ref = 0: the exo tries to be transparent)
-and ``"unpowered"`` (F_m = 0: the motors are off and the person back-drives the ball screws).
+Modes: ``"impedance"`` (above), ``"zero_force"`` (F_ref = 0: the exo tries to be transparent),
+``"unpowered"`` (F_m = 0: the motors are off and the person back-drives the ball screws) and
+``"sea_impedance"``: no joint loop; each SEA runs the paper's impedance controller (inputs
+``(x_ref, x_l, F_l)``, :func:`seasim.exo.loops.impedance_loops`) on the actuator-space reference
+``x_ref = L(q_ref) - L(q_mid)`` (:func:`actuator_reference`: the chain extension ``<prefix>ee_pos``
+the SEA would read at the reference angle; x_l is that sensor).
 
 An optional ``world`` object (:class:`HumanDriver`, :class:`JointDisturbance`) is advanced at
 every sample before the controller: it simulates the environment (the person's muscles, an
@@ -32,9 +36,9 @@ import numpy as np
 from ..errors import SeasimError, check
 
 __all__ = ["MODES", "ExoController", "HumanDriver", "JointDisturbance", "gravity_torque", "sensor_addresses",
-           "actuator_ids"]
+           "actuator_ids", "actuator_reference"]
 
-MODES = ("impedance", "zero_force", "unpowered")
+MODES = ("impedance", "zero_force", "unpowered", "sea_impedance")
 
 
 def sensor_addresses(model: mujoco.MjModel, names) -> np.ndarray:
@@ -98,6 +102,9 @@ class ExoController:
         One of :data:`MODES`.
     f_max : float or array (n,)
         Limit of the force reference, N (the motors' F_max).
+    x_ref : array (n_samples, n), optional
+        Mode ``"sea_impedance"`` only: the actuator-space reference of each SEA, m
+        (:func:`actuator_reference`); ``inner`` then has the inputs ``("x_ref", "x_l", "F_l")``.
     world : object, optional
         ``world.update(k)`` is called at sample k before the controller (see module docstring).
     log_sensors : sequence of str
@@ -109,12 +116,18 @@ class ExoController:
     inputs = ("F_l",)
 
     def __init__(self, model, data, exo, inner, stiffness, damping, q_ref, qd_ref=None, tau_ff=None,
-                 mode: str = "impedance", f_max=2600.0, world=None, log_sensors=(), n_log: int = 0):
+                 mode: str = "impedance", f_max=2600.0, world=None, log_sensors=(), n_log: int = 0, x_ref=None):
         check(mode in MODES, "mode", mode, "one of " + ", ".join(MODES))
         n = len(exo.mounts)
         self.n, self.mode, self.exo, self.inner, self.world, self.data = n, mode, exo, inner, world, data
-        check(tuple(getattr(inner, "inputs", ())) == ("F_ref", "F_l"), "inner controller inputs",
-              getattr(inner, "inputs", None), "('F_ref', 'F_l')")
+        sea = mode == "sea_impedance"
+        want = ("x_ref", "x_l", "F_l") if sea else ("F_ref", "F_l")
+        check(tuple(getattr(inner, "inputs", ())) == want, "inner controller inputs",
+              getattr(inner, "inputs", None), str(want))
+        check(not sea or x_ref is not None, "x_ref", None, "an actuator reference table for mode sea_impedance")
+        # what the control loop measures for this controller: F_l (and x_l = <prefix>ee_pos)
+        self.inputs = ("F_l", "x_l") if sea else ("F_l",)
+        self.x_ref = _table(x_ref, n, "x_ref") if sea else None
         self.K = _per_joint(stiffness, n, "stiffness")
         self.B = _per_joint(damping, n, "damping")
         self.f_max = np.broadcast_to(np.asarray(f_max, float), (n,)).copy()
@@ -130,10 +143,13 @@ class ExoController:
         self.x_adr = sensor_addresses(model, self.log_names)
         self.sensordata = data.sensordata
         # the loop writes F_l here; the inner controller's inputs are written into its own array
-        self.v = np.zeros((n, 1))
+        self.v = np.zeros((n, len(self.inputs)))
         iv = getattr(inner, "v", None)
-        self._iv = iv if isinstance(iv, np.ndarray) and iv.shape == (n, 2) else np.zeros((n, 2))
-        self._iv_ref, self._iv_fl, self._v_fl = self._iv[:, 0], self._iv[:, 1], self.v[:, 0]
+        ni = len(want)
+        self._iv = iv if isinstance(iv, np.ndarray) and iv.shape == (n, ni) else np.zeros((n, ni))
+        self._iv_ref, self._iv_fl, self._v_fl = self._iv[:, 0], self._iv[:, ni - 1], self.v[:, 0]
+        if sea:
+            self._iv_xl, self._v_xl = self._iv[:, 1], self.v[:, 1]
         self.q, self.qd, self.r = np.zeros(n), np.zeros(n), np.zeros(n)
         self.tau, self.F_ref = np.zeros(n), np.zeros(n)
         self._w1, self._w2 = np.zeros(n), np.zeros(n)
@@ -185,7 +201,14 @@ class ExoController:
         sd, q, qd, tau, F = self.sensordata, self.q, self.qd, self.tau, self.F_ref
         sd.take(self.q_adr, out=q, mode="clip")
         sd.take(self.qd_adr, out=qd, mode="clip")
-        if self.mode == "impedance":
+        if self.mode == "sea_impedance":
+            tau.fill(0.0)
+            F.fill(0.0)
+            self.x_ref.take(k, axis=0, out=self._iv_ref, mode="clip")
+            np.copyto(self._iv_xl, v[:, 1] if v is not self.v else self._v_xl)
+            np.copyto(self._iv_fl, v[:, 0] if v is not self.v else self._v_fl)
+            self.inner.update(self._iv, out)
+        elif self.mode == "impedance":
             w1, row = self._w1, self._row
             self.q_ref.take(k, axis=0, out=row, mode="clip")        # row k (the last one held after the end)
             np.subtract(row, q, out=tau)
@@ -206,7 +229,7 @@ class ExoController:
             F.fill(0.0)
         if self.mode == "unpowered":
             out.fill(0.0)
-        else:
+        elif self.mode != "sea_impedance":
             np.copyto(self._iv_ref, F)
             np.copyto(self._iv_fl, v[:, 0] if v is not self.v else self._v_fl)
             self.inner.update(self._iv, out)
@@ -231,6 +254,8 @@ class ExoController:
             cols[f"{name}/q_ref_rad"] = self.q_ref[idx, i].copy()
             cols[f"{name}/tau_ref_Nm"] = self.log_tau[:k, i].copy()
             cols[f"{name}/F_ref_N"] = self.log_F_ref[:k, i].copy()
+            if self.x_ref is not None:
+                cols[f"{name}/x_ref_m"] = self.x_ref[np.minimum(np.arange(k), len(self.x_ref) - 1), i].copy()
         for j, name in enumerate(self.log_names):
             cols[f"sensor/{name}"] = self.log_x[:k, j].copy()
         return cols
@@ -284,6 +309,26 @@ class JointDisturbance:
         np.take(self.r, self.sea, out=self.tau)
         self.tau *= self.w[k if k < len(self.w) else len(self.w) - 1]
         self.data.qfrc_applied[self.dofs] = self.tau
+
+
+def actuator_reference(exo, q_ref, tau_ff=None, laws=None) -> np.ndarray:
+    """Actuator-space reference x_ref [m] of each SEA for the joint reference ``q_ref`` (n_samples, n).
+
+    ``x_ref = L(q_ref) - L(q_mid)``: the chain extension ``<prefix>ee_pos`` (= x_m + spring
+    deflection, the impedance controller's x_l) that the SEA reads at the reference angle (the
+    builder puts the nut's zero at the mid-range length L(q_mid)). With a feed-forward joint torque
+    ``tau_ff`` and the SEAs' impedance ``laws`` (Z = 1/(B_v s + K_v), sign sigma), the reference is
+    shifted so that the rendered spring holds it statically: the controller's target is
+    x_l = x_ref + sigma F_l / K_v, hence x_ref -= sigma (tau_ff / r(q_ref)) / K_v.
+    """
+    q = np.atleast_2d(np.asarray(q_ref, float))
+    x = exo.arms.length(q) - exo.arms.length(np.asarray(exo.q_mid, float))[None, :]
+    if tau_ff is not None and laws is not None:
+        sig = np.array([law.spec.z_sign for law in laws], float)
+        kv = np.array([law.spec.k_v for law in laws], float)
+        tau = np.broadcast_to(np.asarray(tau_ff, float), q.shape)
+        x = x - sig * (tau / exo.arms.r(q)) / kv
+    return np.ascontiguousarray(x)
 
 
 def gravity_torque(model: mujoco.MjModel, exo, q: np.ndarray) -> np.ndarray:

@@ -16,11 +16,11 @@ from typing import Callable
 
 from .. import render
 from ..atomic import write_json, write_text
-from ..errors import SeasimError
+from ..errors import SeasimError, SimulationDiverged
 from ..trace import Trace
 
 __all__ = ["Scenario", "ScenarioResult", "SCENARIO_MODULES", "get", "names", "run_scenario", "main",
-           "common_arguments"]
+           "common_arguments", "save_partial"]
 
 SCENARIO_MODULES = ("pid_step", "step_uncertainty", "closed_loop_bode", "force_disturbance",
                     "impedance_trapezoid", "impedance_zero_ref", "exo_gait", "exo_disturbance", "exo_transparency")
@@ -80,7 +80,11 @@ def run_scenario(name: str, options: argparse.Namespace, observers=()) -> Scenar
         options.log_states = True
     with render.Visualisation(options, name) as vis:
         out.mkdir(parents=True, exist_ok=True)
-        result = scenario.run(options, out, [*observers, *vis.observers])
+        try:
+            result = scenario.run(options, out, [*observers, *vis.observers])
+        except (SimulationDiverged, KeyboardInterrupt) as exc:
+            save_partial(name, exc, out, getattr(options, "trace_format", "npz"))
+            raise
         for trace_name, trace in result.traces.items():
             trace.save(out / f"{trace_name}.{getattr(options, 'trace_format', 'npz')}")
         for table_name, text in result.tables.items():
@@ -88,6 +92,26 @@ def run_scenario(name: str, options: argparse.Namespace, observers=()) -> Scenar
         write_json(out / "metrics.json", result.metrics)
         result.media = vis.finish(result)
     return result
+
+
+def save_partial(name: str, exc: BaseException, out: Path, fmt: str = "npz") -> Path | None:
+    """Save the partial trace of a diverged or interrupted run as ``<name>_incomplete.<fmt>``.
+
+    The trace keeps ``complete = False`` and its ``stop_reason``; ``incomplete.json`` next to
+    it holds the diagnosis (time, SEA, quantity, last good time) or ``"interrupted"``. Outputs of
+    earlier runs in ``out`` are left as they are (nothing is overwritten but these two files).
+    Returns the trace path (None if the exception carries no trace).
+    """
+    trace = getattr(exc, "trace", None)
+    if trace is None:
+        return None
+    trace.meta["complete"] = False
+    path = trace.save(Path(out) / f"{name}_incomplete.{fmt}")
+    info = exc.diagnosis() if isinstance(exc, SimulationDiverged) else {
+        "stop_reason": "interrupted", "time_s": trace.meta.get("interrupted_at_s")}
+    write_json(Path(out) / "incomplete.json", {"scenario": name, "complete": False, "trace": path.name, **info})
+    exc.partial_path = path
+    return path
 
 
 def parser_for(name: str, prog: str | None = None) -> argparse.ArgumentParser:
@@ -103,7 +127,8 @@ def parser_for(name: str, prog: str | None = None) -> argparse.ArgumentParser:
 def main(name: str, argv: list[str] | None = None, prog: str | None = None) -> int:
     """Entry point of the scenario scripts: parse options, run, print a short summary."""
     from ..cli import EXIT_DIVERGED, EXIT_USER_ERROR
-    from ..errors import SimulationDiverged
+
+    EXIT_INTERRUPTED = 130
 
     debug = "--debug" in (argv if argv is not None else sys.argv[1:])
     try:
@@ -119,8 +144,15 @@ def main(name: str, argv: list[str] | None = None, prog: str | None = None) -> i
     except SimulationDiverged as exc:
         if debug:
             raise
-        print(f"seasim: {exc}", file=sys.stderr)
+        saved = getattr(exc, "partial_path", None)
+        print(f"seasim: {exc}" + (f" (partial trace kept: {saved})" if saved else ""), file=sys.stderr)
         return EXIT_DIVERGED
+    except KeyboardInterrupt as exc:
+        if debug:
+            raise
+        saved = getattr(exc, "partial_path", None)
+        print("seasim: interrupted" + (f" (partial trace kept: {saved})" if saved else ""), file=sys.stderr)
+        return EXIT_INTERRUPTED
     out = Path(options.out) if options.out is not None else Path("out") / name
     print(f"{name}: wrote {len(result.traces)} trace(s), metrics.json and {len(result.figures)} figure(s) to {out}")
     for key, value in result.metrics.items():

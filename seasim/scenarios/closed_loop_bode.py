@@ -20,7 +20,7 @@ from ..plotting import plt, save_figure
 from ..signals import harmonic_grid, multisine
 from ..validate import phasors
 from . import Scenario, ScenarioResult
-from ._force_options import add_force_options
+from ._force_options import add_force_options, faults_of, safety_metrics, safety_of
 
 
 W_MAX = 5000.0
@@ -66,12 +66,13 @@ def run(options, out, observers=()) -> ScenarioResult:
     n = int(round(duration * options.rate))
     t = np.arange(n) / options.rate
     ref = multisine(t, w, options.amplitude)
+    faults, safety = faults_of(options), safety_of(options, PAPER_SEA)
     traces, metrics, curves = {}, {}, {}
     w_dense = np.geomspace(1.0, 0.99 * nyquist, 600)
     for kind, weights in (("hinf", options.weights), ("pid", None)):
         law = force_law(kind, weights, options.rate)
         tr = run_force(law, PAPER_SEA, ref, delay=options.delay, observers=observers,
-                       meta={"scenario": "closed_loop_bode"})
+                       meta={"scenario": "closed_loop_bode"}, faults=faults, safety=safety)
         sl = tr.t >= options.settle
         H = phasors(tr.t[sl], tr["sea/F_l_N"][sl], w) / phasors(tr.t[sl], ref[sl], w)
         loop = sampled_force_loop(PAPER_SEA, law.ss, options.delay)
@@ -109,6 +110,9 @@ def run(options, out, observers=()) -> ScenarioResult:
                  f"PID {metrics['pid']['sim_rad_s']:.0f} rad/s)")
     fig_path = save_figure(fig, out / f"figure9_bode_{options.weights}.png")
     metrics["weights"] = options.weights
+    metrics["faults"] = faults.to_dict() if faults is not None else None
+    if safety is not None:
+        metrics["safety_trip"] = safety_metrics(traces)
     return ScenarioResult(traces, metrics, [fig_path])
 
 

@@ -33,7 +33,7 @@ from ..plotting import plt, save_figure
 from ..runtime import SEAChannels, simulate
 from ..signals import GaussianSine
 from . import Scenario, ScenarioResult
-from .exo_gait import add_exo_arguments, build_exo, make_controller, per_joint_option
+from .exo_gait import add_exo_arguments, build_exo, make_controller, per_joint_option, safety_annotate
 
 __all__ = ["SCENARIO", "STANDING"]
 
@@ -88,6 +88,7 @@ def run(options, out, observers=()) -> ScenarioResult:
                          log_states=getattr(options, "log_states", False),
                          observers=observers if ch == "output" else ())
         trace.columns.update(ctrl.columns(len(trace)))
+        trip = safety_annotate(ctrl, trace)
         warnings = [mujoco.mjtWarning(i).name for i, x in enumerate(data.warning) if x.number]
         tt = trace.t
         pre = (tt >= max(0.0, lo - 1.0)) & (tt < lo)
@@ -117,6 +118,8 @@ def run(options, out, observers=()) -> ScenarioResult:
             trace.columns[f"{nm}/dq_predicted_rad"] = np.asarray(pred, float)
         res["mujoco_warnings"] = warnings
         res["floor_contacts"] = int(data.ncon)
+        if getattr(options, "safety", False):
+            res["safety_trip"] = trip
         metrics[ch] = res
         traces[f"exo_disturbance_{ch}"] = trace
         runs[ch] = trace

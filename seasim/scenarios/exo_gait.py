@@ -22,30 +22,42 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from types import SimpleNamespace
 
 import mujoco
 import numpy as np
 
-from ..controllers import DEFAULT_RATE_HZ, force_law
 from ..errors import SeasimError, check
 from ..exo import load_exo
 from ..exo.builder import CUFFS, pose_qpos
-from ..exo.control import ExoController, HumanDriver, gravity_torque
+from ..exo.control import ExoController, HumanDriver, actuator_reference, gravity_torque
+from ..exo.loops import INNER_KINDS, WEIGHTS, force_loops, impedance_loops
 from ..exo.energy import energy_balance
 from ..exo.gait import CPG, gait_reference
 from ..metrics import peak, rms
 from ..plotting import plt, save_figure
 from ..runtime import SEAChannels, simulate
+from ..safety import ExoMonitor, SafeController, SafetyLimits
 from . import Scenario, ScenarioResult
+from ._force_options import add_safety_option
 
 __all__ = ["SCENARIO", "DEFAULT_STIFFNESS", "DEFAULT_DAMPING", "add_exo_arguments", "build_exo",
-           "make_controller", "cuff_forces", "per_joint_option", "lowest_sole", "INNER_KINDS"]
+           "make_controller", "cuff_forces", "per_joint_option", "lowest_sole", "INNER_KINDS", "safety_annotate"]
 
 DEFAULT_STIFFNESS = (400.0, 400.0, 200.0)
 """Desired joint stiffness of hip, knee, ankle, N m/rad (seasim's choice)."""
 DEFAULT_DAMPING = (60.0, 30.0, 6.0)
 """Desired joint damping of hip, knee, ankle, N m s/rad (about critical with the limb inertias)."""
-INNER_KINDS = ("pid", "hinf")
+EXO_RATE_HZ = 10000.0
+"""Default control rate of the exo scenarios, Hz (one update per 1e-4 s physics step)."""
+OUTER_KINDS = ("joint_impedance", "impedance_hinf")
+EXO_SATURATION = {"saturation_s": 0.2, "saturation_duty": 0.9}
+"""The exo's saturation trip: 90 % of the time saturated, averaged over 0.2 s. A gait's swing phase
+saturates the knee and hip motors in bursts (up to about half the time over 50 ms at the start):
+the bench's 50 % over 50 ms would stop a healthy gait."""
+EXO_NUT_SPEED = 2.0
+"""The exo's nut-speed trip in units of V_max: the wearer back-drives the screws past the motor's
+no-load speed in a healthy swing (about 1.3 V_max), which the bench's 1.25 V_max would stop."""
 
 
 def per_joint_option(text, name: str) -> np.ndarray:
@@ -61,15 +73,29 @@ def per_joint_option(text, name: str) -> np.ndarray:
 
 def add_exo_arguments(parser, impedance: bool = True) -> None:
     """Options shared by the exo scenarios."""
-    parser.add_argument("--rate", type=float, default=DEFAULT_RATE_HZ, help="control rate, Hz (default 2000)")
-    parser.add_argument("--inner", choices=INNER_KINDS, default="pid",
-                        help="inner SEA force loop: the paper's PID or the H-infinity design (default pid)")
-    parser.add_argument("--weights", choices=("paper", "tuned"), default="paper", help="H-infinity weight set")
+    parser.add_argument("--rate", type=float, default=EXO_RATE_HZ,
+                        help=f"control rate, Hz (default {EXO_RATE_HZ:g}: the tuned H-infinity force loop is "
+                             "within its design tolerance only at 10 kHz)")
+    parser.add_argument("--inner", choices=INNER_KINDS, default="hinf",
+                        help="inner SEA force loop: the H-infinity design for each SEA's parameters (default) "
+                             "or the paper's PID")
+    parser.add_argument("--weights", choices=WEIGHTS, default="tuned",
+                        help="H-infinity weight set (default tuned: Table 1 literally gives a 69 rad/s loop "
+                             "without integral action)")
+    parser.add_argument("--anti-windup", action=argparse.BooleanOptionalAction, default=True,
+                        help="condition the H-infinity force law on the saturated command (default on; "
+                             "the PID always has its own anti-windup)")
     if impedance:
+        parser.add_argument("--outer", choices=OUTER_KINDS, default="joint_impedance",
+                            help="joint_impedance (default): joint K, B about q_ref mapped to F_ref by r(q) over "
+                                 "the force loop; impedance_hinf: the paper's H-infinity impedance controller "
+                                 "per SEA on x_ref = L(q_ref) - L(q_mid) (its fixed Z: K_v 60 N/mm, B_v 1 N s/mm; "
+                                 "--stiffness/--damping unused)")
         parser.add_argument("--stiffness", default=",".join(f"{v:g}" for v in DEFAULT_STIFFNESS),
                             help="desired joint stiffness hip,knee,ankle, N m/rad (default 400,400,200)")
         parser.add_argument("--damping", default=",".join(f"{v:g}" for v in DEFAULT_DAMPING),
                             help="desired joint damping hip,knee,ankle, N m s/rad (default 60,30,6)")
+    add_safety_option(parser)
 
 
 def lowest_sole(model, exo, q) -> float:
@@ -96,22 +122,50 @@ def build_exo(q_poses, clearance: float):
 
 def make_controller(options, model, data, exo, channels, q_ref, qd_ref=None, tau_ff=None, mode="impedance",
                     world=None, n_log=0):
-    """The exo controller of the options (inner loop ``--inner``), logging the cuffs and the person."""
-    if options.inner == "hinf":
-        try:
-            law = force_law("hinf", options.weights, options.rate)
-        except ImportError as exc:
-            raise SeasimError("--inner", "hinf", f"pid (the H-infinity design is not available: {exc})") from None
-    else:
-        law = force_law("pid", None, options.rate)
-    inner = law.runtime(channels.n, channels.f_max)
+    """The exo controller of the options, logging the cuffs and the person: ``(controller, law)``.
+
+    ``--inner`` picks the force loop (one design per distinct SEA, :func:`seasim.exo.loops.force_loops`);
+    in mode ``"impedance"`` ``--outer impedance_hinf`` replaces joint impedance + force loop by the
+    paper's H-infinity impedance controller per SEA (mode ``"sea_impedance"``). ``law.label`` names
+    what runs.
+    """
+    outer = getattr(options, "outer", "joint_impedance")
+    check(outer in OUTER_KINDS, "--outer", outer, "one of " + ", ".join(OUTER_KINDS))
+    x_ref = None
+    try:
+        if mode == "impedance" and outer == "impedance_hinf":
+            inner, laws = impedance_loops(exo, options.weights, options.rate)
+            x_ref = actuator_reference(exo, q_ref, tau_ff, laws)
+            mode, labels = "sea_impedance", [laws[0].label]
+        else:
+            inner, labels = force_loops(exo, options.inner, options.weights, options.rate,
+                                        getattr(options, "anti_windup", True))
+    except ImportError as exc:
+        raise SeasimError("--inner", "hinf", f"pid (the H-infinity design is not available: {exc})") from None
+    law = SimpleNamespace(label=" / ".join(dict.fromkeys(labels)))
     K = per_joint_option(getattr(options, "stiffness", "0,0,0"), "--stiffness")
     B = per_joint_option(getattr(options, "damping", "0,0,0"), "--damping")
     log = [f"cuff_{c}_{s}_{ax}_{kind}" for s in "lr" for c in CUFFS for ax in "xz" for kind in ("pos", "vel")]
     log += [f"human_{j}_pos" for j in exo.names]
     ctrl = ExoController(model, data, exo, inner, K, B, q_ref, qd_ref, tau_ff, mode, channels.f_max, world, log,
-                         n_log)
+                         n_log, x_ref=x_ref)
+    if getattr(options, "safety", False):
+        ps = [m.params for m in exo.mounts]       # the tightest SEA sets each scalar limit
+        limits = SafetyLimits(spring_deflection_m=0.9 * min(p.spring_travel for p in ps),
+                              nut_travel_m=0.9 * min(p.nut_travel for p in ps),
+                              nut_speed_m_s=EXO_NUT_SPEED * min(p.v_max for p in ps),
+                              f_max_N=min(p.f_max for p in ps), **EXO_SATURATION).validate()
+        ctrl = SafeController(ctrl, limits, channels.spring_stiffness, 1.0 / options.rate, channels.names,
+                              monitor=ExoMonitor(model, data, exo, limits), f_max=channels.f_max)
     return ctrl, law
+
+
+def safety_annotate(ctrl, trace):
+    """Log a :class:`~seasim.safety.SafeController`'s trip in ``trace``; returns the trip (None: none
+    or no safety layer)."""
+    if isinstance(ctrl, SafeController):
+        ctrl.annotate(trace)
+    return trace.meta.get("safety_trip")
 
 
 def cuff_forces(columns: dict, exo) -> dict:
@@ -171,6 +225,7 @@ def run(options, out, observers=()) -> ScenarioResult:
     wall = time.perf_counter() - wall
     warnings = _warnings(data)
     trace.columns.update(ctrl.columns(len(trace)))
+    trip = safety_annotate(ctrl, trace)
     # the same model and start without any controller: plain mj_step in MuJoCo's C loop
     rtf_off = None
     if options.rtf_s > 0:
@@ -187,6 +242,8 @@ def run(options, out, observers=()) -> ScenarioResult:
                     "duration_s": duration, "period_s": options.period, "cycles": options.cycles,
                     "pelvis_height_m": exo.options.base_height, "gravity_feedforward": bool(options.gravity_ff),
                     "floor_contacts_at_end": int(data.ncon)})
+    if getattr(options, "safety", False):
+        metrics["safety_trip"] = trip
     figures = gait_figures(trace, exo, names, metrics, out)
     return ScenarioResult({"exo_gait": trace}, metrics, figures)
 

@@ -28,7 +28,7 @@ from ..metrics import peak, rms
 from ..plotting import plt, save_figure
 from ..runtime import SEAChannels, simulate
 from . import Scenario, ScenarioResult
-from .exo_gait import add_exo_arguments, build_exo, cuff_forces, make_controller
+from .exo_gait import add_exo_arguments, build_exo, cuff_forces, make_controller, safety_annotate
 
 __all__ = ["SCENARIO", "MODES_RUN"]
 
@@ -65,6 +65,7 @@ def run(options, out, observers=()) -> ScenarioResult:
                          log_states=getattr(options, "log_states", False),
                          observers=observers if mode == "zero_force" else ())
         trace.columns.update(ctrl.columns(len(trace)))
+        trip = safety_annotate(ctrl, trace)
         k = len(trace)
         cf = cuff_forces(trace.columns, exo)
         cuffs_by_mode[mode] = cf
@@ -78,6 +79,8 @@ def run(options, out, observers=()) -> ScenarioResult:
                          "human_rms_error_deg": human_err,
                          "peak_F_l_N": {nm: peak(trace[f"{nm}/F_l_N"]) for nm in names},
                          "mujoco_warnings": [mujoco.mjtWarning(i).name for i, x in enumerate(data.warning) if x.number]}
+        if getattr(options, "safety", False):
+            metrics[mode]["safety_trip"] = trip
         traces[f"exo_transparency_{mode}"] = trace
     metrics["inner_loop"] = law.label
     metrics["rms_ratio_unpowered_to_zero_force"] = (metrics["unpowered"]["cuff_rms_all_N"]

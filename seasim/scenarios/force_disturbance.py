@@ -19,7 +19,7 @@ from ..params import PAPER_SEA
 from ..plotting import plt, save_figure
 from ..signals import PAPER_FORCE_TRAPEZOID, GaussianSine, trapezoid
 from . import Scenario, ScenarioResult
-from ._force_options import add_force_options
+from ._force_options import add_force_options, faults_of, safety_metrics, safety_of
 
 
 def add_arguments(parser) -> None:
@@ -37,11 +37,13 @@ def run(options, out, observers=()) -> ScenarioResult:
     ref = trapezoid(t, PAPER_FORCE_TRAPEZOID)
     w = dist(t)
     lo, hi = dist.window
+    faults, safety = faults_of(options), safety_of(options, PAPER_SEA)
     traces, metrics = {}, {}
     for kind, weights in (("hinf", options.weights), ("pid", None)):
         law = force_law(kind, weights, options.rate)
         tr = run_force(law, PAPER_SEA, ref, w, delay=options.delay, observers=observers,
-                       meta={"scenario": "force_disturbance", "disturbance": dist.__dict__})
+                       meta={"scenario": "force_disturbance", "disturbance": dist.__dict__},
+                       faults=faults, safety=safety)
         e = tr["sea/F_ref_N"] - tr["sea/F_l_N"]
         win = (tr.t >= lo) & (tr.t <= hi)
         metrics[kind] = {"peak_error_N": peak(e[win]), "rms_error_N": rms(e[win]),
@@ -49,6 +51,9 @@ def run(options, out, observers=()) -> ScenarioResult:
                          "peak_motor_force_N": peak(tr["sea/F_m_N"])}
         traces[f"disturbance_{kind}"] = tr
     metrics["window_s"] = [lo, hi]
+    metrics["faults"] = faults.to_dict() if faults is not None else None
+    if safety is not None:
+        metrics["safety_trip"] = safety_metrics(traces)
     metrics["weights"] = options.weights
     fig10, ax = plt.subplots(figsize=(7, 3))
     ax.plot(t, w, "C3")

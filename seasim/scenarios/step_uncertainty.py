@@ -15,7 +15,8 @@ from ..errors import check
 from ..forcerun import step_task
 from ..plotting import plt, save_figure
 from . import Scenario, ScenarioResult
-from ._force_options import add_force_options
+from ..params import PAPER_SEA
+from ._force_options import add_force_options, faults_of, safety_metrics
 
 CORNERS = [tuple(c) for c in itertools.product((0.5, 1.5), repeat=3)]
 
@@ -81,8 +82,12 @@ def run(options, out, observers=()) -> ScenarioResult:
     laws = [("hinf", options.weights), ("pid", None)]
     scales = [(1.0, 1.0, 1.0)] + CORNERS
     mc = mc_scales(options.samples, options.seed)
-    tasks = [(kind, w, options.rate, s, options.duration, 10.0, True) for kind, w in laws for s in scales]
-    tasks += [(kind, w, options.rate, s, options.duration, 10.0, False) for kind, w in laws for s in mc]
+    faults = faults_of(options)
+    safety = bool(getattr(options, "safety", False))     # limits of each run's own SEA (step_task)
+    tasks = [(kind, w, options.rate, s, options.duration, 10.0, True, faults, safety) for kind, w in laws
+             for s in scales]
+    tasks += [(kind, w, options.rate, s, options.duration, 10.0, False, faults, safety) for kind, w in laws
+              for s in mc]
     results = _map(tasks, options.workers)
     traces, metrics, tables = {}, {}, {}
     per_law = len(scales)
@@ -115,6 +120,11 @@ def run(options, out, observers=()) -> ScenarioResult:
     fig_path = save_figure(fig, out / f"figure8_step_{options.weights}.png")
     metrics["weights"] = options.weights
     metrics["mc_seed"] = options.seed
+    metrics["faults"] = faults.to_dict() if faults is not None else None
+    if safety:
+        trips = [r.get("safety_trip") for r in results]
+        metrics["safety_trip"] = safety_metrics(traces)
+        metrics["safety_trips_count"] = int(sum(t is not None for t in trips))
     return ScenarioResult(traces, metrics, [fig_path], tables=tables)
 
 
