@@ -707,6 +707,12 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
     mujoco.mj_getState(model, data, good, spec)
     good_t = float(data.time)
     t0 = float(data.time)
+    if max_power_W is not None:
+        # the positions and mass matrix of the start state (a fresh MjData has none yet); unlike
+        # mj_forward this leaves the solver's warm start alone, so the run stays bit-identical
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+        mujoco.mj_crb(model, data)
     e0 = mechanical_energy(model, data) if max_power_W is not None else 0.0
     done = 0
     with loop:

@@ -19,7 +19,7 @@ def test_exo_gait_one_cycle(tmp_path):
     assert (out / "exo_gait.npz").is_file() and (out / "metrics.json").is_file()
     assert len(res.figures) == 3 and all(p.is_file() for p in res.figures)
     assert m["mujoco_warnings"] == [] and m["floor_contacts_at_end"] == 0
-    assert m["inner_loop"] in ("PID", "H-inf (paper)")
+    assert m["inner_loop"] == "H-inf (tuned) + anti-windup"          # the default inner loop, at 10 kHz
     for name, e in m["rms_error_deg"].items():
         assert 0.05 < e < (12.0 if name.startswith("hip") else 6.0 if name.startswith("knee") else 2.0), (name, e)
     for name, j in m["joints"].items():
@@ -55,6 +55,25 @@ def test_exo_transparency_force_control_beats_unpowered(tmp_path):
     assert m["zero_force"]["mujoco_warnings"] == [] and m["unpowered"]["mujoco_warnings"] == []
     assert m["zero_force"]["cuff_rms_all_N"] > 1.0
     assert m["rms_ratio_unpowered_to_zero_force"] > 1.5
+
+
+def test_exo_gait_hinf_impedance_controller_is_stable_but_soft(tmp_path):
+    """The paper's H-infinity impedance controller per SEA (tuned, designed for a free 5.3 kg load).
+
+    On the exo it stays stable (no divergence, no warnings, no chatter into saturation at the
+    ankles, springs inside their travel) but renders its own Z (K_v = 60 N/mm, i.e. K_v r^2 =
+    54-216 N m/rad at the joints) with the limb as load, so it tracks the gait far worse than
+    the joint impedance over the force loop (hip/knee RMS > 10 deg against < 12 / 6 deg there).
+    """
+    res, _ = _run("exo_gait", tmp_path, "--cycles", "1", "--rtf-s", "0", "--outer", "impedance_hinf")
+    m = res.metrics
+    assert m["inner_loop"] == "H-inf impedance (tuned)" and m["mujoco_warnings"] == []
+    for name, j in m["joints"].items():
+        assert j["spring_deflection_pct_of_travel"] < 100.0 and j["peak_F_l_N"] <= 2600.0 * 1.05
+        if name.startswith("ankle"):
+            assert j["saturation_pct"] < 1.0 and m["rms_error_deg"][name] < 6.0
+        else:
+            assert 8.0 < m["rms_error_deg"][name] < 30.0, (name, m["rms_error_deg"][name])
 
 
 def test_exo_bad_options_name_the_option(tmp_path):

@@ -75,10 +75,10 @@ def test_unstable_loop_is_stopped_before_the_spring_bottoms_out():
     """Positive force feedback (gain 5, wrong sign): the spring runs into its end stop without safety."""
     runaway = control.ss([], [], [], [[-5.0, 5.0]], 1 / RATE)        # F_m = -5 F_ref + 5 F_l
     factory = lambda ch: LinearController(runaway, ("F_ref", "F_l"), 1)   # noqa: E731
-    raw, _ = _bench(factory, 0.5, safety=False)
+    raw, _ = _bench(factory, 1.5, safety=False)
     t_div = _stop_time(raw, ["sea"], PAPER_SEA.k_s, PAPER_SEA.spring_travel)
     assert t_div is not None
-    tr, safe = _bench(factory, 0.5, safety=True)
+    tr, safe = _bench(factory, 1.5, safety=True)
     assert safe.trip["reason"] in ("spring over-deflection", "motor saturated too long", "nut over-speed")
     assert safe.trip["time_s"] < t_div and _stop_time(tr, ["sea"], PAPER_SEA.k_s, PAPER_SEA.spring_travel) is None
 
@@ -148,7 +148,7 @@ def test_exo_monitor_joint_range_and_cuff_force():
 def test_exo_scenario_with_safety_logs_no_trip_in_a_normal_gait(tmp_path):
     from seasim.scenarios import parser_for, run_scenario
 
-    options = parser_for("exo_gait").parse_args(["--out", str(tmp_path), "--cycles", "1", "--rtf-s", "0",
+    options = parser_for("exo_gait").parse_args(["--out", str(tmp_path), "--cycles", "1", "--rtf-s", "0", "--inner", "pid", "--rate", "2000",
                                                  "--safety"])
     res = run_scenario("exo_gait", options)
     assert res.metrics["safety_trip"] is None

@@ -72,11 +72,16 @@ class ConditionedForceLoop:
         self.f_max = np.broadcast_to(np.asarray(f_max, float), (n,)).copy()
         self._neg_f_max = -self.f_max
         self.v = np.zeros((n, 2))
-        self.x = np.zeros((n, self.nx))
-        self._x2 = np.zeros((n, self.nx))
-        self._bx = np.zeros((n, self.nx))
+        self._v0, self._v1 = self.v[:, 0], self.v[:, 1]
+        # z = [x | e_applied] (n, nx + 1): x+ = z @ [A^T; b^T], c x = z @ [c; 0]
+        nx = self.nx
+        self.z = np.zeros((n, nx + 1))
+        self.x = self.z[:, :nx]
+        self._e_app = self.z[:, nx]
+        self._M = np.ascontiguousarray(np.vstack([self.A_T, self.b[None, :]]))
+        self._c_ext = np.append(self.c, 0.0)
+        self._x2 = np.zeros((n, nx))
         self._e, self._cx, self._u = np.zeros(n), np.zeros(n), np.zeros(n)
-        self._e_col = self._e[:, None]
         self.ss = ss
 
     @property
@@ -84,22 +89,24 @@ class ConditionedForceLoop:
         return self.nx
 
     def reset(self) -> None:
-        self.x.fill(0.0)
+        self.z.fill(0.0)
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
         """One sample: ``v`` (n, 2) = (F_ref, F_l) -> the saturated command ``out`` (n,)."""
         e, cx, u = self._e, self._cx, self._u
-        np.subtract(v[:, 0], v[:, 1], out=e)
-        np.dot(self.x, self.c, out=cx)
+        if v is self.v:
+            np.subtract(self._v0, self._v1, out=e)
+        else:
+            np.subtract(v[:, 0], v[:, 1], out=e)
+        np.dot(self.z, self._c_ext, out=cx)
         np.multiply(e, self.d, out=u)
         u += cx
         np.minimum(u, self.f_max, out=u)
         np.maximum(u, self._neg_f_max, out=u)
-        np.subtract(u, cx, out=e)                 # the error that gives the applied command
-        e /= self.d
-        np.dot(self.x, self.A_T, out=self._x2)
-        np.multiply(self._e_col, self.b, out=self._bx)
-        np.add(self._x2, self._bx, out=self.x)
+        np.subtract(u, cx, out=self._e_app)      # the error that gives the applied command
+        self._e_app /= self.d
+        np.dot(self.z, self._M, out=self._x2)
+        np.copyto(self.x, self._x2)
         np.copyto(out, u)
 
     def state_vector(self, out: np.ndarray) -> None:

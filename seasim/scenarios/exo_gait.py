@@ -55,6 +55,9 @@ EXO_SATURATION = {"saturation_s": 0.2, "saturation_duty": 0.9}
 """The exo's saturation trip: 90 % of the time saturated, averaged over 0.2 s. A gait's swing phase
 saturates the knee and hip motors in bursts (up to about half the time over 50 ms at the start):
 the bench's 50 % over 50 ms would stop a healthy gait."""
+EXO_SPRING_MARGIN = 0.97
+"""The exo's spring trip as a fraction of the spring travel: the default gait (gravity feed-forward on)
+takes the right hip's spring to about 91 % of its travel, which the bench's 90 % would stop."""
 EXO_NUT_SPEED = 2.0
 """The exo's nut-speed trip in units of V_max: the wearer back-drives the screws past the motor's
 no-load speed in a healthy swing (about 1.3 V_max), which the bench's 1.25 V_max would stop."""
@@ -151,7 +154,7 @@ def make_controller(options, model, data, exo, channels, q_ref, qd_ref=None, tau
                          n_log, x_ref=x_ref)
     if getattr(options, "safety", False):
         ps = [m.params for m in exo.mounts]       # the tightest SEA sets each scalar limit
-        limits = SafetyLimits(spring_deflection_m=0.9 * min(p.spring_travel for p in ps),
+        limits = SafetyLimits(spring_deflection_m=EXO_SPRING_MARGIN * min(p.spring_travel for p in ps),
                               nut_travel_m=0.9 * min(p.nut_travel for p in ps),
                               nut_speed_m_s=EXO_NUT_SPEED * min(p.v_max for p in ps),
                               f_max_N=min(p.f_max for p in ps), **EXO_SATURATION).validate()
