@@ -87,6 +87,15 @@ def render(metrics: dict, weights: list[str], figures: dict[str, list[str]]) -> 
             keys = [k for k in d if not isinstance(d[k], (dict, list))]
             lines += ["", f"Design (`seasim design force|impedance --weights {W} --rate {metrics['rate_hz']:g}`): "
                       + ", ".join(f"{k} = {_f(d[k]) if not isinstance(d[k], str) else d[k]}" for k in keys) + "."]
+        if "faults" in mW:
+            from .faultstudy import format_table
+
+            lines += ["", "### With real-device faults (nominal step, 8 corners, disturbance test)", "",
+                      "Fault presets of `seasim.faults.FAULT_PRESETS`: " + ", ".join(
+                          f"`{k}`" for k in mW["faults"]["rows"]) + " (`docs/reliability.md`).", "",
+                      format_table(mW["faults"])]
+        elif metrics.get("quick"):
+            lines += ["", "Real-device faults: not run in `--quick` mode (the full run has the fault table)."]
         lines += ["", "### Figures", ""]
         lines += [f"![{p}]({p})" for p in figures.get(W, [])]
         lines += ["", "### Physics against theory", "",

@@ -7,7 +7,9 @@ and writes into the output folder
 - ``figures/``: PNGs numbered as the paper's figures (5, 7, 8, 9, 10, 11, 12, 13);
 - ``traces/``: one trace per time-domain run, and the Monte Carlo rows as CSV tables;
 - ``metrics.json``: ``metrics[W][T][C][M]``, the impedance metrics, the MuJoCo-against-LTI
-  agreement of every scenario, and ``claims`` judged from those numbers (:mod:`seasim.claims`);
+  agreement of every scenario, the step and disturbance metrics with each real-device fault on
+  (``metrics[W]["faults"]``, full runs only: :func:`seasim.faultstudy.fault_table`), and ``claims``
+  judged from those numbers (:mod:`seasim.claims`);
 - ``report.md``: the claims table, the figures, the assumptions and the agreement.
 """
 
@@ -26,6 +28,7 @@ from .atomic import write_json, write_text
 from .claims import THRESHOLDS, judge
 from .controllers import WEIGHT_SETS
 from .design import design_report_for_reproduce
+from .faultstudy import fault_table
 from .errors import check
 from .scenarios import get, parser_for
 
@@ -77,8 +80,10 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
     t_start = time.perf_counter()
     metrics: dict = {"seasim_version": __version__, "quick": quick, "rate_hz": rate_hz,
                      "thresholds": THRESHOLDS, "python": platform.python_version()}
-    stages = [(W, s) for W in weights for s in ("design", "step", "bandwidth", "disturbance",
-                                                "impedance_trapezoid", "impedance_zero_ref")]
+    names = ["design", "step", "bandwidth", "disturbance", "impedance_trapezoid", "impedance_zero_ref"]
+    if not quick:
+        names.append("faults")
+    stages = [(W, s) for W in weights for s in names]
     bar = tqdm(stages, desc="reproduce", unit="stage", leave=True)
     figs: dict[str, list[Path]] = {W: [] for W in weights}
     for W, stage in bar:
@@ -109,6 +114,8 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
             mW["disturbance"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["force_disturbance"] = max(res.metrics[c]["agreement_pct"] for c in ("hinf", "pid"))
             figs[W] += res.figures
+        elif stage == "faults":
+            mW["faults"] = fault_table(W, rate_hz, quick=False, workers=workers)
         else:
             case = stage.removeprefix("impedance_")
             res = get(stage).run(_options(stage, weights=W, rate=rate_hz), figures)
