@@ -194,3 +194,14 @@ def test_cpg_legs_half_a_cycle_apart_and_velocity_consistent():
     np.testing.assert_allclose(qd2[0], 0.0, atol=1e-12)                       # starts at rest
     with pytest.raises(SeasimError, match="--period"):
         CPG(0.1).validate()
+
+
+def test_moment_arm_r_into_equals_r(bare):
+    from seasim.exo.moment_arm import MomentArm
+
+    _, exo = bare
+    arm = next(v for v in vars(exo).values() if isinstance(v, MomentArm))
+    q = np.linspace(0.1, 1.1, arm.c1.size)
+    out, w1, w2 = np.zeros_like(q), np.zeros_like(q), np.zeros_like(q)
+    assert arm.r_into(q, out, w1, w2) is out
+    np.testing.assert_allclose(out, arm.r(q), rtol=1e-12)

@@ -18,7 +18,7 @@ the joint torque tau = r(q) F_l (virtual work: tau dq = F_l dL).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -37,6 +37,11 @@ class MomentArm:
     """(a . n)(n . b), m^2."""
     s: np.ndarray
     """|a|^2 + |b|^2, m^2."""
+    c13: np.ndarray = field(init=False, repr=False, compare=False)
+    """c1 - c3, m^2 (precomputed for the allocation-free :meth:`r_into`)."""
+
+    def __post_init__(self):
+        object.__setattr__(self, "c13", self.c1 - self.c3)
 
     @classmethod
     def from_vectors(cls, a, b, n) -> "MomentArm":
@@ -63,14 +68,14 @@ class MomentArm:
         """:meth:`r` into ``out`` without allocation (``w1``, ``w2``: (n,) scratch arrays)."""
         np.cos(q, out=w1)
         np.sin(q, out=w2)
-        np.multiply(self.c1 - self.c3, w1, out=out)      # (c1 - c3) cos q
+        np.multiply(self.c13, w1, out=out)               # (c1 - c3) cos q
         out += self.c3
         np.multiply(self.c2, w2, out=w1)                 # w1 = c2 sin q (cos q no longer needed)
         out += w1
         out *= -2.0
         out += self.s
         np.sqrt(out, out=out)                            # out = L(q)
-        np.multiply(self.c1 - self.c3, w2, out=w2)       # (c1 - c3) sin q
+        np.multiply(self.c13, w2, out=w2)                # (c1 - c3) sin q
         np.cos(q, out=w1)
         w1 *= self.c2
         w2 -= w1                                         # numerator
