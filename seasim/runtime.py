@@ -36,7 +36,7 @@ from scipy.linalg import block_diag
 from .errors import SeasimError, SimulationDiverged, check
 from .trace import Trace
 
-__all__ = ["SEAChannels", "LinearController", "LinearCore", "ControlLoop", "ControllerError",
+__all__ = ["SEAChannels", "element_ids", "LinearController", "LinearCore", "ControlLoop", "ControllerError",
            "MEASUREMENTS", "simulate", "mechanical_energy"]
 
 MEASUREMENTS = {
@@ -103,12 +103,17 @@ class SEAChannels:
                          for p in self.prefixes])
 
 
-def _id(model, kind, name: str) -> int:
+def _id(model, kind, name: str, allowed: str = "an element the SEA model defines (is this an SEA model?)") -> int:
+    """Id of the element ``name`` of type ``kind``; our error naming it when the model has none."""
     i = mujoco.mj_name2id(model, kind, name)
     if i < 0:
-        raise SeasimError(f"model {mujoco.mjOBJSTRING[kind] if hasattr(mujoco, 'mjOBJSTRING') else kind}",
-                          name, "an element the SEA model defines (is this an SEA model?)")
+        raise SeasimError(mujoco.mjtObj(kind).name.removeprefix("mjOBJ_").lower(), name, allowed)
     return i
+
+
+def element_ids(model, kind, names, allowed: str) -> np.ndarray:
+    """Ids of the elements ``names`` of type ``kind`` (see :func:`_id`)."""
+    return np.array([_id(model, kind, name, allowed) for name in names], dtype=np.intp)
 
 
 @dataclass(frozen=True)

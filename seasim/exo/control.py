@@ -33,7 +33,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from ..errors import SeasimError, check
+from ..errors import check
+from ..runtime import element_ids
 
 __all__ = ["MODES", "ExoController", "HumanDriver", "JointDisturbance", "gravity_torque", "sensor_addresses",
            "actuator_ids", "actuator_reference"]
@@ -43,24 +44,13 @@ MODES = ("impedance", "zero_force", "unpowered", "sea_impedance")
 
 def sensor_addresses(model: mujoco.MjModel, names) -> np.ndarray:
     """``sensordata`` address of each (scalar) sensor in ``names``."""
-    out = []
-    for name in names:
-        i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SENSOR, name)
-        if i < 0:
-            raise SeasimError("sensor", name, "a sensor of the exo model")
-        out.append(model.sensor_adr[i])
-    return np.array(out, dtype=np.intp)
+    ids = element_ids(model, mujoco.mjtObj.mjOBJ_SENSOR, names, "a sensor of the exo model")
+    return model.sensor_adr[ids].astype(np.intp)
 
 
 def actuator_ids(model: mujoco.MjModel, names) -> np.ndarray:
     """Ids of the actuators ``names``."""
-    out = []
-    for name in names:
-        i = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, name)
-        if i < 0:
-            raise SeasimError("actuator", name, "an actuator of the exo model")
-        out.append(i)
-    return np.array(out, dtype=np.intp)
+    return element_ids(model, mujoco.mjtObj.mjOBJ_ACTUATOR, names, "an actuator of the exo model")
 
 
 def _per_joint(value, n: int, name: str) -> np.ndarray:
