@@ -15,6 +15,9 @@ inner controller computes the force command F_m; per control sample and per SEA 
     drive at the speed, ``|R i + k_e v_m / c| <= U`` (the force-speed line); the plant has only
     mechanical friction in b_m;
 
+- conditions the anti-windup of the force laws inside the inner controller (the PID's
+  back-calculation, the H-infinity law's Hanus conditioning) on the command it delivers, not on
+  +-F_max alone (:class:`~seasim.controllers.windup.DriveConditioning`; ``condition=False``: off);
 - when unpowered (``powered=False``, or the inner controller reports ``tripped``: safe torque
   off) applies the terminal condition (:data:`seasim.drive.TERMINALS`);
 - subtracts the Coulomb friction ``F_c sign(v_m)``;
@@ -37,6 +40,7 @@ import numpy as np
 
 from ..drive.model import COPPER_ALPHA_PER_K
 from ..errors import check
+from .windup import DriveConditioning
 
 __all__ = ["DriveController", "drive_metrics", "DRIVE_COLUMNS"]
 
@@ -62,9 +66,14 @@ class DriveController:
         False: the drive never powers the motors (e.g. the exo's ``unpowered`` mode).
     n_log : int
         Samples to record.
+    condition : bool
+        Condition the anti-windup of the force laws inside ``inner`` on the command the drive
+        delivers (:class:`~seasim.controllers.windup.DriveConditioning`); False: each law conditions
+        on its own limit +-F_max only.
     """
 
-    def __init__(self, inner, drives, seas, dt: float, names=None, powered: bool = True, n_log: int = 0):
+    def __init__(self, inner, drives, seas, dt: float, names=None, powered: bool = True, n_log: int = 0,
+                 condition: bool = True):
         self.inner, self.dt, self.powered = inner, float(dt), bool(powered)
         check(self.dt > 0, "dt", dt, "a control period > 0 s")
         self.drives = tuple(d.validate() for d in drives)
@@ -106,6 +115,10 @@ class DriveController:
         self._i_scr, self._bv, self._lo, self._hi = (np.zeros(n) for _ in range(4))
         self._lim = np.zeros(n)
         self._neg_f_max = -self.f_max
+        self.cond = DriveConditioning(inner, n) if condition else None
+        if self.cond is not None and not self.cond:
+            self.cond = None
+        self._cmd, self._target = np.zeros(n), np.zeros(n)
         self.reset()
 
     @property
@@ -165,11 +178,16 @@ class DriveController:
                 np.logical_or(out < lo, out > hi, out=self._lim, casting="unsafe")
                 np.maximum(lo, self._neg_f_max, out=lo)
                 np.minimum(hi, self.f_max, out=hi)
+                if self.cond is not None:
+                    np.copyto(self._cmd, out)
                 np.clip(out, lo, hi, out=out)
+                if self.cond is not None:
+                    self.cond.apply(self._cmd, out)
             np.subtract(out, bv, out=i)
             i /= self.fpa
         else:
-            cmd = out.copy()
+            cmd, target = self._cmd, self._target
+            np.copyto(cmd, out)
             for j in range(self.n):
                 if self.voltage_mode[j]:
                     bv = self.b_el[j] * v_m[j]
@@ -178,15 +196,23 @@ class DriveController:
                     if not lo <= cmd[j] <= hi:
                         out[j] = min(max(cmd[j], lo), hi)
                     i[j] = (out[j] - bv) / self.fpa[j]
+                    target[j] = out[j]
                 else:
                     dem = min(max(cmd[j] / self.fpa[j], -self.i_max[j]), self.i_max[j])
                     ij = self.i[j] + self.lag[j] * (dem - self.i[j])
                     emf = self.ke_c[j] * v_m[j]
-                    ij = min(max(ij, (-self.U[j] - emf) / self.R[j]), (self.U[j] - emf) / self.R[j])
+                    i_lo, i_hi = (-self.U[j] - emf) / self.R[j], (self.U[j] - emf) / self.R[j]
+                    ij = min(max(ij, i_lo), i_hi)
                     i[j] = ij
                     out[j] = ij * self.fpa[j]
+                    # the law is conditioned on the static limits (current, voltage, F_max), not on the lag
+                    t_lo = max(max(-self.i_max[j], i_lo) * self.fpa[j], -self.f_max[j])
+                    t_hi = min(min(self.i_max[j], i_hi) * self.fpa[j], self.f_max[j])
+                    target[j] = cmd[j] if t_lo <= cmd[j] <= t_hi else min(max(cmd[j], t_lo), t_hi)
             limited = bool((out != cmd).any())
             self._lim[:] = out != cmd
+            if limited and self.cond is not None:
+                self.cond.apply(cmd, target)
         if powered and self.f_c.any():
             out -= self.f_c * np.sign(v_m)
         self.i = i

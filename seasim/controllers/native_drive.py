@@ -6,7 +6,9 @@ the exo cascade or the faulty sensor, or a PID / linear law as an ``sl_group``) 
 :meth:`DriveController.update`: the inner law on the inputs without ``v_m``; then, powered, the
 voltage-mode current limit (the command narrowed to ``b_el v_m +- F(I_peak)`` and +-F_max) or the
 current-mode demand (clip to +-I_peak, the current loop's lag, the supply's force-speed line) and
-the Coulomb friction; unpowered, the terminal condition (shorted, open, disabled); and the logs
+the Coulomb friction; where the drive limited the command, the anti-windup of the inner force
+laws conditioned on the command it delivers (:class:`~seasim.controllers.windup.DriveConditioning`,
+on the laws' own state arrays, and the loop's state log rewritten for those rows); unpowered, the terminal condition (shorted, open, disabled); and the logs
 (current, nut speed, drive-limited flags). The thermal model runs after the run, from those logs,
 as on the Python path.
 
@@ -49,10 +51,19 @@ DRIVE = Struct("sl_drive", [
     ("log_lim", "wf8", "n_log x n: 1 where the drive limited the command"), ("k", "i8", "updates since reset"),
     ("log_s", "wf8", "n_log_s x n x ns_log: a group inner's states per sample (NULL: not logged)"),
     ("n_log_s", "i8", "rows of log_s"), ("ns_log", "i8", "states per SEA in log_s"),
+    ("has_cond", "i8", "1: condition the laws' anti-windup on the delivered command (DriveConditioning)"),
+    ("c_adr", "pi8", "n: address of each SEA's first conditioned state (0: none)"),
+    ("c_m", "pi8", "n: states conditioned per SEA"), ("c_mmax", "i8", "row length of c_g"),
+    ("c_g", "pf8", "n x c_mmax: their gains per newton"), ("c_a", "pf8", "n: the law's own limit, N (inf: none)"),
+    ("target", "wf8", "n scratch: the command the laws are conditioned on, N"),
+    ("delta", "wf8", "n scratch: delivered - the law's own clip, N"),
+    ("c_log", "wf8", "n_c_log x n x ns_c_log: the loop's state log, rewritten where conditioned (NULL: none)"),
+    ("n_c_log", "i8", "rows of c_log"), ("ns_c_log", "i8", "states per SEA in c_log"),
 ])
 
 SOURCE = r"""
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 #include "seasim_loop.h"
 
@@ -72,6 +83,26 @@ void seasim_drive_group(void *ctx, mjData *d, int64_t k_loop, const double *v, d
     sl_group_update((sl_group *)ctx, v, u);
 }
 
+/* DriveConditioning.apply: the laws asked for cmd, the drive delivers target: X += g (target - clip(cmd, +-a)) */
+static void condition(sl_drive *s, const double *cmd, int64_t k_loop)
+{
+    int64_t n = s->n, i, t;
+    for (i = 0; i < n; ++i) {
+        double r = nmin(nmax(cmd[i], -s->c_a[i]), s->c_a[i]);
+        s->delta[i] = s->target[i] - r;
+    }
+    for (i = 0; i < n; ++i) {
+        double *x = (double *)(intptr_t)s->c_adr[i];
+        for (t = 0; t < s->c_m[i]; ++t) x[t] += s->c_g[i * s->c_mmax + t] * s->delta[i];
+    }
+    if (s->c_log != NULL && k_loop < s->n_c_log)            /* the loop logged the states before: rewrite */
+        for (i = 0; i < n; ++i) {
+            const double *x = (const double *)(intptr_t)s->c_adr[i];
+            double *dst = s->c_log + (k_loop * n + i) * s->ns_c_log;
+            for (t = 0; t < s->c_m[i] && t < s->ns_c_log; ++t) dst[t] = x[t];
+        }
+}
+
 void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, double *u)
 {
     sl_drive *s = (sl_drive *)ctx;
@@ -81,13 +112,6 @@ void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, 
     for (i = 0; i < n; ++i)
         for (c = 0; c < s->n_inner; ++c) s->vin[i * s->n_inner + c] = v[i * ni + c];
     s->inner_fn(s->inner_ctx, d, k_loop, s->vin, u);
-    if (s->log_s != NULL && k_loop < s->n_log_s) {          /* a group inner's states (state_vector) */
-        const sl_group *g = (const sl_group *)s->inner_ctx;
-        for (i = 0; i < g->n; ++i) {
-            double *dst = s->log_s + (k_loop * n + g->idx[i]) * s->ns_log;
-            for (c = 0; c < s->ns_log; ++c) dst[c] = c < g->nx ? g->z[i * g->nx + c] : 0.0;
-        }
-    }
     if (!s->powered) {                                      /* the terminal condition */
         for (i = 0; i < n; ++i) {
             double vm = v[i * ni + s->i_vm], e = s->b_el[i] * vm, braking = -e, F;
@@ -107,6 +131,7 @@ void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, 
             s->lim[i] = (u[i] < lo || u[i] > hi) ? 1.0 : 0.0;
             limited |= s->lim[i] != 0.0;
         }
+        if (limited && s->has_cond) memcpy(s->cmd, u, (size_t)n * sizeof(double));
         for (i = 0; i < n; ++i) {
             double bv = s->b_el[i] * v[i * ni + s->i_vm];
             if (limited) {
@@ -114,6 +139,10 @@ void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, 
                 u[i] = nmin(nmax(u[i], lo), hi);            /* numpy.clip */
             }
             cur[i] = (u[i] - bv) / s->fpa[i];
+        }
+        if (limited && s->has_cond) {
+            memcpy(s->target, u, (size_t)n * sizeof(double));
+            condition(s, s->cmd, k_loop);
         }
     } else {
         memcpy(s->cmd, u, (size_t)n * sizeof(double));
@@ -124,18 +153,32 @@ void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, 
                 double lo = pmax(bv - s->f_i[i], -s->f_max[i]), hi = pmin(bv + s->f_i[i], s->f_max[i]);
                 if (!(lo <= cmd && cmd <= hi)) u[i] = pmin(pmax(cmd, lo), hi);
                 cur[i] = (u[i] - bv) / s->fpa[i];
+                s->target[i] = u[i];
             } else {
-                double dem = pmin(pmax(cmd / s->fpa[i], -s->i_max[i]), s->i_max[i]), emf, ij;
+                double dem = pmin(pmax(cmd / s->fpa[i], -s->i_max[i]), s->i_max[i]), emf, ij, i_lo, i_hi, t_lo, t_hi;
                 ij = s->i_prev[i] + s->lag[i] * (dem - s->i_prev[i]);
                 emf = s->ke_c[i] * vm;
-                ij = pmin(pmax(ij, (-s->U[i] - emf) / s->R[i]), (s->U[i] - emf) / s->R[i]);
+                i_lo = (-s->U[i] - emf) / s->R[i];
+                i_hi = (s->U[i] - emf) / s->R[i];
+                ij = pmin(pmax(ij, i_lo), i_hi);
                 cur[i] = ij;
                 u[i] = ij * s->fpa[i];
+                t_lo = pmax(pmax(-s->i_max[i], i_lo) * s->fpa[i], -s->f_max[i]);
+                t_hi = pmin(pmin(s->i_max[i], i_hi) * s->fpa[i], s->f_max[i]);
+                s->target[i] = (t_lo <= cmd && cmd <= t_hi) ? cmd : pmin(pmax(cmd, t_lo), t_hi);
             }
         }
         for (i = 0; i < n; ++i) {
             s->lim[i] = u[i] != s->cmd[i] ? 1.0 : 0.0;
             limited |= s->lim[i] != 0.0;
+        }
+        if (limited && s->has_cond) condition(s, s->cmd, k_loop);
+    }
+    if (s->log_s != NULL && k_loop < s->n_log_s) {          /* a group inner's states (state_vector) */
+        const sl_group *g = (const sl_group *)s->inner_ctx;
+        for (i = 0; i < g->n; ++i) {
+            double *dst = s->log_s + (k_loop * n + g->idx[i]) * s->ns_log;
+            for (c = 0; c < s->ns_log; ++c) dst[c] = c < g->nx ? g->z[i * g->nx + c] : 0.0;
         }
     }
     if (s->powered && s->has_fc)
@@ -184,6 +227,11 @@ def drive_update(dc):
                 fpa=dc.fpa, b_el=dc.b_el, f_max=dc.f_max, f_i=dc.f_i, f_c=dc.f_c, U=dc.U, R=dc.R, ke_c=dc.ke_c,
                 i_max=dc.i_max, lag=dc.lag, i_prev=i_prev, cmd=np.zeros(n), lim=np.zeros(n), n_log=dc.n_log,
                 log_i=dc.log_i, log_v=dc.log_v, log_lim=dc.log_lim, k=dc.k)
+    cond = dc.cond
+    if cond is not None:
+        vals.update(has_cond=1, c_adr=cond.addresses(), c_m=cond.m, c_mmax=cond.g.shape[1], c_g=cond.g,
+                    c_a=cond.a, target=dc._target, delta=cond.delta)
+        keep.append(cond)
     ctx = DRIVE.make(keep, **vals)
     keep.append(ctx)
 
@@ -204,6 +252,15 @@ def drive_update(dc):
         dc.i = dc.log_i[dc.k - 1] if 0 < dc.k <= dc.n_log else i_prev.copy()
 
     log_states = inner.log_states
+    if group is None and cond is not None and log_states is not None:
+        inner_log = log_states
+
+        def log_states(log_x: np.ndarray) -> None:
+            """The inner's state log, and the same table for the rows the conditioning rewrites."""
+            inner_log(log_x)
+            keep.append(log_x)
+            ctx.c_log = log_x.ctypes.data if log_x.size else None
+            ctx.n_c_log, ctx.ns_c_log = log_x.shape[0], log_x.shape[2]
     if group is not None:
         def log_states(log_x: np.ndarray) -> None:
             """Record the group's states into the loop's ``log_x`` (n_log, n, n_states), as ``state_vector``."""
