@@ -96,7 +96,8 @@ def test_the_laws_are_found_through_the_wrappers(hinf_law):
     np.testing.assert_array_equal(cond.a, ch.f_max)
     lin = LinearController(hinf_law.ss, ("F_ref", "F_l"), 1)   # no anti-windup of its own: left alone
     assert conditioned_laws(lin, [0]) == []
-    assert DriveController(lin, [LOW], [PAPER_SEA], 1 / RATE).cond is None
+    assert DriveController(lin, [LOW], [PAPER_SEA], 1 / RATE, condition=True).cond is None
+    assert DriveController(PIDController(1, 1 / RATE, PAPER_SEA.f_max), [LOW], [PAPER_SEA], 1 / RATE).cond is None
 
 
 @pytest.mark.skipif(find_compiler() is None, reason="no C compiler on PATH")
@@ -115,7 +116,8 @@ def test_native_exo_conditioning_and_state_log():
         ctrl = ExoController(m, d, exo, inner, 200.0, 5.0, q0[None] + 0.3 * np.sin(2 * np.pi * 3 * t)[:, None],
                              f_max=ch.f_max, n_log=n)
         tight = dataclasses.replace(PAPER_DRIVE, peak_current_A=8.0, continuous_current_A=4.0)
-        dc = DriveController(ctrl, [tight] * 6, [mt.params for mt in exo.mounts], 1e-4, ch.names, n_log=n)
+        dc = DriveController(ctrl, [tight] * 6, [mt.params for mt in exo.mounts], 1e-4, ch.names, n_log=n,
+                             condition=True)
         tr = simulate(m, dc, n * 1e-4, 10000.0, {}, channels=ch, data=d, native=native, log_states=True)
         tr.columns.update(dc.columns(len(tr)))
         runs.append(tr)
@@ -127,3 +129,22 @@ def test_native_exo_conditioning_and_state_log():
     for name in a.columns:
         scale = np.nanmax(np.abs(a[name]))
         assert np.nanmax(np.abs(a[name] - b[name])) <= 1e-12 * scale if scale > 0 else np.array_equal(a[name], b[name])
+
+
+@pytest.mark.skipif(find_compiler() is None, reason="no C compiler on PATH")
+def test_native_rig_pid_conditioning_and_state_log():
+    """A PID as the drive's own inner law (an ``sl_group``), conditioned in C: equal to 1e-12, and not the
+    unconditioned run."""
+    runs = {}
+    for native, condition in (("off", True), ("on", True), ("off", False)):
+        dc = DriveController(PIDController(1, 1 / RATE, PAPER_SEA.f_max), [LOW], [PAPER_SEA], 1 / RATE, ["sea"],
+                             n_log=len(F_REF), condition=condition)
+        tr = simulate(load_rig(), dc, 0.1, RATE, {"F_ref": F_REF}, native=native, log_states=True)
+        tr.columns.update(dc.columns(len(tr)))
+        runs[native, condition] = tr
+    a, b, plain = runs["off", True], runs["on", True], runs["off", False]
+    assert b.meta["native"] == "native on"
+    for name in a.columns:
+        scale = np.nanmax(np.abs(a[name]))
+        assert np.nanmax(np.abs(a[name] - b[name])) <= 1e-12 * scale if scale > 0 else np.array_equal(a[name], b[name])
+    assert np.abs(a["sea/ctrl_x0"] - plain["sea/ctrl_x0"]).max() > 1.0      # the integrator was conditioned

@@ -15,9 +15,11 @@ inner controller computes the force command F_m; per control sample and per SEA 
     drive at the speed, ``|R i + k_e v_m / c| <= U`` (the force-speed line); the plant has only
     mechanical friction in b_m;
 
-- conditions the anti-windup of the force laws inside the inner controller (the PID's
-  back-calculation, the H-infinity law's Hanus conditioning) on the command it delivers, not on
-  +-F_max alone (:class:`~seasim.controllers.windup.DriveConditioning`; ``condition=False``: off);
+- with ``condition=True``, conditions the anti-windup of the force laws inside the inner
+  controller (the PID's back-calculation, the H-infinity law's Hanus conditioning) on the command
+  it delivers rather than on +-F_max alone (:class:`~seasim.controllers.windup.DriveConditioning`).
+  Off by default: measured in the exo it starts a limit cycle (docs/drive.md, "Anti-windup behind
+  the drive");
 - when unpowered (``powered=False``, or the inner controller reports ``tripped``: safe torque
   off) applies the terminal condition (:data:`seasim.drive.TERMINALS`);
 - subtracts the Coulomb friction ``F_c sign(v_m)``;
@@ -68,12 +70,12 @@ class DriveController:
         Samples to record.
     condition : bool
         Condition the anti-windup of the force laws inside ``inner`` on the command the drive
-        delivers (:class:`~seasim.controllers.windup.DriveConditioning`); False: each law conditions
-        on its own limit +-F_max only.
+        delivers (:class:`~seasim.controllers.windup.DriveConditioning`); False (the default): each
+        law conditions on its own limit +-F_max only.
     """
 
     def __init__(self, inner, drives, seas, dt: float, names=None, powered: bool = True, n_log: int = 0,
-                 condition: bool = True):
+                 condition: bool = False):
         self.inner, self.dt, self.powered = inner, float(dt), bool(powered)
         check(self.dt > 0, "dt", dt, "a control period > 0 s")
         self.drives = tuple(d.validate() for d in drives)

@@ -226,11 +226,11 @@ def drive_update(dc):
                 vmode=dc.voltage_mode.astype(np.int64), term=np.array([TERMINALS.index(t) for t in dc.term], np.int64),
                 fpa=dc.fpa, b_el=dc.b_el, f_max=dc.f_max, f_i=dc.f_i, f_c=dc.f_c, U=dc.U, R=dc.R, ke_c=dc.ke_c,
                 i_max=dc.i_max, lag=dc.lag, i_prev=i_prev, cmd=np.zeros(n), lim=np.zeros(n), n_log=dc.n_log,
-                log_i=dc.log_i, log_v=dc.log_v, log_lim=dc.log_lim, k=dc.k)
+                log_i=dc.log_i, log_v=dc.log_v, log_lim=dc.log_lim, k=dc.k, target=dc._target)
     cond = dc.cond
     if cond is not None:
         vals.update(has_cond=1, c_adr=cond.addresses(), c_m=cond.m, c_mmax=cond.g.shape[1], c_g=cond.g,
-                    c_a=cond.a, target=dc._target, delta=cond.delta)
+                    c_a=cond.a, delta=cond.delta)
         keep.append(cond)
     ctx = DRIVE.make(keep, **vals)
     keep.append(ctx)
