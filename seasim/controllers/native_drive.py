@@ -6,10 +6,11 @@ the exo cascade or the faulty sensor, or a PID / linear law as an ``sl_group``) 
 :meth:`DriveController.update`: the inner law on the inputs without ``v_m``; then, powered, the
 voltage-mode current limit (the command narrowed to ``b_el v_m +- F(I_peak)`` and +-F_max) or the
 current-mode demand (clip to +-I_peak, the current loop's lag, the supply's force-speed line) and
-the Coulomb friction; where the drive limited the command, the anti-windup of the inner force
-laws conditioned on the command it delivers (:class:`~seasim.controllers.windup.DriveConditioning`,
-on the laws' own state arrays, and the loop's state log rewritten for those rows); unpowered, the terminal condition (shorted, open, disabled); and the logs
-(current, nut speed, drive-limited flags). The thermal model runs after the run, from those logs,
+the Coulomb friction; with ``condition=True``, where the drive limited the command, the
+anti-windup of the inner force laws conditioned on the command it delivers
+(:class:`~seasim.controllers.windup.DriveConditioning`, on the laws' own state arrays, and the
+loop's state log rewritten for those rows); unpowered, the terminal condition (shorted, open,
+disabled); and the logs (current, nut speed, drive-limited flags). The thermal model runs after the run, from those logs,
 as on the Python path.
 
 Not covered (a one-line reason instead, the loop then runs on the Python path): an inner
