@@ -46,6 +46,10 @@
       <default class="end_effector">
         <geom type="cylinder" rgba="0.20 0.65 0.35 1" />
       </default>
+      <!-- The rod eye's axial freedom along pin B (no stiffness: the rod pin's out-of-plane row holds it). -->
+      <default class="rod_eye">
+        <joint type="slide" damping="0" />
+      </default>
       <default class="motor">
         <motor />
       </default>
@@ -90,11 +94,16 @@
           <joint name="hip_l_nut" class="nut" ref="0.03924737304004375" range="-0.1 0.1" />
           <geom name="hip_l_nut_platform" class="nut" size="0.008 0.025 0.025" />
           <body name="hip_l_end_effector" pos="0.03 0 0">
-            <inertial pos="0 0 0" mass="0.3" diaginertia="1e-4 1e-4 1e-4" />
+            <inertial pos="0 0 0" mass="0.27" diaginertia="9.900000000000001e-05 9.900000000000001e-05 9.900000000000001e-05" />
             <joint name="hip_l_spring" class="spring" stiffness="78900.0" range="-0.03 0.03" />
             <geom name="hip_l_ee_rod" class="end_effector" size="0.006 0.015" pos="0.015 0 0" zaxis="1 0 0" />
             <site name="hip_l_ee" pos="0 0 0" />
-            <site name="hip_l_rod_end" pos="0.03 0 0" />
+            <!-- Rod eye on pin B: slides along the pin (axis n), so the rod pin's third row acts on a joint; 0.1 of the end-effector mass, at its centre of mass. -->
+            <body name="hip_l_rod_eye" pos="0 0 0">
+              <inertial pos="0 0 0" mass="0.03" diaginertia="1e-06 1e-06 1e-06" />
+              <joint name="hip_l_pin_axial" class="rod_eye" axis="4.9355801887191815e-17 1.0 0.0" />
+              <site name="hip_l_rod_end" pos="0.03 0 0" />
+            </body>
           </body>
         </body>
       </body>
@@ -115,11 +124,16 @@
           <joint name="hip_r_nut" class="nut" ref="0.03924737304004375" range="-0.1 0.1" />
           <geom name="hip_r_nut_platform" class="nut" size="0.008 0.025 0.025" />
           <body name="hip_r_end_effector" pos="0.03 0 0">
-            <inertial pos="0 0 0" mass="0.3" diaginertia="1e-4 1e-4 1e-4" />
+            <inertial pos="0 0 0" mass="0.27" diaginertia="9.900000000000001e-05 9.900000000000001e-05 9.900000000000001e-05" />
             <joint name="hip_r_spring" class="spring" stiffness="78900.0" range="-0.03 0.03" />
             <geom name="hip_r_ee_rod" class="end_effector" size="0.006 0.015" pos="0.015 0 0" zaxis="1 0 0" />
             <site name="hip_r_ee" pos="0 0 0" />
-            <site name="hip_r_rod_end" pos="0.03 0 0" />
+            <!-- Rod eye on pin B: slides along the pin (axis n), so the rod pin's third row acts on a joint; 0.1 of the end-effector mass, at its centre of mass. -->
+            <body name="hip_r_rod_eye" pos="0 0 0">
+              <inertial pos="0 0 0" mass="0.03" diaginertia="1e-06 1e-06 1e-06" />
+              <joint name="hip_r_pin_axial" class="rod_eye" axis="-4.9355801887191815e-17 1.0 0.0" />
+              <site name="hip_r_rod_end" pos="0.03 0 0" />
+            </body>
           </body>
         </body>
       </body>
@@ -187,11 +201,16 @@
             <joint name="knee_l_nut" class="nut" ref="0.050469471590760706" range="-0.1 0.1" />
             <geom name="knee_l_nut_platform" class="nut" size="0.008 0.025 0.025" />
             <body name="knee_l_end_effector" pos="0.03 0 0">
-              <inertial pos="0 0 0" mass="0.3" diaginertia="1e-4 1e-4 1e-4" />
+              <inertial pos="0 0 0" mass="0.27" diaginertia="9.900000000000001e-05 9.900000000000001e-05 9.900000000000001e-05" />
               <joint name="knee_l_spring" class="spring" stiffness="78900.0" range="-0.03 0.03" />
               <geom name="knee_l_ee_rod" class="end_effector" size="0.006 0.015" pos="0.015 0 0" zaxis="1 0 0" />
               <site name="knee_l_ee" pos="0 0 0" />
-              <site name="knee_l_rod_end" pos="0.03 0 0" />
+              <!-- Rod eye on pin B: slides along the pin (axis n), so the rod pin's third row acts on a joint; 0.1 of the end-effector mass, at its centre of mass. -->
+              <body name="knee_l_rod_eye" pos="0 0 0">
+                <inertial pos="0 0 0" mass="0.03" diaginertia="1e-06 1e-06 1e-06" />
+                <joint name="knee_l_pin_axial" class="rod_eye" axis="0.0 1.0 0.0" />
+                <site name="knee_l_rod_end" pos="0.03 0 0" />
+              </body>
             </body>
           </body>
         </body>
@@ -199,6 +218,8 @@
           <inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5" />
           <joint name="cuff_thigh_l_x" class="cuff" axis="1 0 0" />
           <joint name="cuff_thigh_l_z" class="cuff" axis="0 0 1" />
+          <!-- Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint. -->
+          <joint name="cuff_thigh_l_y" class="cuff" axis="0 1 0" />
           <geom name="cuff_thigh_l_strap" class="cuff" size="0.06 0.012" />
           <site name="cuff_thigh_l_pin" pos="0 0 0" />
         </body>
@@ -225,11 +246,16 @@
               <joint name="ankle_l_nut" class="nut" ref="0.010322302894005264" range="-0.1 0.1" />
               <geom name="ankle_l_nut_platform" class="nut" size="0.008 0.025 0.025" />
               <body name="ankle_l_end_effector" pos="0.03 0 0">
-                <inertial pos="0 0 0" mass="0.3" diaginertia="1e-4 1e-4 1e-4" />
+                <inertial pos="0 0 0" mass="0.27" diaginertia="9.900000000000001e-05 9.900000000000001e-05 9.900000000000001e-05" />
                 <joint name="ankle_l_spring" class="spring" stiffness="78900.0" range="-0.03 0.03" />
                 <geom name="ankle_l_ee_rod" class="end_effector" size="0.006 0.015" pos="0.015 0 0" zaxis="1 0 0" />
                 <site name="ankle_l_ee" pos="0 0 0" />
-                <site name="ankle_l_rod_end" pos="0.03 0 0" />
+                <!-- Rod eye on pin B: slides along the pin (axis n), so the rod pin's third row acts on a joint; 0.1 of the end-effector mass, at its centre of mass. -->
+                <body name="ankle_l_rod_eye" pos="0 0 0">
+                  <inertial pos="0 0 0" mass="0.03" diaginertia="1e-06 1e-06 1e-06" />
+                  <joint name="ankle_l_pin_axial" class="rod_eye" axis="0.0 1.0 0.0" />
+                  <site name="ankle_l_rod_end" pos="0.03 0 0" />
+                </body>
               </body>
             </body>
           </body>
@@ -237,6 +263,8 @@
             <inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5" />
             <joint name="cuff_shank_l_x" class="cuff" axis="1 0 0" />
             <joint name="cuff_shank_l_z" class="cuff" axis="0 0 1" />
+            <!-- Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint. -->
+            <joint name="cuff_shank_l_y" class="cuff" axis="0 1 0" />
             <geom name="cuff_shank_l_strap" class="cuff" size="0.06 0.012" />
             <site name="cuff_shank_l_pin" pos="0 0 0" />
           </body>
@@ -251,6 +279,8 @@
               <inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5" />
               <joint name="cuff_foot_l_x" class="cuff" axis="1 0 0" />
               <joint name="cuff_foot_l_z" class="cuff" axis="0 0 1" />
+              <!-- Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint. -->
+              <joint name="cuff_foot_l_y" class="cuff" axis="0 1 0" />
               <geom name="cuff_foot_l_strap" class="cuff" size="0.06 0.012" />
               <site name="cuff_foot_l_pin" pos="0 0 0" />
             </body>
@@ -280,11 +310,16 @@
             <joint name="knee_r_nut" class="nut" ref="0.050469471590760706" range="-0.1 0.1" />
             <geom name="knee_r_nut_platform" class="nut" size="0.008 0.025 0.025" />
             <body name="knee_r_end_effector" pos="0.03 0 0">
-              <inertial pos="0 0 0" mass="0.3" diaginertia="1e-4 1e-4 1e-4" />
+              <inertial pos="0 0 0" mass="0.27" diaginertia="9.900000000000001e-05 9.900000000000001e-05 9.900000000000001e-05" />
               <joint name="knee_r_spring" class="spring" stiffness="78900.0" range="-0.03 0.03" />
               <geom name="knee_r_ee_rod" class="end_effector" size="0.006 0.015" pos="0.015 0 0" zaxis="1 0 0" />
               <site name="knee_r_ee" pos="0 0 0" />
-              <site name="knee_r_rod_end" pos="0.03 0 0" />
+              <!-- Rod eye on pin B: slides along the pin (axis n), so the rod pin's third row acts on a joint; 0.1 of the end-effector mass, at its centre of mass. -->
+              <body name="knee_r_rod_eye" pos="0 0 0">
+                <inertial pos="0 0 0" mass="0.03" diaginertia="1e-06 1e-06 1e-06" />
+                <joint name="knee_r_pin_axial" class="rod_eye" axis="0.0 1.0 0.0" />
+                <site name="knee_r_rod_end" pos="0.03 0 0" />
+              </body>
             </body>
           </body>
         </body>
@@ -292,6 +327,8 @@
           <inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5" />
           <joint name="cuff_thigh_r_x" class="cuff" axis="1 0 0" />
           <joint name="cuff_thigh_r_z" class="cuff" axis="0 0 1" />
+          <!-- Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint. -->
+          <joint name="cuff_thigh_r_y" class="cuff" axis="0 1 0" />
           <geom name="cuff_thigh_r_strap" class="cuff" size="0.06 0.012" />
           <site name="cuff_thigh_r_pin" pos="0 0 0" />
         </body>
@@ -318,11 +355,16 @@
               <joint name="ankle_r_nut" class="nut" ref="0.010322302894005264" range="-0.1 0.1" />
               <geom name="ankle_r_nut_platform" class="nut" size="0.008 0.025 0.025" />
               <body name="ankle_r_end_effector" pos="0.03 0 0">
-                <inertial pos="0 0 0" mass="0.3" diaginertia="1e-4 1e-4 1e-4" />
+                <inertial pos="0 0 0" mass="0.27" diaginertia="9.900000000000001e-05 9.900000000000001e-05 9.900000000000001e-05" />
                 <joint name="ankle_r_spring" class="spring" stiffness="78900.0" range="-0.03 0.03" />
                 <geom name="ankle_r_ee_rod" class="end_effector" size="0.006 0.015" pos="0.015 0 0" zaxis="1 0 0" />
                 <site name="ankle_r_ee" pos="0 0 0" />
-                <site name="ankle_r_rod_end" pos="0.03 0 0" />
+                <!-- Rod eye on pin B: slides along the pin (axis n), so the rod pin's third row acts on a joint; 0.1 of the end-effector mass, at its centre of mass. -->
+                <body name="ankle_r_rod_eye" pos="0 0 0">
+                  <inertial pos="0 0 0" mass="0.03" diaginertia="1e-06 1e-06 1e-06" />
+                  <joint name="ankle_r_pin_axial" class="rod_eye" axis="0.0 1.0 0.0" />
+                  <site name="ankle_r_rod_end" pos="0.03 0 0" />
+                </body>
               </body>
             </body>
           </body>
@@ -330,6 +372,8 @@
             <inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5" />
             <joint name="cuff_shank_r_x" class="cuff" axis="1 0 0" />
             <joint name="cuff_shank_r_z" class="cuff" axis="0 0 1" />
+            <!-- Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint. -->
+            <joint name="cuff_shank_r_y" class="cuff" axis="0 1 0" />
             <geom name="cuff_shank_r_strap" class="cuff" size="0.06 0.012" />
             <site name="cuff_shank_r_pin" pos="0 0 0" />
           </body>
@@ -344,6 +388,8 @@
               <inertial pos="0 0 0" mass="0.05" diaginertia="1e-5 1e-5 1e-5" />
               <joint name="cuff_foot_r_x" class="cuff" axis="1 0 0" />
               <joint name="cuff_foot_r_z" class="cuff" axis="0 0 1" />
+              <!-- Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint. -->
+              <joint name="cuff_foot_r_y" class="cuff" axis="0 1 0" />
               <geom name="cuff_foot_r_strap" class="cuff" size="0.06 0.012" />
               <site name="cuff_foot_r_pin" pos="0 0 0" />
             </body>

@@ -151,6 +151,8 @@ def _exo_defaults(default, options, screw_ratio: float) -> None:
     comment(sea, "The spring pair as one slide of stiffness K_s, limited to the spring travel (springs bottom out).")
     sub(sub(sea, "default", {"class": "spring"}), "joint", type="slide", axis="1 0 0")
     sub(sub(sea, "default", {"class": "end_effector"}), "geom", type="cylinder", rgba="0.20 0.65 0.35 1")
+    comment(sea, "The rod eye's axial freedom along pin B (no stiffness: the rod pin's out-of-plane row holds it).")
+    sub(sub(sea, "default", {"class": "rod_eye"}), "joint", type="slide", damping="0")
     sub(sub(sea, "default", {"class": "motor"}), "motor")
 
 

@@ -2,9 +2,11 @@
 
 Human segments are a second tree under the pelvis (rigid harness: the pelvis is held by the
 body-weight-support frame), with their own hinges aligned with the exo's, and each exo thigh,
-shank and foot holds a cuff: a small body on two slide springs (the strap and soft tissue)
-pinned to the human segment by a ``connect``. The cuff springs' deflections are the sensed
-interaction forces.
+shank and foot holds a cuff: a small body on slide springs (the strap and soft tissue)
+pinned to the human segment by a ``connect``. The in-plane springs' deflections are the sensed
+interaction forces. The third, lateral spring (along the joint axes) is the strap's lateral
+compliance: without it the connect's lateral row would act on no joint (every joint of both legs
+is a hinge about that axis), a redundant row carrying an arbitrary force.
 """
 
 from __future__ import annotations
@@ -77,12 +79,14 @@ def _human_leg(parent, kin, P, side: str) -> None:
 
 
 def cuff_body(parent, kin, link: str, cuff) -> None:
-    """The cuff on exo link ``link``: a strap body on two slide springs."""
+    """The cuff on exo link ``link``: a strap body on two in-plane slide springs and a lateral one."""
     cn = f"cuff_{link}"
     body = sub(parent, "body", name=cn, pos=vec(cuff_point(kin, link)), childclass="cuff")
     sub(body, "inertial", pos="0 0 0", mass=num(cuff.mass), diaginertia="1e-5 1e-5 1e-5")
     sub(body, "joint", {"name": f"{cn}_x", "class": "cuff", "axis": "1 0 0"})
     sub(body, "joint", {"name": f"{cn}_z", "class": "cuff", "axis": "0 0 1"})
+    comment(body, "Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint.")
+    sub(body, "joint", {"name": f"{cn}_y", "class": "cuff", "axis": "0 1 0"})
     sub(body, "geom", {"name": f"{cn}_strap", "class": "cuff", "size": "0.06 0.012"})
     sub(body, "site", name=f"{cn}_pin", pos="0 0 0")
 

@@ -5,11 +5,21 @@ Each SEA is the bench's chain (``seasim.rig.model.rig_xml``) mounted like a line
     proximal link -- housing (hinge "<p>pin" about the joint axis, at pin A)
         |- rotor  (hinge "<p>motor" about the actuator axis: J, damping b_m c^2)
         `- nut    (slide "<p>nut", x_m = c theta by the "<p>screw" joint equality)
-             `- end_effector (slide "<p>spring", stiffness K_s)   -- site "<p>rod_end"
+             `- end_effector (slide "<p>spring", stiffness K_s)   -- site "<p>ee"
+                  `- rod_eye (slide "<p>pin_axial" along the joint axis)   -- site "<p>rod_end"
     distal link -- site "<p>distal_pin" (pin B)
 
 and the loop is closed by the ``connect`` equality "<p>rod_pin" (rod_end on distal_pin) with
 the exact-constraint settings of the bench (``diagexact``, solref 2*timestep, solimp 0.9999).
+
+Why the rod eye: a ``connect`` has three rows, but a planar loop (two hinges about the joint
+axis n, slides normal to it) closes with two; its third row, along n, would be all zeros in
+the constraint Jacobian (redundant), and MuJoCo would put an arbitrary force on it (up to
+1.4e6 N, seen in ``<p>ee_force`` and in the body reaction wrenches). The rod eye sliding
+along its pin (the clevis pin's axial freedom) is the degree of freedom that row then holds:
+every row of the closure acts on a joint and the force along n is what the eye's own inertia
+needs, ~0. The eye carries ``_EYE_FRACTION`` of the end-effector mass at the end-effector's
+centre of mass, so the chain's in-plane mass and inertia are exactly the bench's.
 """
 
 from __future__ import annotations
@@ -25,6 +35,12 @@ _ROD = 0.03
 """End-effector rod length, m (rod_end sits this far beyond the end-effector site)."""
 _EE_OFFSET = 0.03
 """End-effector body offset from the nut body, m."""
+_EYE_FRACTION = 0.1
+"""Share of the end-effector mass carried by the rod eye (it moves with the end-effector in the plane)."""
+_EE_INERTIA = 1e-4
+"""End-effector + rod eye rotational inertia about each axis, kg m^2 (the bench's end-effector)."""
+_EYE_INERTIA = 1e-6
+"""Rod eye's share of it, kg m^2."""
 
 
 def sea_body(parent, kin, mount, L0: float, r0: float, nut_ref: float) -> None:
@@ -58,13 +74,19 @@ def sea_body(parent, kin, mount, L0: float, r0: float, nut_ref: float) -> None:
                        "range": f"{num(-p.nut_travel)} {num(p.nut_travel)}"})
     sub(nut, "geom", {"name": f"{pre}nut_platform", "class": "nut", "size": "0.008 0.025 0.025"})
     ee = sub(nut, "body", name=f"{pre}end_effector", pos=f"{num(_EE_OFFSET)} 0 0")
-    sub(ee, "inertial", pos="0 0 0", mass=num(p.ee_mass), diaginertia="1e-4 1e-4 1e-4")
+    m_eye = _EYE_FRACTION * p.ee_mass
+    sub(ee, "inertial", pos="0 0 0", mass=num(p.ee_mass - m_eye), diaginertia=vec([_EE_INERTIA - _EYE_INERTIA] * 3))
     sub(ee, "joint", {"name": f"{pre}spring", "class": "spring", "stiffness": num(p.k_s),
                       "range": f"{num(-p.spring_travel)} {num(p.spring_travel)}"})
     sub(ee, "geom", {"name": f"{pre}ee_rod", "class": "end_effector", "size": f"0.006 {num(_ROD / 2)}",
                      "pos": f"{num(_ROD / 2)} 0 0", "zaxis": "1 0 0"})
     sub(ee, "site", name=f"{pre}ee", pos="0 0 0")
-    sub(ee, "site", name=f"{pre}rod_end", pos=f"{num(_ROD)} 0 0")
+    comment(ee, f"Rod eye on pin B: slides along the pin (axis n), so the rod pin's third row acts on a joint; "
+                f"{_EYE_FRACTION:g} of the end-effector mass, at its centre of mass.")
+    eye = sub(ee, "body", name=f"{pre}rod_eye", pos="0 0 0")
+    sub(eye, "inertial", pos="0 0 0", mass=num(m_eye), diaginertia=vec([_EYE_INERTIA] * 3))
+    sub(eye, "joint", {"name": f"{pre}pin_axial", "class": "rod_eye", "axis": vec(n_local)})
+    sub(eye, "site", name=f"{pre}rod_end", pos=f"{num(_ROD)} 0 0")
 
 
 def sea_equalities(equality, mounts) -> None:

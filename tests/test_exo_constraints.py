@@ -1,0 +1,80 @@
+"""The exo's closure constraints match the mechanism: no redundant rows, a force sensor that means something.
+
+Each SEA's rod is pinned to its distal link by a ``connect`` (three rows) across a planar loop
+that closes with two; the rod eye's axial slide along the pin (and the cuffs' lateral strap
+compliance) give the third row a joint to act on. Before, these rows were all-zero rows of the
+constraint Jacobian: 42 equality rows of rank 30, and up to 1.4e6 N on each rod pin's zero row,
+read by ``<sea>_ee_force``.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from seasim.exo import load_exo
+from seasim.exo.builder import pose_qpos
+
+POSE = {"hip_l": 0.3, "knee_l": 0.5, "ankle_l": 0.1, "hip_r": -0.1, "knee_r": 0.2, "ankle_r": -0.1}
+
+
+@pytest.fixture(scope="module")
+def exo():
+    return load_exo(person=True)
+
+
+def _dense_J(m, d):
+    if d.efc_J.size == d.nefc * m.nv:
+        return d.efc_J.reshape(d.nefc, m.nv).copy()
+    J = np.zeros((d.nefc, m.nv))
+    mujoco.mju_sparse2dense(J, d.efc_J, d.efc_J_rownnz, d.efc_J_rowadr, d.efc_J_colind)
+    return J
+
+
+def _equality_J(m, d):
+    eq = d.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+    return _dense_J(m, d)[eq], d.efc_id[eq]
+
+
+def test_equality_rows_have_full_rank(exo):
+    m, model = exo
+    d = mujoco.MjData(m)
+    pose_qpos(m, model, POSE, d)
+    J, ids = _equality_J(m, d)
+    # 6 screws (1 row) + 6 rod pins (3) + 6 cuff binds (3), every row acting on a joint
+    assert J.shape[0] == 6 + 6 * 3 + 6 * 3
+    row_norm = np.linalg.norm(J, axis=1)
+    zero = sorted({mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_EQUALITY, int(i)) for i in ids[row_norm < 1e-9]})
+    assert zero == []
+    s = np.linalg.svd(J, compute_uv=False)
+    assert np.linalg.matrix_rank(J) == J.shape[0]
+    assert s.min() > 0.1 * s.max()          # well conditioned (measured: 0.27 against 2.0)
+
+
+def test_ee_force_is_the_spring_force_along_the_sea_and_nothing_out_of_plane(exo):
+    """0.2 s with gravity and open-loop motor forces: the sensor is K_s x deflection along the SEA axis."""
+    m, model = exo
+    d = mujoco.MjData(m)
+    pose_qpos(m, model, POSE, d)
+    names = model.names
+    act = [m.actuator(n + "_motor").id for n in names]
+    k_s = np.array([m.jnt_stiffness[m.joint(n + "_spring").id] for n in names])
+    t = np.arange(2000) * m.opt.timestep
+    worst_axial, worst_lateral, peak_spring = 0.0, 0.0, 0.0
+    for k, tk in enumerate(t):
+        d.ctrl[act] = 400.0 * np.sin(2 * np.pi * 3.0 * tk + np.arange(6))
+        mujoco.mj_step(m, d)
+        if k % 10:
+            continue
+        mujoco.mj_forward(m, d)           # sensors of the current state
+        for i, n in enumerate(names):
+            f = d.sensor(n + "_ee_force").data          # site frame: x along the SEA, y along the joint axis
+            spring = -k_s[i] * d.sensor(n + "_spring_pos").data[0]
+            # the force the nut side (through the spring) exerts on the end-effector: F_l = -K_s q_s
+            worst_axial = max(worst_axial, abs(f[0] - spring))
+            worst_lateral = max(worst_lateral, abs(f[1]))
+            peak_spring = max(peak_spring, abs(spring))
+    assert peak_spring > 100.0                   # the springs carry load
+    assert worst_axial < 1e-6 * peak_spring      # measured ~1e-11 N
+    assert worst_lateral < 1e-6                  # before the rod eye: up to 1.4e6 N
