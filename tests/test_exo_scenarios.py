@@ -33,6 +33,14 @@ def test_exo_gait_one_cycle(tmp_path):
     assert e["motor_positive_work_J"] > 0 and e["motor_dissipation_J"] > 0
     assert m["energy_residual_pct"] < 2.0                       # the balance closes
     assert m["real_time_factor_with_controllers"] > 0 and m["real_time_factor_without_controllers"] > 0
+    # end stops: the knees reach their 0 deg extension stop in swing (measured here 20.6 / 19.3 N m, 2.8 / 4.9 %
+    # of the time; tests/test_exo_joint_limits.py checks the recorder on a known stop torque)
+    for side in "lr":
+        assert m["joint_limit_end"][f"knee_{side}"] == "lower"
+        assert 5.0 < m["joint_limit_peak_torque_Nm"][f"knee_{side}"] < 80.0
+        assert 0.5 < m["joint_limit_time_pct"][f"knee_{side}"] < 20.0
+    assert set(m["slide_limit_peak_force_N"]) == {f"{j}_{side}_{s}" for j in ("hip", "knee", "ankle")
+                                                 for side in "lr" for s in ("nut", "spring")}
 
 
 def test_exo_disturbance_matches_the_desired_impedance(tmp_path):

@@ -35,6 +35,7 @@ from scipy import signal
 from ..errors import check
 from ..exo.builder import pose_qpos
 from ..exo.control import HumanDriver, JointDisturbance
+from ..exo.joint_limits import LimitRecorder
 from ..exo.loops import INNER_KINDS
 from ..exo.model_dir import load_model_dir
 from ..exo.setup import build_exo, drive_of, drive_summary, make_controller, mujoco_warnings, per_joint, safety_annotate
@@ -185,13 +186,14 @@ def _stand(options, setup, control, ch, observers=()):
     if exo.has_person:
         HumanDriver(model, data, names, relaxed=True)   # the person stands relaxed (servos off)
     ctrl, law = make_controller(control, model, data, exo, channels, setup.q0, world=world, n_log=n)
+    limits = LimitRecorder(model)
     trace = simulate(model, ctrl, options.duration, options.rate, {}, disturbance=wt, channels=channels, data=data,
                      meta={"scenario": "exo_disturbance", "channel": ch or "baseline",
                            "disturbance": setup.dist.__dict__ if ch else None, "inner": law.label},
-                     log_states=options.log_states, observers=observers)
+                     log_states=options.log_states, observers=[*observers, limits])
     trace.columns.update(ctrl.columns(len(trace)))
     trip = safety_annotate(ctrl, trace)
-    res = {"mujoco_warnings": mujoco_warnings(data), "floor_contacts": int(data.ncon)}
+    res = {"mujoco_warnings": mujoco_warnings(data), "floor_contacts": int(data.ncon), **limits.metrics()}
     if options.safety:
         res["safety_trip"] = trip
     if drive_of(ctrl) is not None:

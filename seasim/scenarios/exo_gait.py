@@ -33,6 +33,7 @@ from ..exo.builder import pose_qpos
 from ..exo.control import HumanDriver, gravity_torque
 from ..exo.energy import energy_balance
 from ..exo.gait import CPG, gait_reference
+from ..exo.joint_limits import LimitRecorder
 from ..exo.model_dir import load_model_dir
 from ..exo.mount import EXO_SEA_NAMES
 from ..controllers.drive import drive_metrics
@@ -105,12 +106,14 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
     mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     cuffs = CuffRecorder(model, exo) if exo.has_person and rerun_sinks(observers) else None
     observers = [*observers, cuffs] if cuffs is not None else observers
+    limits = LimitRecorder(model)                            # end stops, sampled at 1 kHz
+    observers = [*observers, limits]
     wall = time.perf_counter()
     trace = simulate(model, ctrl, duration, rate, {}, channels=channels, data=data,
                      meta={"scenario": "exo_gait", "period_s": options.period, "cycles": options.cycles,
                            "inner": law.label, "reference": "CPG (synthetic, seasim.exo.gait)"},
                      log_states=options.log_states, observers=observers)
-    wall = time.perf_counter() - wall
+    wall = time.perf_counter() - wall - limits.cost_s      # the end-stop recorder's own time is not the run's
     if cuffs is not None:
         log_force_arrows(observers, cuffs.t, cuffs.arrows(), scale=ARROW_SCALE_M_PER_N, color=(40, 140, 230))
     warnings = mujoco_warnings(data)
@@ -123,6 +126,7 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
         rtf_off = replayed["real_time_factor"]
     metrics = gait_metrics(trace, exo, names, options.period, law.label)
     metrics["sea"] = options.sea_setup()[0]
+    metrics.update(limits.metrics())
     if drive_of(ctrl) is not None:
         add_drive_metrics(metrics, trace, names, drive_of(ctrl).drives)
     metrics.update({"real_time_factor_with_controllers": duration / wall,

@@ -31,6 +31,7 @@ from ..errors import check
 from ..exo.builder import pose_qpos
 from ..exo.control import HumanDriver
 from ..exo.gait import CPG, gait_reference
+from ..exo.joint_limits import LimitRecorder
 from ..exo.mount import EXO_SEA_NAMES
 from ..exo.setup import build_exo, cuff_forces, drive_of, drive_summary, make_controller, mujoco_warnings, safety_annotate
 from ..metrics import peak, rms
@@ -105,10 +106,11 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
         human = HumanDriver(model, data, names, q_ref)
         ctrl, law = make_controller(control[mode], model, data, exo, channels, q_ref, mode=mode, world=human,
                                     n_log=n)
+        limits = LimitRecorder(model)
         trace = simulate(model, ctrl, duration, rate, {}, channels=channels, data=data,
                          meta={"scenario": "exo_transparency", "mode": mode, "inner": law.label},
                          log_states=options.log_states,
-                         observers=observers if mode == "zero_force" else ())
+                         observers=[*observers, limits] if mode == "zero_force" else [limits])
         trace.columns.update(ctrl.columns(len(trace)))
         trip = safety_annotate(ctrl, trace)
         k = len(trace)
@@ -123,7 +125,7 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
                          "cuff_rms_all_N": rms(allc), "cuff_peak_all_N": float(allc.max()),
                          "human_rms_error_deg": human_err,
                          "peak_F_l_N": {nm: peak(trace[f"{nm}/F_l_N"]) for nm in names},
-                         "mujoco_warnings": mujoco_warnings(data)}
+                         "mujoco_warnings": mujoco_warnings(data), **limits.metrics()}
         if options.safety:
             metrics[mode]["safety_trip"] = trip
         if drive_of(ctrl) is not None:

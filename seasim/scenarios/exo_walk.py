@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import check
+from ..exo.joint_limits import LimitRecorder
 from ..exo.loops import INNER_KINDS
 from ..exo.walking import BWSParams, ContactParams, GaitParams, WalkGains, WalkSetup, step_schedule, walk
 from ..exo.walking.figures import walk_figures
@@ -100,7 +101,8 @@ def run(options: ExoWalkOptions | None = None, out=None, observers=()) -> Scenar
     """One walk; writes four figures into ``out`` and logs the GRF arrows into a rerun recording if one is asked."""
     options, out = prepare(options, ExoWalkOptions, out, "exo_walk")
     setup = walk_setup(options)
-    run_ = walk(setup, observers, log_states=options.log_states)
+    limits = LimitRecorder()                 # end stops (bound to the walking model at the run's first call)
+    run_ = walk(setup, [*observers, limits], log_states=options.log_states)
     rec, plan = run_.ground, run_.plan
     cols = {k.replace("ground/t_s", "t_s"): v for k, v in rec.columns().items()}
     for name, values in (("zmp_planned_x_m", plan.dyn.zmp_x), ("support_heel_x_m", plan.support[:, 0]),
@@ -115,7 +117,7 @@ def run(options: ExoWalkOptions | None = None, out=None, observers=()) -> Scenar
                                    np.full(n, y), np.zeros(n)])
         arrows[f"world/grf/{s}"] = (origins, np.column_stack([rec.fx[:n, leg], np.zeros(n), rec.fz[:n, leg]]))
     log_force_arrows(observers, rec.t[:n], arrows)
-    metrics = dict(run_.metrics)
+    metrics = {**run_.metrics, **limits.metrics()}
     figures = walk_figures(run_, out)
     return ScenarioResult({"exo_walk": run_.trace, "exo_walk_ground": ground}, metrics, figures)
 
