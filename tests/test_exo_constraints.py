@@ -78,3 +78,33 @@ def test_ee_force_is_the_spring_force_along_the_sea_and_nothing_out_of_plane(exo
     assert peak_spring > 100.0                   # the springs carry load
     assert worst_axial < 1e-6 * peak_spring      # measured ~1e-11 N
     assert worst_lateral < 1e-6                  # before the rod eye: up to 1.4e6 N
+
+
+def test_spring_end_stop_is_hard_and_carries_what_the_spring_cannot():
+    """F_max against a locked joint: the paper's springs bottom out at K_s x 30 mm = 2367 N < F_max = 2600 N.
+
+    The stop (the spring slide's range, with the exact-constraint settings) holds the deflection at the
+    travel and carries the rest; with MuJoCo's soft default the spring went 2.6 mm past its travel and the
+    stop carried only 25 N."""
+    from seasim.exo.checks import lock_joint
+
+    m, model = load_exo(person=False)
+    m.opt.gravity[:] = 0.0
+    d = mujoco.MjData(m)
+    pose_qpos(m, model, {"knee_l": 1.0}, d)
+    for jn in model.kin.movable():
+        lock_joint(m, d, jn, 1.0 if jn == "knee_l" else 0.0)
+    p = model.mounts[model.names.index("knee_l")].params
+    assert p.k_s * p.spring_travel < p.f_max
+    spring = m.joint("knee_l_spring").id
+    for f_m in (p.f_max, -p.f_max):
+        d.ctrl[m.actuator("knee_l_motor").id] = f_m
+        mujoco.mj_step(m, d, 20000)
+        mujoco.mj_forward(m, d)
+        q_s = d.sensor("knee_l_spring_pos").data[0]
+        rows = np.flatnonzero((d.efc_type == mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT) & (d.efc_id == spring))
+        assert abs(q_s) - p.spring_travel < 1e-6                      # on the stop, not past it
+        assert abs(q_s) > p.spring_travel - 1e-6
+        assert d.efc_force[rows].sum() == pytest.approx(p.f_max - p.k_s * p.spring_travel, rel=1e-3)
+        # the force sensor reads what the chain transmits: spring + stop = the motor force
+        assert d.sensor("knee_l_ee_force").data[0] == pytest.approx(f_m, rel=1e-4)

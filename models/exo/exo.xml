@@ -39,9 +39,9 @@
         <joint type="slide" axis="1 0 0" />
         <geom type="box" rgba="0.20 0.45 0.80 1" />
       </default>
-      <!-- The spring pair as one slide of stiffness K_s, limited to the spring travel (springs bottom out). -->
+      <!-- The spring pair as one slide of stiffness K_s, limited to the spring travel: the springs bottom out on a hard stop (the exact-constraint settings, not MuJoCo's soft default) at K_s x travel, which can be below F_max (the paper's SEA: 2367 N < 2600 N). -->
       <default class="spring">
-        <joint type="slide" axis="1 0 0" />
+        <joint type="slide" axis="1 0 0" limited="true" solreflimit="0.0002 1" solimplimit="0.9999 0.9999 0.001 0.5 2" />
       </default>
       <default class="end_effector">
         <geom type="cylinder" rgba="0.20 0.65 0.35 1" />

@@ -148,8 +148,11 @@ def _exo_defaults(default, options, screw_ratio: float) -> None:
     nut = sub(sea, "default", {"class": "nut"})
     sub(nut, "joint", type="slide", axis="1 0 0")
     sub(nut, "geom", type="box", rgba="0.20 0.45 0.80 1")
-    comment(sea, "The spring pair as one slide of stiffness K_s, limited to the spring travel (springs bottom out).")
-    sub(sub(sea, "default", {"class": "spring"}), "joint", type="slide", axis="1 0 0")
+    comment(sea, "The spring pair as one slide of stiffness K_s, limited to the spring travel: the springs bottom out "
+                 "on a hard stop (the exact-constraint settings, not MuJoCo's soft default) at K_s x travel, "
+                 "which can be below F_max (the paper's SEA: 2367 N < 2600 N).")
+    sub(sub(sea, "default", {"class": "spring"}), "joint", type="slide", axis="1 0 0", limited="true",
+        solreflimit=f"{num(2 * ts)} 1", solimplimit="0.9999 0.9999 0.001 0.5 2")
     sub(sub(sea, "default", {"class": "end_effector"}), "geom", type="cylinder", rgba="0.20 0.65 0.35 1")
     comment(sea, "The rod eye's axial freedom along pin B (no stiffness: the rod pin's out-of-plane row holds it).")
     sub(sub(sea, "default", {"class": "rod_eye"}), "joint", type="slide", damping="0")
