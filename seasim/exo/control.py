@@ -328,7 +328,7 @@ def actuator_reference(exo, q_ref, tau_ff=None, laws=None) -> np.ndarray:
     return np.ascontiguousarray(x)
 
 
-def gravity_torque(model: mujoco.MjModel, exo, q: np.ndarray) -> np.ndarray:
+def gravity_torque(model: mujoco.MjModel, exo, q: np.ndarray, person: bool = True) -> np.ndarray:
     """Joint torques [N m] that hold the exo and the person still against gravity at poses ``q``.
 
     ``q`` is (n_samples, n) exo joint angles (the person's joints follow, as in
@@ -336,7 +336,8 @@ def gravity_torque(model: mujoco.MjModel, exo, q: np.ndarray) -> np.ndarray:
     distal of it: the exo subtree of j's child link (SEAs and cuffs mounted on it included) and
     the person's segments below the matching human joint, whose axis coincides with the exo's.
     A model-based feed-forward (what a designer with the exo's CAD and the wearer's anthropometry
-    would compute), evaluated offline for a reference trajectory.
+    would compute), evaluated offline for a reference trajectory. ``person=False``: the exo's own
+    weight only (exo weight compensation, ``exo_transparency --weight-comp``).
     """
     q = np.atleast_2d(np.asarray(q, float))
     data = mujoco.MjData(model)
@@ -345,7 +346,7 @@ def gravity_torque(model: mujoco.MjModel, exo, q: np.ndarray) -> np.ndarray:
     human = []
     for name in exo.names:
         h = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "human_" + name)
-        human.append(model.jnt_bodyid[h] if h >= 0 else -1)
+        human.append(model.jnt_bodyid[h] if h >= 0 and person else -1)
     g = model.opt.gravity.copy()
     out = np.zeros_like(q)
     for k, qk in enumerate(q):

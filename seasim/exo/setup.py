@@ -23,13 +23,15 @@ from ..drive.presets import drive_for_sea, resolve_sea
 from ..errors import check
 from . import load_exo
 from .builder import CUFFS, pose_qpos
+from .person_tree import cuff_point
 from .control import ExoController, actuator_reference
 from .loops import INNER_KINDS, WEIGHTS, force_loops, impedance_loops
 from .monitor import ExoMonitor
 
 __all__ = ["ExoControl", "EXO_RATE_HZ", "DEFAULT_STIFFNESS", "DEFAULT_DAMPING", "OUTER_KINDS", "EXO_SATURATION",
            "EXO_SPRING_MARGIN", "EXO_NUT_SPEED", "exo_safety_limits", "per_joint", "lowest_sole", "build_exo",
-           "make_controller", "safety_annotate", "drive_of", "drive_summary", "cuff_forces", "mujoco_warnings"]
+           "make_controller", "safety_annotate", "drive_of", "drive_summary", "cuff_forces", "cuff_torques",
+           "mujoco_warnings"]
 
 DEFAULT_STIFFNESS = (400.0, 400.0, 200.0)
 """Desired joint stiffness of hip, knee, ankle, N m/rad (seasim's choice)."""
@@ -234,6 +236,33 @@ def cuff_forces(columns: dict, exo) -> dict:
             f = [cp.stiffness * columns[f"sensor/cuff_{c}_{s}_{ax}_pos"] + cp.damping * columns[f"sensor/cuff_{c}_{s}_{ax}_vel"]
                  for ax in "xz"]
             out[f"{c}_{s}"] = np.hypot(*f)
+    return out
+
+
+def cuff_torques(columns: dict, exo) -> dict:
+    """Interaction torque [N m] of each cuff on the person about its segment's proximal joint axis.
+
+    The strap force on the person, ``-(k q + b qdot)`` along the cuff's in-plane slides (link frame
+    x, z), acts at the strap's anchor p (the cuff point moved by the deflection q; link frame, the
+    joint at the origin): tau = (p x F) . axis,
+    signed like the joint (positive: flexion / dorsiflexion). A cuff is a point attachment (a pin,
+    no rotational stiffness), so this is all the torque it transmits.
+    """
+    cp = exo.options.cuff
+    out = {}
+    if not exo.has_person:
+        return out
+    for s in "lr":
+        for c in CUFFS:
+            link = f"{c}_{s}"
+            axis = np.asarray(exo.kin.joint_of_child(link).axis, float)
+            p0 = np.asarray(cuff_point(exo.kin, link), float)
+            qx, qz = (columns[f"sensor/cuff_{c}_{s}_{ax}_pos"] for ax in "xz")
+            px, py, pz = p0[0] + qx, p0[1], p0[2] + qz                     # the strap's anchor, deflected
+            fx, fz = (-(cp.stiffness * columns[f"sensor/cuff_{c}_{s}_{ax}_pos"]
+                        + cp.damping * columns[f"sensor/cuff_{c}_{s}_{ax}_vel"]) for ax in "xz")
+            # (p x F) with F = (fx, 0, fz): x = p_y fz, y = p_z fx - p_x fz, z = -p_y fx
+            out[link] = axis[0] * py * fz + axis[1] * (pz * fx - px * fz) - axis[2] * py * fx
     return out
 
 

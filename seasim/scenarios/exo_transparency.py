@@ -15,7 +15,14 @@ runs see the same human motion: ``human_motion_difference_rms_deg`` (per joint, 
 unpowered) says how nearly. Metrics per run: RMS and peak cuff interaction force (per cuff and
 over all six), the person's joint-angle RMS error against the reference; and the unpowered /
 zero-force ratio of the all-cuff RMS force, which shows the benefit of force control for that
-terminal condition (printed as ``terminal``).
+terminal condition (printed as ``terminal``). Beside each cuff's force, its interaction torque on the
+person about the segment's proximal joint (``cuff_torque_rms_Nm``, ``cuff_torque_peak_Nm``;
+:func:`seasim.exo.setup.cuff_torques`).
+
+``--weight-comp``: in zero-force mode the exo compensates its own weight: F_ref = tau_w(q_ref) / r(q),
+tau_w the torque of the exo's weight distal of each joint (not the person's;
+:func:`seasim.exo.control.gravity_torque` with ``person=False``), evaluated offline along the
+reference (the motion the person's servos walk).
 """
 
 from __future__ import annotations
@@ -29,11 +36,12 @@ import numpy as np
 from ..drive import TERMINALS
 from ..errors import check
 from ..exo.builder import pose_qpos
-from ..exo.control import HumanDriver
+from ..exo.control import HumanDriver, gravity_torque
 from ..exo.gait import CPG, gait_reference
 from ..exo.joint_limits import LimitRecorder
 from ..exo.mount import EXO_SEA_NAMES
-from ..exo.setup import build_exo, cuff_forces, drive_of, drive_summary, make_controller, mujoco_warnings, safety_annotate
+from ..exo.setup import (build_exo, cuff_forces, cuff_torques, drive_of, drive_summary, make_controller,
+                         mujoco_warnings, safety_annotate)
 from ..metrics import peak, rms
 from ..runtime import SEAChannels, simulate
 from ..viz.plotting import plt, save_figure
@@ -60,6 +68,8 @@ class ExoTransparencyOptions(ExoOptions):
     human_servo: tuple[float, ...] = opt((20000.0, 400.0), "the person's joint servo: stiffness N m/rad, damping "
                                                            "N m s/rad, each > 0 (stiff: both runs see the same "
                                                            "human motion; its torque is capped at 200 N m)")
+    weight_comp: bool = opt(False, "zero-force mode compensates the exo's own weight (F_ref = tau_w(q_ref) / r(q), "
+                                   "the exo's weight torque distal of each joint, not the person's)")
 
     def validate(self):
         super().validate()
@@ -79,6 +89,7 @@ class ExoTransparencyOptions(ExoOptions):
             servo = []
         check(len(servo) == 2 and all(math.isfinite(v) and v > 0 for v in servo), "--human-servo",
               self.human_servo, "two numbers > 0: stiffness N m/rad, damping N m s/rad, e.g. 20000,400")
+        check(isinstance(self.weight_comp, bool), "--weight-comp", self.weight_comp, "True or False")
         check_samples("--cycles", self.cycles, self.cycles * self.period, self.rate)
         return self
 
@@ -98,14 +109,19 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
     control = {"zero_force": options.control(),
                "unpowered": replace(options.control(), terminal=options.terminal if options.drive else None)}
     after = np.arange(n) / rate >= min(options.period, 0.5 * duration)
+    tau_w = None
+    if options.weight_comp:                          # the exo's own weight along the reference
+        stride = 10
+        tau_w = np.repeat(gravity_torque(model, exo, q_ref[::stride], person=False), stride, axis=0)[:n]
     traces, metrics, cuffs_by_mode = {}, {}, {}
     for mode in MODES_RUN:
         data = mujoco.MjData(model)
         pose_qpos(model, exo, dict(zip(names, q_ref[0])), data)
         channels = SEAChannels.from_model(model, names, exo.prefixes)
         human = HumanDriver(model, data, names, q_ref)
-        ctrl, law = make_controller(control[mode], model, data, exo, channels, q_ref, mode=mode, world=human,
-                                    n_log=n)
+        comp = mode == "zero_force" and tau_w is not None   # zero force + weight: joint impedance K = B = 0
+        ctrl, law = make_controller(control[mode], model, data, exo, channels, q_ref, tau_ff=tau_w if comp else None,
+                                    mode="impedance" if comp else mode, world=human, n_log=n)
         limits = LimitRecorder(model)
         trace = simulate(model, ctrl, duration, rate, {}, channels=channels, data=data,
                          meta={"scenario": "exo_transparency", "mode": mode, "inner": law.label},
@@ -120,8 +136,11 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
         allc = np.concatenate([f[sel] for f in cf.values()])
         human_err = {nm: math.degrees(rms(trace[f"sensor/human_{nm}_pos"][sel] - q_ref[:k][sel, i]))
                      for i, nm in enumerate(names)}
+        ct = cuff_torques(trace.columns, exo)
         metrics[mode] = {"cuff_rms_N": {c: rms(f[sel]) for c, f in cf.items()},
                          "cuff_peak_N": {c: peak(f[sel]) for c, f in cf.items()},
+                         "cuff_torque_rms_Nm": {c: rms(tq[sel]) for c, tq in ct.items()},
+                         "cuff_torque_peak_Nm": {c: peak(tq[sel]) for c, tq in ct.items()},
                          "cuff_rms_all_N": rms(allc), "cuff_peak_all_N": float(allc.max()),
                          "human_rms_error_deg": human_err,
                          "peak_F_l_N": {nm: peak(trace[f"{nm}/F_l_N"]) for nm in names},
@@ -140,6 +159,7 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
                                  - hq["unpowered"][f"sensor/human_{nm}_pos"][:k][sel])) for nm in names}
     metrics.update({"terminal": options.terminal if options.drive else "shorted (no drive: the plant's b_m)",
                     "human_servo": list(servo), "human_motion_difference_rms_deg": diff,
+                    "weight_compensation": bool(options.weight_comp),
                     "human_motion_difference_max_rms_deg": max(diff.values()),
                     "same_human_motion_within_1deg": bool(max(diff.values()) < 1.0)})
     metrics["rms_ratio_unpowered_to_zero_force"] = (metrics["unpowered"]["cuff_rms_all_N"]
