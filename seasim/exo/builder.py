@@ -45,12 +45,29 @@ class CuffParams:
     """Translational damping, N/(m/s). seasim assumption (README step 5)."""
     mass: float = 0.05
     """Strap mass, kg."""
+    rot_stiffness: float = 0.0
+    """Rotational stiffness of the cuff about each axis, N m/rad. 0: a point attachment (a pin: the
+    segment turns freely in the cuff); > 0: the cuff is welded to the segment through three hinge
+    springs of this stiffness. seasim assumption, no measured value."""
+    rot_damping: float = 0.0
+    """Rotational damping of the cuff about each axis, N m s/rad (with ``rot_stiffness`` > 0)."""
 
     def validate(self) -> "CuffParams":
         for f in ("stiffness", "damping", "mass"):
             v = getattr(self, f)
             check(isinstance(v, (int, float)) and math.isfinite(v) and v > 0, f"CuffParams.{f}", v, "a number > 0")
+        for f in ("rot_stiffness", "rot_damping"):
+            v = getattr(self, f)
+            check(isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 1e4, f"CuffParams.{f}", v,
+                  "a number in [0, 1e4]")
+        check(self.rot_stiffness > 0 or self.rot_damping == 0, "CuffParams.rot_damping", self.rot_damping,
+              "0 when rot_stiffness is 0 (a pinned cuff has no rotational spring)")
         return self
+
+    @property
+    def welded(self) -> bool:
+        """The cuff holds the segment's rotation (rotational stiffness > 0)."""
+        return self.rot_stiffness > 0
 
 
 @dataclass(frozen=True)
@@ -70,6 +87,9 @@ class ExoOptions:
     """The person inside (None: exo alone)."""
     cuff: CuffParams = field(default_factory=CuffParams)
     """Cuff compliance."""
+    knee_misalignment: tuple = (0.0, 0.0)
+    """Offset of the person's knee axis from the exo's, both knees, m, in the thigh frame (x forward, z
+    up); the person's shank cuff and ankle keep their places at q = 0 (the cuffs are relaxed there)."""
     joint_damping: float = 0.1
     """Viscous friction of each exo joint bearing, N m s/rad (seasim assumption)."""
     human_joint_damping: float = 1.0
@@ -89,6 +109,10 @@ class ExoOptions:
         if self.person is not None:
             self.person.validate()
         self.cuff.validate()
+        km = self.knee_misalignment
+        check(isinstance(km, tuple) and len(km) == 2 and all(isinstance(v, (int, float)) and math.isfinite(v)
+                                                            and abs(v) <= 0.05 for v in km),
+              "knee_misalignment", km, "two offsets (x, z) in metres, each within +-0.05")
         return self
 
 
@@ -242,7 +266,7 @@ def build(kin: Kinematics, mounts, options: ExoOptions = ExoOptions(), meshes: d
         if person is not None and name.rsplit("_", 1)[0] in CUFFS:
             cuff_body(body, kin, name, options.cuff)
         if person is not None and is_root:
-            human_tree(body, kin, person)
+            human_tree(body, kin, person, options.knee_misalignment)
 
     root = ET.Element("mujoco", model=options.name)
     _header(root, kin, options)
@@ -256,7 +280,7 @@ def build(kin: Kinematics, mounts, options: ExoOptions = ExoOptions(), meshes: d
     sea_equalities(equality, mounts)
     _urdf_equalities(equality, kin)
     if person is not None:
-        person_equalities(equality)
+        person_equalities(equality, options.cuff)
     sea_tendons(sub(root, "tendon"), mounts)
     actuator = sub(root, "actuator")
     sea_actuators(actuator, mounts)
@@ -265,7 +289,7 @@ def build(kin: Kinematics, mounts, options: ExoOptions = ExoOptions(), meshes: d
     sensor = sub(root, "sensor")
     sea_sensors(sensor, mounts)
     if person is not None:
-        person_sensors(sensor)
+        person_sensors(sensor, options.cuff)
     for extra in kin.mujoco_extra:
         comment(root, "Passed through from the URDF's <mujoco> block.")
         root.append(ET.fromstring(extra))

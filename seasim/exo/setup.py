@@ -175,7 +175,8 @@ def make_controller(control: ExoControl, model, data, exo, channels, q_ref, qd_r
     B = per_joint(control.damping, "damping")
     log = []
     if exo.has_person:
-        log = [f"cuff_{c}_{s}_{ax}_{kind}" for s in "lr" for c in CUFFS for ax in "xz" for kind in ("pos", "vel")]
+        axes = ("x", "z", "ry") if exo.options.cuff.welded else ("x", "z")
+        log = [f"cuff_{c}_{s}_{ax}_{kind}" for s in "lr" for c in CUFFS for ax in axes for kind in ("pos", "vel")]
         log += [f"human_{j}_pos" for j in exo.names]
     ctrl = ExoController(model, data, exo, inner, K, B, q_ref, qd_ref, tau_ff, mode, channels.f_max, world, log,
                          n_log, x_ref=x_ref)
@@ -245,8 +246,9 @@ def cuff_torques(columns: dict, exo) -> dict:
     The strap force on the person, ``-(k q + b qdot)`` along the cuff's in-plane slides (link frame
     x, z), acts at the strap's anchor p (the cuff point moved by the deflection q; link frame, the
     joint at the origin): tau = (p x F) . axis,
-    signed like the joint (positive: flexion / dorsiflexion). A cuff is a point attachment (a pin,
-    no rotational stiffness), so this is all the torque it transmits.
+    signed like the joint (positive: flexion / dorsiflexion). A pinned cuff transmits no more; a
+    welded one (``CuffParams.rot_stiffness`` > 0) adds its sagittal hinge spring's moment
+    ``-(k_r q_ry + b_r qdot_ry)`` about the link's y axis.
     """
     cp = exo.options.cuff
     out = {}
@@ -263,6 +265,9 @@ def cuff_torques(columns: dict, exo) -> dict:
                         + cp.damping * columns[f"sensor/cuff_{c}_{s}_{ax}_vel"]) for ax in "xz")
             # (p x F) with F = (fx, 0, fz): x = p_y fz, y = p_z fx - p_x fz, z = -p_y fx
             out[link] = axis[0] * py * fz + axis[1] * (pz * fx - px * fz) - axis[2] * py * fx
+            if cp.welded:
+                out[link] = out[link] - axis[1] * (cp.rot_stiffness * columns[f"sensor/cuff_{c}_{s}_ry_pos"]
+                                                   + cp.rot_damping * columns[f"sensor/cuff_{c}_{s}_ry_vel"])
     return out
 
 

@@ -19,6 +19,10 @@ terminal condition (printed as ``terminal``). Beside each cuff's force, its inte
 person about the segment's proximal joint (``cuff_torque_rms_Nm``, ``cuff_torque_peak_Nm``;
 :func:`seasim.exo.setup.cuff_torques`).
 
+``--cuff-rot-stiffness`` (and ``--cuff-rot-damping``) weld each cuff to its segment through hinge
+springs instead of pinning it; ``--knee-misalignment-mm`` moves the person's knee axis off the exo's
+(:class:`seasim.exo.builder.ExoOptions`).
+
 ``--weight-comp``: in zero-force mode the exo compensates its own weight: F_ref = tau_w(q_ref) / r(q),
 tau_w the torque of the exo's weight distal of each joint (not the person's;
 :func:`seasim.exo.control.gravity_torque` with ``person=False``), evaluated offline along the
@@ -35,7 +39,7 @@ import numpy as np
 
 from ..drive import TERMINALS
 from ..errors import check
-from ..exo.builder import pose_qpos
+from ..exo.builder import CuffParams, pose_qpos
 from ..exo.control import HumanDriver, gravity_torque
 from ..exo.gait import CPG, gait_reference
 from ..exo.joint_limits import LimitRecorder
@@ -70,6 +74,14 @@ class ExoTransparencyOptions(ExoOptions):
                                                            "human motion; its torque is capped at 200 N m)")
     weight_comp: bool = opt(False, "zero-force mode compensates the exo's own weight (F_ref = tau_w(q_ref) / r(q), "
                                    "the exo's weight torque distal of each joint, not the person's)")
+    cuff_rot_stiffness: float = opt(0.0, "rotational stiffness of each cuff about each axis, N m/rad, in [0, 1e4] (0: "
+                                         "the cuff is a pin, the segment turns freely in it; > 0: welded through "
+                                         "hinge springs; a seasim assumption, no measured value)")
+    cuff_rot_damping: float = opt(0.0, "rotational damping of each cuff, N m s/rad, in [0, 1e4] (0 without "
+                                       "--cuff-rot-stiffness)")
+    knee_misalignment_mm: tuple[float, ...] = opt((0.0, 0.0), "offset of the person's knee axis from the exo's, "
+                                                              "x (forward), z (up) in the thigh frame, mm, each "
+                                                              "within +-50")
 
     def validate(self):
         super().validate()
@@ -90,6 +102,17 @@ class ExoTransparencyOptions(ExoOptions):
         check(len(servo) == 2 and all(math.isfinite(v) and v > 0 for v in servo), "--human-servo",
               self.human_servo, "two numbers > 0: stiffness N m/rad, damping N m s/rad, e.g. 20000,400")
         check(isinstance(self.weight_comp, bool), "--weight-comp", self.weight_comp, "True or False")
+        check_finite(self, "cuff_rot_stiffness", "cuff_rot_damping")
+        check(0.0 <= self.cuff_rot_stiffness <= 1e4, "--cuff-rot-stiffness", self.cuff_rot_stiffness,
+              "N m/rad in [0, 1e4]")
+        check(0.0 <= self.cuff_rot_damping <= 1e4 and (self.cuff_rot_stiffness > 0 or self.cuff_rot_damping == 0),
+              "--cuff-rot-damping", self.cuff_rot_damping, "N m s/rad in [0, 1e4], 0 without --cuff-rot-stiffness")
+        try:
+            km = [float(v) for v in self.knee_misalignment_mm]
+        except (TypeError, ValueError):
+            km = []
+        check(len(km) == 2 and all(math.isfinite(v) and abs(v) <= 50.0 for v in km), "--knee-misalignment-mm",
+              self.knee_misalignment_mm, "two offsets x,z in mm, each within +-50, e.g. 10,0")
         check_samples("--cycles", self.cycles, self.cycles * self.period, self.rate)
         return self
 
@@ -104,8 +127,10 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
     names = EXO_SEA_NAMES
     q_ref, _ = gait_reference(n, rate, cpg, names)
     servo = tuple(float(v) for v in options.human_servo)
+    cuff = CuffParams(rot_stiffness=float(options.cuff_rot_stiffness), rot_damping=float(options.cuff_rot_damping))
+    misalignment = tuple(1e-3 * float(v) for v in options.knee_misalignment_mm)
     model, exo = build_exo(q_ref[:: max(1, int(rate * options.period / 200))], options.clearance,
-                           options.sea_setup()[1], human_servo=servo)
+                           options.sea_setup()[1], human_servo=servo, cuff=cuff, knee_misalignment=misalignment)
     control = {"zero_force": options.control(),
                "unpowered": replace(options.control(), terminal=options.terminal if options.drive else None)}
     after = np.arange(n) / rate >= min(options.period, 0.5 * duration)
@@ -160,6 +185,8 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
     metrics.update({"terminal": options.terminal if options.drive else "shorted (no drive: the plant's b_m)",
                     "human_servo": list(servo), "human_motion_difference_rms_deg": diff,
                     "weight_compensation": bool(options.weight_comp),
+                    "cuff_rot_stiffness_Nm_per_rad": float(options.cuff_rot_stiffness),
+                    "knee_misalignment_mm": [float(v) for v in options.knee_misalignment_mm],
                     "human_motion_difference_max_rms_deg": max(diff.values()),
                     "same_human_motion_within_1deg": bool(max(diff.values()) < 1.0)})
     metrics["rms_ratio_unpowered_to_zero_force"] = (metrics["unpowered"]["cuff_rms_all_N"]
