@@ -5,7 +5,7 @@ One concept per module: :mod:`.urdf` (loading and validation with yourdfpy; raw-
 pinned), :mod:`.moment_arm` (r(q)), :mod:`.anthropometry` (the person, Winter 2009),
 :mod:`.builder` (the MJCF as an XML tree: :mod:`.tree` the links, :mod:`.sea_chain` the SEAs,
 :mod:`.person_tree` the person and cuffs, :mod:`.scene` floor and poses, :mod:`.mjcf` helpers),
-:mod:`.checks` (locked-joint response, static torque), :mod:`.importer` (``seasim import-urdf``,
+:mod:`.checks` (locked-joint response, static torque), :mod:`.joint_limits` (a run's end stops), :mod:`.importer` (``seasim import-urdf``,
 with :mod:`.meshes`, :mod:`.floor`; SEA files: :mod:`seasim.drive.params_file`) and :mod:`.model_dir` (an import folder
 as the exo scenarios' ``--model DIR``).
 """
