@@ -67,8 +67,7 @@ def test_one_loader_for_every_spelling(tmp_path):
     assert joints["hip"] == sea and joints["knee"] == sea.replace(f_max=1200.0)
     with pytest.raises(SeasimError, match="--sea"):
         ExoGaitOptions(sea="gait", sea_params=f).validate()
-    with pytest.raises(SeasimError, match="--sea-params.*step_uncertainty"):
-        StepUncertaintyOptions(sea_params=f).validate()
+    assert StepUncertaintyOptions(sea_params=f).validate().sea_setup()[1] == sea     # reproduce's step stage
 
 
 def test_validate_and_design_take_sea_params(cli, tmp_path):

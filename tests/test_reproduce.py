@@ -101,3 +101,54 @@ def test_verdicts_follow_the_metrics(run):
         mm["bandwidth"]["hinf"]["sim_rad_s"], mm["bandwidth"]["hinf"]["lti_rad_s"] = sim, lti
         verdict = next(c for c in judge("tuned", mm) if c["id"] == "bandwidth")["holds"]
         assert verdict == (sim > 1e3)
+
+
+# ---- --sea-params: the paper's tests on the user's SEA -------------------------------------------------
+
+def test_sea_params_of_the_paper_give_the_same_metrics_and_verdicts(run, tmp_path):
+    """``reproduce --sea-params examples/sea/paper.toml`` (one weight set, quick) = the default run, to the bit."""
+    from conftest import ROOT, run_cli
+
+    _, m, _ = run
+    r = run_cli("reproduce", "--quick", "--weights", "paper", "--sea-params", ROOT / "examples/sea/paper.toml",
+                "--out", tmp_path, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    mf = json.loads((tmp_path / "metrics.json").read_text())
+    assert json.dumps(mf["paper"], sort_keys=True) == json.dumps(m["paper"], sort_keys=True)
+    assert [c for c in mf["claims"]] == [c for c in m["claims"] if c["weights"] == "paper"]
+    assert mf["sea"]["source"].endswith("paper.toml") and m["sea"]["source"] == "paper"
+    assert mf["sea"]["k_s"] == m["sea"]["k_s"] == 78900.0
+    assert "SEA: `" in (tmp_path / "report.md").read_text() and "verdicts concern this SEA" in r.stdout
+
+
+@pytest.mark.parametrize("text,words", [(None, ["--sea-params", "nope.toml"]),
+                                        ("[sea]\nk_s = -5.0\n", ["nope.toml", "k_s", "> 0"]),
+                                        ("[sea]\nspring = 1.0\n", ["nope.toml", "spring"])])
+def test_reproduce_bad_sea_file_is_one_line_exit_2(tmp_path, text, words):
+    from conftest import run_cli
+
+    f = tmp_path / "nope.toml"
+    if text is not None:
+        f.write_text(text)
+    r = run_cli("reproduce", "--quick", "--sea-params", f, "--out", tmp_path / "out", timeout=120)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "Traceback" not in r.stderr, r.stderr
+    assert all(w in r.stderr for w in words), r.stderr
+    assert not (tmp_path / "out" / "metrics.json").exists()
+
+
+def test_step_uncertainty_runs_on_the_sea_of_the_file(tmp_path):
+    """The step stage designs for and simulates the file's SEA: the paper's file = the default, a stiffer
+    spring changes the nominal step (same seed, same options)."""
+    from conftest import ROOT
+    from seasim.scenarios.step_uncertainty import StepUncertaintyOptions, run as step_run
+
+    base = dict(samples=0, duration=0.05, workers=1, weights="paper")
+    default = step_run(StepUncertaintyOptions(**base), tmp_path / "a").metrics
+    paper = step_run(StepUncertaintyOptions(sea_params=ROOT / "examples/sea/paper.toml", **base), tmp_path / "b").metrics
+    stiff_file = tmp_path / "stiff.toml"
+    stiff_file.write_text("[sea]\nk_s = 100000.0\n")
+    stiff = step_run(StepUncertaintyOptions(sea_params=stiff_file, **base), tmp_path / "c").metrics
+    for kind in ("hinf", "pid"):          # (json: NaN medians of the empty Monte Carlo compare equal)
+        assert json.dumps(paper[kind], sort_keys=True) == json.dumps(default[kind], sort_keys=True)
+    assert stiff["pid"]["rise_time_s"] != default["pid"]["rise_time_s"]
+    assert stiff["hinf"]["overshoot_pct"] != default["hinf"]["overshoot_pct"]

@@ -21,7 +21,7 @@ from ..errors import SimulationDiverged, check
 from ..controllers.faults import FAULT_PRESETS
 from ..rig.force_run import resolve_faults, run_force, step_task
 from ..metrics import peak, rms
-from ..params import PAPER_SEA
+from ..params import PAPER_SEA, SEAParams
 from ..signals import PAPER_FORCE_TRAPEZOID, GaussianSine, trapezoid
 from ..sweep import run_many
 
@@ -31,14 +31,17 @@ CORNERS = corner_scales()
 KINDS = ("hinf", "pid")
 
 
-def disturbance_task(kind: str, weights: str | None, rate_hz: float, faults=None, duration: float = 12.0) -> dict:
-    """One ``force_disturbance`` run (paper Figures 10-11) with ``faults``: peak and RMS error in the window."""
+def disturbance_task(kind: str, weights: str | None, rate_hz: float, faults=None, duration: float = 12.0,
+                     sea: SEAParams | None = None) -> dict:
+    """One ``force_disturbance`` run (paper Figures 10-11) with ``faults``: peak and RMS error in the window,
+    on SEA ``sea`` (None: the paper's) with the controller designed for it."""
     dist = GaussianSine(50.0, 2.0).validate()
     n = int(round(duration * rate_hz))
     t = np.arange(n) / rate_hz
-    law = force_law(kind, weights, rate_hz)
+    sea = PAPER_SEA if sea is None else sea
+    law = force_law(kind, weights, rate_hz, sea)
     try:
-        tr = run_force(law, PAPER_SEA, trapezoid(t, PAPER_FORCE_TRAPEZOID), dist(t), predict_lti=False,
+        tr = run_force(law, sea, trapezoid(t, PAPER_FORCE_TRAPEZOID), dist(t), predict_lti=False,
                        faults=resolve_faults(faults))
     except SimulationDiverged as exc:
         return {"peak_error_N": math.nan, "rms_error_N": math.nan, "diverged": str(exc)}
@@ -49,23 +52,23 @@ def disturbance_task(kind: str, weights: str | None, rate_hz: float, faults=None
 
 
 def fault_task(task: tuple) -> dict:
-    """Top-level worker: ``("step", kind, weights, rate, scale, duration, faults)`` or
-    ``("disturbance", kind, weights, rate, faults, duration)``."""
+    """Top-level worker: ``("step", kind, weights, rate, scale, duration, faults, sea)`` or
+    ``("disturbance", kind, weights, rate, faults, duration, sea)`` (``sea`` None or left out: the paper's SEA)."""
     if task[0] == "step":
-        _, kind, weights, rate, scale, duration, faults = task
+        _, kind, weights, rate, scale, duration, faults, sea = (tuple(task) + (None,))[:8]
         try:
-            r = step_task(kind, weights, rate, scale, duration, 10.0, False, faults)
+            r = step_task(kind, weights, rate, scale, duration, 10.0, False, faults, sea=sea)
         except SimulationDiverged as exc:
             return {"stable": False, "rise_time_s": math.nan, "overshoot_pct": math.nan,
                     "settling_time_s": math.nan, "diverged": str(exc)}
         r["diverged"] = None
         return r
-    _, kind, weights, rate, faults, duration = task
-    return disturbance_task(kind, weights, rate, faults, duration)
+    _, kind, weights, rate, faults, duration, sea = (tuple(task) + (None,))[:7]
+    return disturbance_task(kind, weights, rate, faults, duration, sea)
 
 
 def fault_table(weights: str, rate_hz: float, quick: bool = True, workers: int | None = None,
-                presets=None) -> dict:
+                presets=None, sea: SEAParams | None = None) -> dict:
     """Step and disturbance metrics of both controllers with each fault preset on.
 
     Parameters
@@ -81,6 +84,8 @@ def fault_table(weights: str, rate_hz: float, quick: bool = True, workers: int |
         Processes for :func:`seasim.sweep.run_many` (1: in this process).
     presets : sequence of str, optional
         Names in :data:`~seasim.controllers.faults.FAULT_PRESETS` (default: all, ``"none"`` first).
+    sea : SEAParams, optional
+        Nominal SEA of the runs and the designs (default: the paper's; ``seasim reproduce --sea-params``).
 
     Returns
     -------
@@ -100,9 +105,9 @@ def fault_table(weights: str, rate_hz: float, quick: bool = True, workers: int |
         for kind in KINDS:
             w = weights if kind == "hinf" else None
             for scale in [(1.0, 1.0, 1.0)] + CORNERS:
-                tasks.append(("step", kind, w, float(rate_hz), scale, step_s, name))
+                tasks.append(("step", kind, w, float(rate_hz), scale, step_s, name, sea))
                 index.append((name, kind, "step"))
-            tasks.append(("disturbance", kind, w, float(rate_hz), name, dist_s))
+            tasks.append(("disturbance", kind, w, float(rate_hz), name, dist_s, sea))
             index.append((name, kind, "disturbance"))
     results = run_many(fault_task, tasks, workers=workers, progress=False, desc="fault runs")
     rows: dict = {name: {kind: {"steps": [], "dist": None} for kind in KINDS} for name in names}

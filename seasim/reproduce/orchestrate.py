@@ -11,6 +11,10 @@ and writes into the output folder
   (``metrics[W]["faults"]``, full runs only: :func:`seasim.reproduce.fault_table.fault_table`), and ``claims``
   judged from those numbers (:mod:`seasim.reproduce.claims`);
 - ``report.md``: the claims table, the figures, the assumptions and the agreement.
+
+With ``sea_params`` (``seasim reproduce --sea-params FILE.toml``) every stage runs on that SEA, with
+controllers designed for it: the tests are the paper's, the verdicts then concern the user's SEA (the
+report and ``metrics["sea"]`` say so). Without it, the paper's SEA (section 5).
 """
 
 from __future__ import annotations
@@ -63,8 +67,15 @@ the tuned force design does not (docs/design.md, section 5)."""
 
 
 def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int | None = None,
-              rate_hz: float = REPRODUCE_RATE_HZ) -> dict:
-    """Run everything; returns the metrics dict that is also written to ``out/metrics.json``."""
+              rate_hz: float = REPRODUCE_RATE_HZ, sea_params: Path | None = None) -> dict:
+    """Run everything; returns the metrics dict that is also written to ``out/metrics.json``.
+
+    ``sea_params`` is an SEA parameter file (as ``examples/sea/paper.toml``; checked with one-line
+    errors before anything runs): the SEA of every stage instead of the paper's.
+    """
+    from ..drive.presets import resolve_sea
+
+    label, sea = resolve_sea("paper", sea_params)[:2]
     cfg = QUICK if quick else FULL
     out = Path(out)
     figures, traces = out / "figures", out / "traces"
@@ -72,7 +83,9 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
     traces.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
     metrics: dict = {"seasim_version": __version__, "quick": quick, "rate_hz": rate_hz,
-                     "thresholds": THRESHOLDS, "python": platform.python_version()}
+                     "thresholds": THRESHOLDS, "python": platform.python_version(),
+                     "sea": {"source": "paper" if sea_params is None else label, **sea.to_dict()}}
+    extra = {} if sea_params is None else {"sea_params": Path(sea_params)}     # the scenarios' --sea-params
     names = ["design", "step", "bandwidth", "disturbance", "impedance_trapezoid", "impedance_zero_ref"]
     if not quick:
         names.append("faults")
@@ -83,13 +96,13 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
         bar.set_postfix_str(f"{W}: {stage}")
         mW = metrics.setdefault(W, {"agreement": {}})
         if stage == "design":
-            rep, paths = design_report_for_reproduce(W, int(rate_hz), figures, mc_n=50 if quick else 1000,
+            rep, paths = design_report_for_reproduce(W, int(rate_hz), figures, params=sea, mc_n=50 if quick else 1000,
                                                       n_omega=12 if quick else 40)
             mW["design"] = rep
             figs[W] += paths
         elif stage == "step":
             res = step_uncertainty.run(step_uncertainty.StepUncertaintyOptions(
-                weights=W, rate=rate_hz, samples=cfg["samples"], workers=workers), figures)
+                weights=W, rate=rate_hz, samples=cfg["samples"], workers=workers, **extra), figures)
             _save_traces(res, traces, W)
             mW["step"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["step_uncertainty"] = max(res.metrics["hinf"]["agreement_pct"],
@@ -97,23 +110,24 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
             figs[W] += res.figures
         elif stage == "bandwidth":
             res = closed_loop_bode.run(closed_loop_bode.ClosedLoopBodeOptions(
-                weights=W, rate=rate_hz, frequencies=cfg["frequencies"]), figures)
+                weights=W, rate=rate_hz, frequencies=cfg["frequencies"], **extra), figures)
             _save_traces(res, traces, W)
             mW["bandwidth"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["closed_loop_bode_db"] = max(res.metrics[c]["max_err_db"] for c in ("hinf", "pid"))
             figs[W] += res.figures
         elif stage == "disturbance":
-            res = force_disturbance.run(force_disturbance.ForceDisturbanceOptions(weights=W, rate=rate_hz), figures)
+            res = force_disturbance.run(force_disturbance.ForceDisturbanceOptions(weights=W, rate=rate_hz, **extra), figures)
             _save_traces(res, traces, W)
             mW["disturbance"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["force_disturbance"] = max(res.metrics[c]["agreement_pct"] for c in ("hinf", "pid"))
             figs[W] += res.figures
         elif stage == "faults":
-            mW["faults"] = fault_table(W, rate_hz, quick=False, workers=workers)
+            mW["faults"] = fault_table(W, rate_hz, quick=False, workers=workers,
+                                       sea=None if sea_params is None else sea)
         else:
             case = stage.removeprefix("impedance_")
             module = IMPEDANCE[stage]
-            res = module.run(module.SCENARIO.options(weights=W, rate=rate_hz), figures)
+            res = module.run(module.SCENARIO.options(weights=W, rate=rate_hz, **extra), figures)
             _save_traces(res, traces, W)
             mW.setdefault("impedance", {})[case] = {**res.metrics["impedance"], "pid": res.metrics["pid"]}
             mW["agreement"][stage] = res.metrics["agreement_pct"]

@@ -64,6 +64,13 @@ def render(metrics: dict, weights: list[str], figures: dict[str, list[str]]) -> 
              f"{metrics['rate_hz']:g} Hz, wall time {metrics.get('wall_time_s', float('nan')):.1f} s. Every number below "
              "was measured in MuJoCo with the controllers in the control callback; every verdict is computed from "
              "`metrics.json` by `seasim.reproduce.claims`.", ""]
+    src = metrics.get("sea", {}).get("source", "paper")
+    if src != "paper":
+        sea = metrics["sea"]
+        lines += [f"**SEA: `{src}`** (`--sea-params`), not the paper's: m_m = {sea['m_m']:g} kg, K_s = "
+                  f"{sea['k_s']:g} N/m, b_m = {sea['b_m']:g} N/(m/s), F_max = {sea['f_max']:g} N. Every test "
+                  "ran on this SEA with controllers designed for it, so every verdict below concerns this SEA; "
+                  "the PID keeps the paper's gains.", ""]
     lines += ["## Claims", "", "| weights | claim | verdict | evidence |", "| --- | --- | --- | --- |"]
     for c in metrics["claims"]:
         lines.append(f"| {c['weights']} | {c['text']} | **{'holds' if c['holds'] else 'does not hold'}** | "

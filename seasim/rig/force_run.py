@@ -106,15 +106,17 @@ def run_step(law: ForceLaw, p: SEAParams, step: float, duration: float, **run) -
 
 def step_task(kind: str, weights: str | None, rate_hz: float, scale: tuple[float, float, float],
               duration: float = 0.5, step: float = 10.0, keep_trace: bool = False, faults=None,
-              safety: SafetyLimits | None = None):
-    """One step run with m_m, b_m, K_s scaled by ``scale`` (the controller stays nominal).
+              safety: SafetyLimits | None = None, sea: SEAParams | None = None):
+    """One step run with m_m, b_m, K_s of ``sea`` scaled by ``scale`` (the controller stays the nominal
+    design for ``sea``; ``sea`` None is the paper's SEA).
 
     Returns the step metrics (``seasim.metrics.step_metrics``) and, with ``keep_trace``, the
     time and F_l arrays. ``faults`` (a preset name or :class:`SensorFaults`) and ``safety`` are
     passed to :func:`run_force`; with ``safety`` the result has ``safety_trip`` (None or the trip).
     """
-    law = force_law(kind, weights, rate_hz)
-    p = PAPER_SEA.scaled(*scale)
+    nominal = PAPER_SEA if sea is None else sea
+    law = force_law(kind, weights, rate_hz, nominal)
+    p = nominal.scaled(*scale)
     if safety is True:
         safety = SafetyLimits.for_sea(p)
     tr, metrics = run_step(law, p, step, duration, predict_lti=keep_trace, faults=resolve_faults(faults),

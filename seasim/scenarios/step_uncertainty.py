@@ -1,8 +1,9 @@
 """``step_uncertainty`` (paper Figure 8): 10 N force step under +-50 % parametric uncertainty.
 
-The nominal SEA, the 8 corners of +-50 % in m_m, b_m and K_s, and a seeded Monte Carlo
-(uniform in [0.5, 1.5] for each factor), each a MuJoCo run of a model rebuilt with the
-perturbed parameters; the controllers stay the nominal designs. H-infinity against the PID.
+The nominal SEA (the paper's, or that of ``--sea-params FILE``), the 8 corners of +-50 % in m_m, b_m
+and K_s around it, and a seeded Monte Carlo (uniform in [0.5, 1.5] for each factor), each a MuJoCo run
+of a model rebuilt with the perturbed parameters; the controllers stay the nominal designs (for that
+nominal SEA). H-infinity against the PID.
 """
 
 from __future__ import annotations
@@ -31,7 +32,6 @@ class StepUncertaintyOptions(ForceOptions):
     """Options of ``step_uncertainty``."""
 
     CONTROLLER_KIND = None
-    SEA_PARAMS_NOTE = "step_uncertainty scales the paper's SEA by +-50 % (Figure 8); not yet another SEA"
 
     samples: int = opt(200, f"Monte Carlo samples, an integer in [0, {MAX_SAMPLES}]")
     seed: int = opt(0, "Monte Carlo seed, an integer >= 0")
@@ -105,9 +105,10 @@ def run(options: StepUncertaintyOptions | None = None, out=None, observers=()) -
     mc = mc_scales(options.samples, options.seed)
     faults = options.sensor_faults()
     safety = options.safety     # limits of each run's own SEA (step_task)
-    tasks = [(kind, w, options.rate, s, options.duration, 10.0, True, faults, safety) for kind, w in laws
+    sea = options.sea_setup()[1] if options.sea_params is not None else None    # None: the paper's
+    tasks = [(kind, w, options.rate, s, options.duration, 10.0, True, faults, safety, sea) for kind, w in laws
              for s in scales]
-    tasks += [(kind, w, options.rate, s, options.duration, 10.0, False, faults, safety) for kind, w in laws
+    tasks += [(kind, w, options.rate, s, options.duration, 10.0, False, faults, safety, sea) for kind, w in laws
               for s in mc]
     results = _map(tasks, options.workers)
     traces, metrics, tables = {}, {}, {}
