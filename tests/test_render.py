@@ -39,16 +39,93 @@ def test_bench_video_has_duration_times_fps_frames_that_show_motion(tmp_path):
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]   # no temporary left
 
 
-def test_overlay_prints_text_into_the_frame(tmp_path):
+def test_overlay_is_a_panel_below_the_scene_with_the_signals(tmp_path):
     plain, text = tmp_path / "plain.mp4", tmp_path / "text.mp4"
     for path, extra in ((plain, []), (text, ["--overlay"])):
         assert main("pid_step", ["--duration", "0.1", "--out", str(tmp_path), "--video", str(path),
                                  "--size", "320x240", *extra]) == 0
     a, b = _frames(plain)[1][-1].astype(int), _frames(text)[1][-1].astype(int)
     assert len(_frames(text)[1]) == 3
-    corner = np.abs(a - b)[:60, :160]                        # top-left: the overlay's place
-    assert (corner > 60).sum() > 100
-    assert np.abs(a - b)[120:, 160:].mean() < 2              # the scene itself is the same
+    strip = b[-40:]                                          # the panel: dark, with bright text
+    assert np.median(strip) < 40 and (strip > 200).sum() > 100
+    assert np.median(a[-40:]) > 40                           # without it the scene reaches the bottom
+    assert float(b[:150].std()) > 10                         # the scene above the panel is drawn
+
+
+def _inside(pos, forward, up, fovy_deg, aspect, centres, radius):
+    """Whether every sphere (centre, radius) lies inside the view frustum of a camera."""
+    f = forward / np.linalg.norm(forward)
+    u = up - (up @ f) * f
+    u /= np.linalg.norm(u)
+    r = np.cross(f, u)
+    d = centres - pos
+    z = d @ f
+    t_v = np.tan(np.radians(fovy_deg) / 2)
+    ok_v = np.abs(d @ u) + radius <= t_v * z
+    ok_h = np.abs(d @ r) + radius <= t_v * aspect * z
+    return bool(np.all(ok_v & ok_h & (z > radius)))
+
+
+def test_fitted_camera_holds_the_whole_exo_and_person_where_the_front_camera_cuts_it():
+    import mujoco
+
+    from seasim.exo.gait import CPG, gait_reference
+    from seasim.exo.mount import EXO_SEA_NAMES
+    from seasim.exo.setup import build_exo
+    from seasim.viz.framing import fit_camera, subject_geoms
+    from seasim.viz.offscreen import _camera
+
+    q_ref, _ = gait_reference(200, 100.0, CPG(1.6), EXO_SEA_NAMES)
+    model, exo = build_exo(q_ref[::10], 0.02)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    geoms = subject_geoms(model)
+    assert len(geoms) > 20
+    centres, radius = data.geom_xpos[geoms], model.geom_rbound[geoms]
+    aspect = 640 / 480
+    front = _camera(model, "front")
+    i = front.fixedcamid
+    xmat = data.cam_xmat[i].reshape(3, 3)
+    assert not _inside(data.cam_xpos[i], -xmat[:, 2], xmat[:, 1], model.cam_fovy[i], aspect, centres, radius)
+    for name in ("front", "track", "side", None):
+        cam = fit_camera(model, data, _camera(model, name), aspect, geoms)
+        a, e = np.radians(cam.azimuth), np.radians(cam.elevation)
+        f = np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])
+        up = np.array([-np.sin(e) * np.cos(a), -np.sin(e) * np.sin(a), np.cos(e)])
+        pos = np.asarray(cam.lookat) - cam.distance * f
+        assert _inside(pos, f, up, model.vis.global_.fovy, aspect, centres, radius), name
+        assert not _inside(pos + 0.3 * cam.distance * f, f, up, model.vis.global_.fovy, aspect, centres, radius)
+
+
+def test_sky_fills_only_the_empty_background():
+    import mujoco
+
+    from seasim.viz.offscreen import OffscreenRenderer
+    from seasim.viz.panel import SKY_TOP
+
+    # no skybox (as the exo's scene): a floor, a box and a transparent sphere above the horizon
+    m = mujoco.MjModel.from_xml_string("""<mujoco><worldbody><light pos="0 0 3"/>
+      <geom type="plane" size="0 0 1" rgba="0.3 0.4 0.5 1"/>
+      <camera name="c" pos="0 -3 0.5" xyaxes="1 0 0 0 0 1"/>
+      <body pos="0 0 0.3"><geom type="box" size="0.2 0.2 0.3" rgba="0.8 0.3 0.2 1"/>
+        <geom type="sphere" pos="0 0 0.8" size="0.15" rgba="0.9 0.9 0.2 0.5"/></body></worldbody></mujoco>""")
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    frames = {}
+    for sky in (False, True):
+        r = OffscreenRenderer(m, 160, 120, "c", sky=sky, fit=False)
+        try:
+            frames[sky] = r.render(d).astype(int)
+        finally:
+            r.close()
+    black = frames[False].max(axis=2) <= 2                   # (MSAA leaves 1-2 on some background pixels)
+    assert black[:10].mean() > 0.5                           # MuJoCo's background above the horizon: black
+    changed = np.abs(frames[True] - frames[False]).max(axis=2) > 0
+    assert np.array_equal(changed, black & changed) and changed[black].mean() > 0.95
+    assert np.abs(frames[True][0, 0] - 255 * SKY_TOP).max() <= 3
+    ball = frames[False][25:40, 75:85]                       # the transparent sphere is kept, not painted over
+    drawn = ball.max(axis=2) > 50
+    assert drawn.sum() > 20 and np.array_equal(frames[True][25:40, 75:85][drawn], ball[drawn])
 
 
 @pytest.mark.parametrize("integrator", ["implicitfast", "RK4"])

@@ -2,7 +2,9 @@
 
 :func:`gl_context` makes a context for the platform in ``MUJOCO_GL`` (a one-line error with
 :data:`GL_HINT` when none works); :class:`OffscreenRenderer` renders RGB frames into numpy
-arrays, optionally with MuJoCo's text overlay (:func:`overlay_text`).
+arrays: the named camera's view refitted so the whole subject is in the picture
+(:func:`seasim.viz.framing.fit_camera`), a sky where nothing was drawn, and optionally the signal
+panel below the 3D view (:mod:`seasim.viz.panel`) or MuJoCo's text overlay (:func:`overlay_text`).
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ import mujoco
 import numpy as np
 
 from ..errors import SeasimError
+from .framing import fit_camera, subject_geoms
+from .panel import draw_panel, paint_sky, panel_height, signal_table
 
 __all__ = ["GL_HINT", "gl_context", "camera_names", "OffscreenRenderer", "overlay_text"]
 
@@ -92,11 +96,22 @@ class OffscreenRenderer:
         model's first camera.
     gl : mujoco.GLContext, optional
         A context from :func:`gl_context` (made here if not given); freed by :meth:`close`.
+    fit : bool
+        Keep the camera's direction but aim and distance it so every body but the world is in the
+        picture (:func:`seasim.viz.framing.fit_camera`; off: the camera exactly as the scene has it).
+        Over a video the aim follows the subject and the distance is the largest fitted so far.
+    sky : bool
+        Paint a sky gradient where nothing was drawn (off: MuJoCo's black background).
     """
 
-    def __init__(self, model, width: int, height: int, camera: str | None = None, gl=None):
+    def __init__(self, model, width: int, height: int, camera: str | None = None, gl=None,
+                 fit: bool = True, sky: bool = True):
         self.model, self.width, self.height = model, width, height
         self.cam = _camera(model, camera)
+        self.geoms = subject_geoms(model) if fit else np.zeros(0, int)
+        self.sky = bool(sky)
+        self._fitted = mujoco.MjvCamera()
+        self._distance = 0.0
         self.gl = gl if gl is not None else gl_context(width, height)
         self.gl.make_current()
         vis = model.vis.global_
@@ -117,23 +132,35 @@ class OffscreenRenderer:
         self.option = mujoco.MjvOption()
         self.rect = mujoco.MjrRect(0, 0, width, height)
         self._rgb = np.empty((height, width, 3), np.uint8)
+        self._depth = np.empty((height, width), np.float32)
 
     def render(self, data, out: np.ndarray | None = None, overlay: tuple[str, str] | None = None,
-               annotate=None) -> np.ndarray:
+               annotate=None, panel: tuple[str, list] | None = None) -> np.ndarray:
         """The frame of ``data`` as it is (call ``mj_forward`` first), top row first; ``annotate(scene)``
-        may add geoms (force arrows) to the scene before it is drawn."""
+        may add geoms (force arrows) to the scene before it is drawn. ``panel`` (``(title, rows)`` of
+        :func:`seasim.viz.panel.signal_table`) is printed in a strip below the 3D view; ``overlay``
+        (two text columns) over the view's top-left corner."""
         self.gl.make_current()
-        mujoco.mjv_updateScene(self.model, data, self.option, None, self.cam,
-                               mujoco.mjtCatBit.mjCAT_ALL, self.scene)
+        w, h = self.width, self.height
+        ph = min(panel_height(self.con, panel[1], w), h // 2) if panel is not None else 0
+        view = mujoco.MjrRect(0, ph, w, h - ph)
+        cam = fit_camera(self.model, data, self.cam, w / max(h - ph, 1), self.geoms, self._fitted)
+        if cam is self._fitted:          # the aim follows the subject; the distance only grows (no zoom jitter)
+            cam.distance = self._distance = max(self._distance, cam.distance)
+        mujoco.mjv_updateScene(self.model, data, self.option, None, cam, mujoco.mjtCatBit.mjCAT_ALL, self.scene)
         if annotate is not None:
             annotate(self.scene)
-        mujoco.mjr_render(self.rect, self.scene, self.con)
+        mujoco.mjr_render(view, self.scene, self.con)
+        if panel is not None:
+            draw_panel(self.con, mujoco.MjrRect(0, 0, w, ph), panel[0], panel[1])
         if overlay is not None:
-            mujoco.mjr_overlay(mujoco.mjtFont.mjFONT_NORMAL, mujoco.mjtGridPos.mjGRID_TOPLEFT, self.rect,
+            mujoco.mjr_overlay(mujoco.mjtFont.mjFONT_NORMAL, mujoco.mjtGridPos.mjGRID_TOPLEFT, view,
                                overlay[0], overlay[1], self.con)
-        mujoco.mjr_readPixels(self._rgb, None, self.rect, self.con)
+        mujoco.mjr_readPixels(self._rgb, self._depth if self.sky else None, self.rect, self.con)
         out = out if out is not None else np.empty_like(self._rgb)
         np.copyto(out, self._rgb[::-1])                  # OpenGL's first row is the bottom one
+        if self.sky:
+            paint_sky(out, self._depth[::-1], slice(0, h - ph))
         return out
 
     def close(self) -> None:
@@ -145,23 +172,13 @@ class OffscreenRenderer:
 
 
 def overlay_text(data, loop) -> tuple[str, str]:
-    """Time, then per SEA its references, F_l and the motor force F_m (MuJoCo overlay columns).
-
-    Read as the hardware would: F_l from the spring sensor and its calibrated stiffness, F_m and
-    the disturbance w from the actuator inputs, the references from the loop's table.
-    """
-    ch = loop.ch
-    k = max(0, int((data.time - loop.t0) * loop.rate_hz + 1e-6))
-    ref_row = loop.ref_table[min(k, len(loop.ref_table) - 1)]
-    F_l = -ch.spring_stiffness * data.sensordata[ch.sensor_adr(loop.model, "spring_pos")]
-    F_m, w = data.ctrl[ch.motor_ids], data.ctrl[ch.disturbance_ids]
-    labels, values = ["t"], [f"{data.time:.3f} s"]
-    for i, sea in enumerate(ch.names):
-        parts = [f"{name} {ref_row[j * ch.n + i]:9.3f} {'N' if name == 'F_ref' else 'm'}"
-                 for j, name in enumerate(loop.ref_names)]
-        parts += [f"F_l {F_l[i]:9.3f} N", f"F_m {F_m[i]:9.2f} N"]
-        if w[i]:
-            parts.append(f"w {w[i]:8.2f} N")
-        labels.append(sea)
-        values.append("   ".join(parts))
+    """Time, then per SEA the signals of :func:`seasim.viz.panel.signal_table` (joint angle and its
+    reference on the exo, F_l and F_ref, F_m, w) as two MuJoCo overlay columns (the live viewer's)."""
+    title, rows = signal_table(data, loop)
+    header = rows[0]
+    labels, values = ["t"], [title.removeprefix("t = ")]
+    for row in rows[1:]:
+        labels.append(row[0])
+        values.append("   ".join(f"{name.split(' [')[0]} {v} {name.split('[')[-1].rstrip(']')}"
+                                 for name, v in zip(header[1:], row[1:])))
     return "\n".join(labels), "\n".join(values)

@@ -18,7 +18,8 @@ import numpy as np
 
 from ..atomic import atomic_path
 from ..errors import SeasimError
-from .offscreen import OffscreenRenderer, overlay_text
+from .offscreen import OffscreenRenderer
+from .panel import signal_table
 
 __all__ = ["VideoSink", "count_frames"]
 
@@ -51,7 +52,7 @@ class VideoSink:
         Width, height.
     camera : str, optional
     overlay : bool
-        Print time and signals into the frames.
+        Print time and the per-SEA signals in a panel below the 3D view (:mod:`seasim.viz.panel`).
     gl : mujoco.GLContext
         From :func:`gl_context`.
     expected_frames : int, optional
@@ -91,14 +92,14 @@ class VideoSink:
     def frame(self, model, data, loop) -> None:
         t = time.perf_counter()
         i = 0 if self._pending is None else 1 - self._pending[0]
-        overlay = overlay_text(data, loop) if self.overlay else None
+        panel = signal_table(data, loop) if self.overlay else None
         ann = self.annotations
         if ann is not None and ann.active:
             drawn = ann.pose(model, data)
-            self.renderer.render(drawn, out=self._buf[i], overlay=overlay,
+            self.renderer.render(drawn, out=self._buf[i], panel=panel,
                                  annotate=lambda scene: ann.add_arrows(model, data, drawn, loop, scene))
         else:
-            self.renderer.render(data, out=self._buf[i], overlay=overlay)
+            self.renderer.render(data, out=self._buf[i], panel=panel)
         self.render_s += time.perf_counter() - t
         if self._pending is not None:
             self._write(self._pending[0])
