@@ -128,6 +128,28 @@ def test_exo_gait_rerun_has_cuff_force_arrows(tmp_path):
     verify_recording(path)
     paths = _entities(path)
     assert {f"/world/cuff_force/{c}_{s}" for c in ("thigh", "shank", "foot") for s in "lr"} <= set(paths)
+    assert {f"/world/grf/foot_{s}" for s in "lr"} <= set(paths), sorted(p for p in paths if "grf" in p)
+
+
+def test_ground_arrows_carry_the_weight_of_a_resting_foot():
+    import mujoco
+
+    from seasim.scenarios.exo_arrows import GroundArrowRecorder
+
+    m = mujoco.MjModel.from_xml_string("""<mujoco><worldbody><geom name="floor" type="plane" size="0 0 1"/>
+      <body name="foot_x" pos="0.3 0 0.05"><freejoint/><geom type="box" size="0.1 0.05 0.05" mass="2"/></body>
+      <body name="hand" pos="0 1 1"><freejoint/><geom type="sphere" size="0.05" mass="1"/></body>
+      </worldbody></mujoco>""")
+    d = mujoco.MjData(m)
+    rec = GroundArrowRecorder(m)
+    for _ in range(400):
+        mujoco.mj_step(m, d)
+    rec(m, d, object())
+    (origins, forces), = rec.arrows().values()
+    assert list(rec.arrows()) == ["/world/grf/foot_x"]
+    assert np.allclose(forces[-1], [0, 0, 2 * 9.81], atol=0.05)      # the floor carries the foot's weight
+    assert abs(origins[-1][0] - 0.3) < 1e-3 and abs(origins[-1][2]) < 1e-3
+    assert rec.peak_N() == pytest.approx(2 * 9.81, abs=0.05)
 
 
 def test_magnified_deflection_and_force_arrow_make_the_bench_move(tmp_path):

@@ -42,7 +42,7 @@ from ..runtime import SEAChannels, simulate
 from ..runtime.replay import replay
 from ..viz.plotting import plt, save_figure
 from ..viz.force_arrows import log_force_arrows, rerun_sinks
-from .exo_arrows import ARROW_SCALE_M_PER_N, CuffRecorder
+from .exo_arrows import ARROW_SCALE_M_PER_N, GRF_SCALE_M_PER_N, CuffRecorder, GroundArrowRecorder
 from .base import Scenario, ScenarioResult, check_samples, prepare
 from .cli_options import check_finite, opt, options_class
 from .exo_options import ExoImpedanceOptions
@@ -104,7 +104,8 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
     state0 = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     cuffs = CuffRecorder(model, exo) if exo.has_person and rerun_sinks(observers) else None
-    observers = [*observers, cuffs] if cuffs is not None else observers
+    ground = GroundArrowRecorder(model) if rerun_sinks(observers) else None
+    observers = [*observers, *(r for r in (cuffs, ground) if r is not None)]
     wall = time.perf_counter()
     trace = simulate(model, ctrl, duration, rate, {}, channels=channels, data=data,
                      meta={"scenario": "exo_gait", "period_s": options.period, "cycles": options.cycles,
@@ -113,6 +114,8 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
     wall = time.perf_counter() - wall
     if cuffs is not None:
         log_force_arrows(observers, cuffs.t, cuffs.arrows(), scale=ARROW_SCALE_M_PER_N, color=(40, 140, 230))
+    if ground is not None:      # the feet step in the air (--clearance): zero arrows unless a sole touches
+        log_force_arrows(observers, ground.t, ground.arrows(), scale=GRF_SCALE_M_PER_N, color=(230, 80, 40))
     warnings = mujoco_warnings(data)
     trace.columns.update(ctrl.columns(len(trace)))
     trip = safety_annotate(ctrl, trace)
