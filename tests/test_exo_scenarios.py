@@ -13,13 +13,30 @@ def _run(name, tmp_path, *args):
     return run_scenario(name, options), tmp_path / name
 
 
-def test_exo_gait_one_cycle(tmp_path):
+def test_exo_gait_one_cycle(tmp_path, monkeypatch):
     # the ideal actuator (no motor drive: no current limit), as the paper's model; with the drive the
     # paper's SEA is current- and speed-limited far more (tests/test_drive.py, docs/drive.md)
+    import seasim.scenarios.exo_gait_figures as figures
+
+    seen, save = [], figures.save_figure
+
+    def record(fig, path, **kw):
+        axes = [a for a in fig.axes if a.get_lines() or a.patches]
+        seen.append((fig._suptitle.get_text() if fig._suptitle else axes[0].get_title(),
+                     [a.get_xlabel() for a in axes], [a.get_legend() for a in axes]))
+        return save(fig, path, **kw)
+
+    monkeypatch.setattr(figures, "save_figure", record)
     res, out = _run("exo_gait", tmp_path, "--cycles", "1", "--rtf-s", "0.2", "--no-drive")
     m = res.metrics
     assert (out / "exo_gait.npz").is_file() and (out / "metrics.json").is_file()
-    assert len(res.figures) == 3 and all(p.is_file() for p in res.figures)
+    assert len(res.figures) == 4 and all(p.is_file() for p in res.figures)
+    titles = [t for t, _, _ in seen]
+    assert [t.split(":")[0] for t in titles] == [f"exo_gait, figure {i}" for i in (1, 2, 3, 4)]
+    assert len(set(titles)) == 4
+    for _, xlabels, _ in seen[:3]:                   # joints, SEA forces, cuffs: against % of the gait cycle
+        assert {x for x in xlabels if x} == {"gait cycle [%]"}
+    assert all(leg is None for _, _, legs in seen[:3] for leg in legs)   # legends below the axes, not on data
     assert m["mujoco_warnings"] == [] and m["floor_contacts_at_end"] == 0
     assert m["inner_loop"] == "H-inf (tuned) + anti-windup"          # the default inner loop, at 10 kHz
     for name, e in m["rms_error_deg"].items():

@@ -40,8 +40,8 @@ from ..exo.setup import build_exo, cuff_forces, drive_of, make_controller, mujoc
 from ..metrics import peak, rms
 from ..runtime import SEAChannels, simulate
 from ..runtime.replay import replay
-from ..viz.plotting import plt, save_figure
 from ..viz.force_arrows import log_force_arrows, rerun_sinks
+from .exo_gait_figures import by_cycle, gait_figures
 from .exo_arrows import ARROW_SCALE_M_PER_N, GRF_SCALE_M_PER_N, CuffRecorder, GroundArrowRecorder
 from .base import Scenario, ScenarioResult, check_samples, prepare
 from .cli_options import check_finite, opt, options_class
@@ -75,7 +75,8 @@ class ExoGaitOptions(ExoImpedanceOptions):
 
 
 def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> ScenarioResult:
-    """The gait run (and the controller-free run for the real-time factor); writes three figures into ``out``."""
+    """The gait run (and the controller-free run for the real-time factor); writes figures 1-4
+    (:mod:`seasim.scenarios.exo_gait_figures`) into ``out``."""
     options, out = prepare(options, ExoGaitOptions, out, "exo_gait")
     cpg = CPG(options.period).validate()
     duration = options.cycles * options.period
@@ -193,72 +194,6 @@ def add_drive_metrics(metrics: dict, trace, names, drives) -> dict:
                     "winding_temp_rise_K": dm["max"]["winding_temp_rise_K"],
                     "copper_loss_J": dm["total"]["copper_loss_J"]})
     return metrics
-
-
-def by_cycle(t, y, period: float):
-    """``(percent, values)`` with a NaN at each cycle start: one line per gait cycle against % of the cycle."""
-    rel = np.asarray(t, float) - float(t[0])
-    pct = 100.0 * np.mod(rel, period) / period
-    wrap = np.flatnonzero(np.diff(pct) < 0) + 1
-    return np.insert(pct, wrap, np.nan), np.insert(np.asarray(y, float), wrap, np.nan)
-
-
-def gait_figures(trace, exo, names, metrics, out) -> list:
-    """The joint-angle (against % of the gait cycle), force and energy figures of an exo_gait run."""
-    t = trace.t
-    period = float(metrics["period_s"])
-    fig, axes = plt.subplots(3, 2, figsize=(10, 7.5), sharex=True)
-    for i, name in enumerate(names):
-        ax = axes[i % 3, i // 3]
-        ax.plot(*by_cycle(t, np.degrees(trace[f"{name}/q_ref_rad"]), period), "k--", lw=1, label="CPG reference")
-        ax.plot(*by_cycle(t, np.degrees(trace[f"{name}/q_rad"]), period), "C0", lw=1.0, alpha=0.7,
-                label="exo, every cycle")
-        ax.set_title(f"{name}: RMS error {metrics['joints'][name]['rms_error_deg']:.2f} deg", fontsize=9)
-        ax.set_ylabel(f"{name} [deg]")
-        ax.set_xlim(0, 100)
-        ax.grid(True, alpha=0.3)
-    handles, labels = axes[0, 0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=2, fontsize=8, bbox_to_anchor=(0.5, -0.02))
-    for ax in axes[-1]:
-        ax.set_xlabel("gait cycle [%]")
-    fig.suptitle(f"exo_gait: joint angles, inner loop {metrics['inner_loop']}, period {metrics['period_s']:g} s")
-    paths = [save_figure(fig, out / "exo_gait_joints.png")]
-    fig, (a1, a2, a3) = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-    for i, name in enumerate(names):
-        a1.plot(t, trace[f"{name}/F_l_N"], f"C{i}", lw=1, label=name)
-        a2.plot(t, 1e3 * trace[f"{name}/F_l_N"] / exo.mounts[i].params.k_s, f"C{i}", lw=1)
-    fmax = exo.mounts[0].params.f_max
-    a1.axhline(fmax, color="k", lw=0.8, ls=":")
-    a1.axhline(-fmax, color="k", lw=0.8, ls=":", label="F_max")
-    a1.set_ylabel("SEA force F_l [N]")
-    a1.legend(fontsize=7, ncol=4, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    trav = 1e3 * exo.mounts[0].params.spring_travel
-    a2.axhline(trav, color="k", lw=0.8, ls=":")
-    a2.axhline(-trav, color="k", lw=0.8, ls=":")
-    a2.set_ylabel("spring deflection [mm]\n(dotted: travel)")
-    for cuff, f in cuff_forces(trace.columns, exo).items():
-        a3.plot(t, f, lw=1, label=cuff)
-    a3.set_ylabel("cuff force [N]")
-    a3.set_xlabel("time [s]")
-    if exo.has_person:
-        a3.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    else:
-        a3.text(0.5, 0.5, "no person in this model: no cuffs", transform=a3.transAxes, ha="center")
-    for a in (a1, a2, a3):
-        a.grid(True, alpha=0.3)
-    paths.append(save_figure(fig, out / "exo_gait_forces.png"))
-    fig, ax = plt.subplots(figsize=(8, 3.5))
-    keys = ("motor_positive_work_J", "motor_work_J", "motor_dissipation_J", "work_on_joint_J", "residual_J")
-    x = np.arange(len(names))
-    for j, k in enumerate(keys):
-        ax.bar(x + (j - 2) * 0.16, [metrics["energy"][n][k] for n in names], 0.16, label=k.removesuffix("_J"))
-    ax.set_xticks(x, names)
-    ax.set_ylabel("energy [J]")
-    ax.set_title("SEA energy balance over the run")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    ax.grid(True, alpha=0.3, axis="y")
-    paths.append(save_figure(fig, out / "exo_gait_energy.png"))
-    return paths
 
 
 SCENARIO = Scenario("exo_gait", "exo with the person tracks a CPG walking reference, pelvis held above the floor",
