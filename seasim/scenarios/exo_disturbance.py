@@ -164,9 +164,10 @@ def run(options: ExoDisturbanceOptions | None = None, out=None, observers=()) ->
         ax.set_title(f"disturbance at the SEA {ch}" + (" (rod: joint torque r w)" if ch == "output" else " (nut)"),
                      fontsize=9)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))      # off the data
     axes[-1].set_xlabel("time [s]")
-    fig.suptitle(f"exo_disturbance: A = {dist.amplitude:g} N, omega = {dist.omega:g} rad/s, inner loop {law.label}")
+    fig.suptitle(f"exo_disturbance, figure 1: knee deviation under a disturbance, A = {dist.amplitude:g} N, "
+                 f"omega = {dist.omega:g} rad/s, inner loop {law.label}", fontsize=10)
     return ScenarioResult(traces, metrics, [save_figure(fig, out / "exo_disturbance.png")])
 
 

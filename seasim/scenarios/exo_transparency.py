@@ -36,6 +36,7 @@ from ..exo.setup import build_exo, cuff_forces, drive_of, drive_summary, make_co
 from ..metrics import peak, rms
 from ..runtime import SEAChannels, simulate
 from ..viz.plotting import plt, save_figure
+from .exo_gait_figures import by_cycle
 from .base import Scenario, ScenarioResult, check_samples, prepare
 from .cli_options import check_finite, opt, options_class
 from .exo_options import ExoOptions
@@ -143,19 +144,25 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
     metrics["rms_ratio_unpowered_to_zero_force"] = (metrics["unpowered"]["cuff_rms_all_N"]
                                                     / metrics["zero_force"]["cuff_rms_all_N"])
     metrics.update({"period_s": options.period, "cycles": options.cycles, "duration_s": duration})
-    fig, axes = plt.subplots(3, 2, figsize=(10, 7), sharex=True)
+    fig, axes = plt.subplots(3, 2, figsize=(10, 7.5), sharex=True)
     for j, cuff in enumerate(cuffs_by_mode["zero_force"]):
         ax = axes[j % 3, j // 3]
         t = traces["exo_transparency_zero_force"].t
-        for i, mode in enumerate(MODES_RUN):
-            ax.plot(t, cuffs_by_mode[mode][cuff], f"C{i}", lw=1,
-                    label=f"{mode} (RMS {metrics[mode]['cuff_rms_N'][cuff]:.1f} N)")
+        for i, mode in enumerate(MODES_RUN):       # every gait cycle overlaid against % of the cycle
+            ax.plot(*by_cycle(t, cuffs_by_mode[mode][cuff], options.period), f"C{i}", lw=1, alpha=0.8,
+                    label=mode.replace("_", "-") if mode != "unpowered" else "motors unpowered")
+        ax.set_title(f"{cuff}: RMS " + ", ".join(f"{metrics[mode]['cuff_rms_N'][cuff]:.1f} N ({mode})"
+                                                 for mode in MODES_RUN), fontsize=8)
         ax.set_ylabel(f"{cuff} cuff [N]")
+        ax.set_xlim(0, 100)
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7)
     for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    fig.suptitle(f"exo_transparency: cuff interaction forces, zero-force ({law.label}) vs motors unpowered")
+        ax.set_xlabel("gait cycle [%]")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=len(MODES_RUN), fontsize=8, bbox_to_anchor=(0.5, -0.01))
+    fig.suptitle(f"exo_transparency, figure 1: cuff interaction forces over the gait cycle, zero-force "
+                 f"({law.label}) vs motors unpowered ({options.cycles:g} cycles of {options.period:g} s)", fontsize=10)
+    fig.tight_layout(rect=(0, 0.05, 1, 0.95))
     return ScenarioResult(traces, metrics, [save_figure(fig, out / "exo_transparency.png")])
 
 
