@@ -72,8 +72,13 @@ def signal_table(data, loop) -> tuple[str, list[list[str]]]:
         header.append("w")
         cols.append(w)
         fmt.append("%.1f")
-    rows = [header] + [[name] + [f % c[i] for f, c in zip(fmt, cols)] for i, name in enumerate(ch.names)]
+    rows = [header] + [[name] + [_num(f, c[i]) for f, c in zip(fmt, cols)] for i, name in enumerate(ch.names)]
     return f"t = {data.time:.3f} s      {units}", rows
+
+
+def _num(fmt: str, x) -> str:
+    text = fmt % x
+    return text[1:] if text.startswith("-") and not text.strip("-0.") else text     # no "-0"
 
 
 def _width(con, text: str) -> int:
