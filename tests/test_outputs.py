@@ -129,6 +129,8 @@ def test_exo_gait_rerun_has_cuff_force_arrows(tmp_path):
     paths = _entities(path)
     assert {f"/world/cuff_force/{c}_{s}" for c in ("thigh", "shank", "foot") for s in "lr"} <= set(paths)
     assert {f"/world/grf/foot_{s}" for s in "lr"} <= set(paths), sorted(p for p in paths if "grf" in p)
+    # their magnitudes as time series in newtons (the "Cuff forces [N]" and "Ground reaction forces [N]" panels)
+    assert {f"/world/cuff_force/thigh_{s}/magnitude" for s in "lr"} | {"/world/grf/foot_l/magnitude"} <= set(paths)
 
 
 def test_ground_arrows_carry_the_weight_of_a_resting_foot():

@@ -40,7 +40,7 @@ from ..exo.setup import build_exo, cuff_forces, drive_of, make_controller, mujoc
 from ..metrics import peak, rms
 from ..runtime import SEAChannels, simulate
 from ..runtime.replay import replay
-from ..viz.force_arrows import log_force_arrows, rerun_sinks
+from ..viz.force_arrows import log_force_arrows, log_force_magnitudes, rerun_sinks
 from .exo_gait_figures import by_cycle, gait_figures
 from .exo_arrows import ARROW_SCALE_M_PER_N, GRF_SCALE_M_PER_N, CuffRecorder, GroundArrowRecorder
 from .base import Scenario, ScenarioResult, check_samples, prepare
@@ -115,8 +115,10 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
     wall = time.perf_counter() - wall
     if cuffs is not None:
         log_force_arrows(observers, cuffs.t, cuffs.arrows(), scale=ARROW_SCALE_M_PER_N, color=(40, 140, 230))
+        log_force_magnitudes(observers, cuffs.t, cuffs.arrows(), "Cuff forces [N]")
     if ground is not None:      # the feet step in the air (--clearance): zero arrows unless a sole touches
         log_force_arrows(observers, ground.t, ground.arrows(), scale=GRF_SCALE_M_PER_N, color=(230, 80, 40))
+        log_force_magnitudes(observers, ground.t, ground.arrows(), "Ground reaction forces [N]")
     warnings = mujoco_warnings(data)
     trace.columns.update(ctrl.columns(len(trace)))
     trip = safety_annotate(ctrl, trace)

@@ -13,7 +13,7 @@ import numpy as np
 
 from .rerun_log import TIMELINE, RerunSink
 
-__all__ = ["rerun_sinks", "log_force_arrows"]
+__all__ = ["rerun_sinks", "log_force_arrows", "log_force_magnitudes"]
 
 
 def rerun_sinks(observers) -> list:
@@ -37,4 +37,27 @@ def log_force_arrows(observers, t, arrows: dict, scale: float = 1e-3, color=(230
             v = np.nan_to_num(np.asarray(forces, float)) * scale
             sink.rec.log(path, rr.Arrows3D.from_fields(colors=[color], radii=[0.008]), static=True)
             sink.rec.send_columns(path, indexes=index, columns=rr.Arrows3D.columns(origins=o, vectors=v))
+    return len(sinks)
+
+
+def log_force_magnitudes(observers, t, arrows: dict, panel: str) -> int:
+    """Send the magnitude of each force of ``arrows`` (as :func:`log_force_arrows`) as a time series at
+    ``<entity path>/magnitude`` and show them in one time-series panel titled ``panel`` (in newtons).
+
+    Returns the number of recordings written to.
+    """
+    import rerun as rr
+
+    sinks = rerun_sinks(observers)
+    t = np.asarray(t, float)
+    for sink in sinks:
+        index = [rr.TimeColumn(TIMELINE, duration=t)]
+        paths = []
+        for path, (_, forces) in arrows.items():
+            mag = np.linalg.norm(np.nan_to_num(np.asarray(forces, float)), axis=1) if len(t) else np.zeros(0)
+            name = f"{path}/magnitude"
+            sink.rec.log(name, rr.SeriesLines(names=f"{path.rsplit('/', 1)[-1]} [N]"), static=True)
+            sink.rec.send_columns(name, indexes=index, columns=rr.Scalars.columns(scalars=mag))
+            paths.append(name)
+        sink.extra_panels.setdefault(panel, []).extend(paths)
     return len(sinks)

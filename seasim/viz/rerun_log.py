@@ -178,6 +178,8 @@ class RerunSink:
         self._sent = 0
         self._batch = 30 if live else None
         self.model = None
+        self.extra_panels: dict[str, list[str]] = {}
+        """Panel title -> entity paths of time series a scenario sent itself (e.g. cuff forces [N])."""
 
     # ----------------------------------------------------------- during the run
     def start(self, model, data) -> None:
@@ -264,7 +266,7 @@ class RerunSink:
         """Send the remaining poses, the traces and the blueprint; close the file."""
         self._send_poses()
         panels = self._send_traces(traces)
-        self.rec.send_blueprint(_blueprint(panels, has_scene=self.model is not None))
+        self.rec.send_blueprint(_blueprint(panels, has_scene=self.model is not None, extra=self.extra_panels))
         try:
             self.rec.flush(timeout_sec=30.0)
         except RuntimeError as exc:      # the live viewer went away: the file is still complete
@@ -328,14 +330,16 @@ def decimation(t, rate_hz: float | None) -> slice:
     return slice(None, None, step)
 
 
-def _blueprint(panels: dict[str, list[str]], has_scene: bool = True):
-    """3D view on the left, force / position / motor-and-controller time series on the right."""
+def _blueprint(panels: dict[str, list[str]], has_scene: bool = True, extra: dict | None = None):
+    """3D view on the left, force / position / motor-and-controller time series on the right, then the
+    ``extra`` panels (title -> entity paths, one unit each)."""
     import rerun.blueprint as rrb
 
     titles = {"forces": "Forces [N]", "positions": "Positions [m]", "other": "Controller state (no unit)"}
     # one panel per unit: a panel never mixes units
     series = [rrb.TimeSeriesView(name=titles.get(k, f"[{k.replace('_per_', '/')}]"), origin="/sea", contents=v)
               for k, v in panels.items() if v]
+    series += [rrb.TimeSeriesView(name=k, origin="/", contents=v) for k, v in (extra or {}).items() if v]
     right = rrb.Vertical(*series) if series else None
     if has_scene and right is not None:
         layout = rrb.Horizontal(rrb.Spatial3DView(name="SEA", origin="/world"), right, column_shares=[3, 2])
