@@ -47,7 +47,7 @@ class VideoOptions:
     camera : str or None
         Camera of the model, or ``"free"``; None: the first camera that follows a body.
     overlay : bool
-        Print time and the main signals into the video.
+        A signal panel below the 3D view (:mod:`seasim.viz.panel`).
     rerun : bool
         Stream the run to a live rerun viewer.
     rerun_save : Path or None
@@ -65,8 +65,9 @@ class VideoOptions:
     size: str = _field(f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}",
                        "video size in pixels, even integers in [16, 8192]", "WxH")
     camera: str | None = _field(None, "camera of the model to film from, or 'free' (default: the first camera "
-                                      "that follows a body, else the model's first camera)")
-    overlay: bool = _field(False, "print time and the main signals into the video")
+                                      "that follows a body, else the model's first camera); the video keeps its "
+                                      "direction and frames the whole subject")
+    overlay: bool = _field(False, "a panel below the 3D view: time and per SEA q vs q_ref (exo), F_l vs F_ref, F_m")
     magnify: float = _field(1.0, "video: draw every hinge and slide displacement this many times larger (the "
                                  "bench's 0.13 mm spring deflection under 10 N becomes visible at 200), >= 1")
     force_arrows: bool = _field(False, "video: an arrow of the spring force F_l at each SEA")
