@@ -153,12 +153,13 @@ PAPER_SEA = SEAParams().validate()
 """The paper's SEA (section 5) with seasim's physical design."""
 
 
-GAIT_SEA = SEAParams(m_m=70.0, k_s=300.0e3, b_m=13000.0, f_max=6337.0, lead_m=0.003).validate()
-"""A gait SEA (docs/drive.md): the paper's parts (maxon RE 40 48 V on the 3 mm screw) with the EPOS 70/10
-at its 70 V supply (63 V at the terminals, ``seasim.drive.presets.GAIT_DRIVE``) and a 300 kN/m spring, the
-changes ``seasim size --sea paper`` proposes. Voltage mode: F_max = F_stall = 6337 N at 63 V (the drive's
-25 A limit caps the force at 2842 N), b_m = 13 kN s/m as the paper's, V_max = 0.49 m/s. ``seasim size``
-rates it NOT feasible for continuous walking: the RE 40's thermal limit (docs/drive.md)."""
+GAIT_SEA = SEAParams(m_m=336.41, k_s=300.0e3, b_m=92211.9, f_max=30013.4, lead_m=0.004).validate()
+"""A gait SEA (docs/drive.md), produced by ``seasim size --sea paper`` (the smallest change that makes
+the paper's SEA feasible for the default gait, every margin >= 1.1): a maxon RE 65 48 V (353297) on a
+4 mm ball screw, the EPOS 70/10 at its 70 V supply (63 V at the terminals,
+``seasim.drive.presets.GAIT_DRIVE``) and a 300 kN/m spring. Voltage mode: F_max = F_stall = 30.0 kN at
+63 V (the drive's 25 A limit caps the force at 4347 N), b_m = b_el + b_v / c^2 = 92.0 + 0.17 kN s/m,
+V_max = 0.33 m/s, m_m = 1361.4 gcm^2 x (2 pi / 4 mm)^2 + 0.5 kg nut = 336.4 kg."""
 
 SEA_PRESETS = {"paper": PAPER_SEA, "gait": GAIT_SEA}
 """The shipped SEA presets (``--sea paper|gait``)."""

@@ -74,6 +74,16 @@ def size_report(sea_text: str = "paper", case: GaitCase = GaitCase(), target: fl
     return rep
 
 
+def _finite(x):
+    """``x`` with every non-finite float as None (strict JSON: a margin whose data-sheet figure is not
+    known is not checked and prints as null)."""
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    return None if isinstance(x, float) and not math.isfinite(x) else x
+
+
 def _handler(args) -> int:
     period = args.period
     if args.cadence is not None:
@@ -85,7 +95,7 @@ def _handler(args) -> int:
     case = GaitCase(args.mass, args.height, args.bws, period, args.rate).validate()
     rep = size_report(args.sea, case, args.target_margin, not args.no_propose, args.out)
     if args.json:
-        print(json.dumps(rep, indent=2))
+        print(json.dumps(_finite(rep), indent=2, allow_nan=False))
         return 0
     print(f"seasim size --sea {rep['sea']}: {'FEASIBLE' if rep['feasible'] else 'NOT FEASIBLE'} for the gait "
           f"(period {case.period_s:g} s, {case.person_mass_kg:g} kg, {case.person_height_m:g} m, "
@@ -94,7 +104,7 @@ def _handler(args) -> int:
           " ".join(f"{m.removesuffix('_margin'):>9s}" for m in MARGINS))
     for n, j in rep["joints"].items():
         print(f"  {n:8s} {j['required_peak_force_N']:9.0f} {j['required_peak_speed_m_s']:10.3f} "
-              f"{j['required_rms_force_N']:8.0f} " + " ".join(f"{j[m]:9.2f}" for m in MARGINS))
+              f"{j['required_rms_force_N']:8.0f} " + " ".join(f"{j[m]:9.2f}" if math.isfinite(j[m]) else f"{'-':>9s}" for m in MARGINS))
     for msg in rep["failed"]:
         print(f"  fails: {msg}")
     if rep.get("below_target"):

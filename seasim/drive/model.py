@@ -124,6 +124,11 @@ class DriveParams:
     """Peak output current of the power stage, A (EPOS 70/10: 25 A)."""
     continuous_current_A: float = 10.0
     """Continuous output current of the power stage, A (EPOS 70/10: 10 A)."""
+    motor_nominal_current_A: float = 3.17
+    """The motor data sheet's nominal (max. continuous) current, A (RE 40 48 V: 3.17 A; 0: not given,
+    then the thermal model's continuous current alone is the motor's limit)."""
+    motor_max_speed_rpm: float = 0.0
+    """The motor data sheet's max. permissible speed, rpm (0: not given, not checked)."""
     lead_m: float = 0.003
     """Ball-screw lead, m/rev (must equal the SEA's ``lead_m``)."""
     screw_efficiency: float = 0.9
@@ -200,8 +205,15 @@ class DriveParams:
 
     @property
     def continuous_limit_A(self) -> float:
-        """Continuous current limit: the smaller of the motor's thermal and the power stage's, A."""
-        return min(self.thermal_current_A, self.continuous_current_A)
+        """Continuous current limit, A: the smallest of the motor's thermal current (the two-node model),
+        its data sheet's nominal current (when given) and the power stage's continuous current."""
+        lim = min(self.thermal_current_A, self.continuous_current_A)
+        return min(lim, self.motor_nominal_current_A) if self.motor_nominal_current_A > 0 else lim
+
+    @property
+    def max_nut_speed_m_s(self) -> float:
+        """Nut speed at the motor's max. permissible speed, m/s (inf when the data sheet gives none)."""
+        return self.motor_max_speed_rpm / 60.0 * self.lead_m if self.motor_max_speed_rpm > 0 else math.inf
 
     @property
     def plant_damping(self) -> float:
@@ -225,7 +237,8 @@ class DriveParams:
             check(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v),
                   f"drive.{f.name}", v, "a finite number")
             allowed_zero = f.name in ("current_loop_hz", "viscous_friction_Nms_per_rad", "coulomb_friction_Nm",
-                                      "screw_inertia_kgm2", "inductance_H")
+                                      "screw_inertia_kgm2", "inductance_H", "motor_nominal_current_A",
+                                      "motor_max_speed_rpm")
             check(v >= 0 if allowed_zero else v > 0, f"drive.{f.name}", v,
                   "a number >= 0" if allowed_zero else "a number > 0")
         check(self.screw_efficiency <= 1.0, "drive.screw_efficiency", self.screw_efficiency, "a fraction in (0, 1]")

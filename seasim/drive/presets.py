@@ -10,9 +10,10 @@ from .params_file import load_sea_file
 
 __all__ = ["GAIT_DRIVE", "DRIVE_PRESETS", "resolve_sea", "drive_for_sea"]
 
-GAIT_DRIVE = drive_for(MOTORS["re40_48v"], 0.003, 63.0)
-"""The gait preset's drive: the paper's maxon RE 40 48 V on the 3 mm screw, the EPOS 70/10 at 63 V
-(its 70 V supply at 0.9 duty), voltage mode."""
+GAIT_DRIVE = drive_for(MOTORS["re65_48v"], 0.004, 63.0)
+"""The gait preset's drive, the change ``seasim size --sea paper`` proposes: a maxon RE 65 48 V
+(353297) on a 4 mm ball screw, the EPOS 70/10 at 63 V (its 70 V supply at 0.9 duty), voltage mode
+(docs/drive.md)."""
 
 DRIVE_PRESETS = {"paper": PAPER_DRIVE, "gait": GAIT_DRIVE}
 """Drive of each :data:`seasim.params.SEA_PRESETS` entry."""

@@ -5,6 +5,8 @@ All margins are "available / required" (>= 1: feasible), per joint:
 - ``force_margin``: peak force at standstill, min(F_stall, F at the peak current), over the peak
   motor force |F_em|;
 - ``speed_margin``: the force-speed line's no-load speed V_max over the peak nut speed |v_m|;
+- ``motor_speed_margin``: the motor's max. permissible speed (data sheet) as a nut speed over the
+  peak |v_m| (inf when the data sheet's figure was not found);
 - ``rod_speed_margin``: V_max over the peak rod speed |r(q) qd| (the kinematic part of the nut
   speed, whatever the spring: the bound the gait puts on any SEA on this mount);
 - ``envelope_margin``: the supply voltage over the peak terminal voltage |R i + k_e v_m / c| (the
@@ -27,11 +29,12 @@ from .requirement import sea_requirement
 
 __all__ = ["MARGINS", "joint_margins", "assess"]
 
-MARGINS = ("force_margin", "speed_margin", "rod_speed_margin", "envelope_margin", "thermal_margin",
-           "spring_margin")
+MARGINS = ("force_margin", "speed_margin", "motor_speed_margin", "rod_speed_margin", "envelope_margin",
+           "thermal_margin", "spring_margin")
 """Every margin :func:`joint_margins` reports, in order."""
 
 _WHAT = {"force_margin": ("motor force", "N"), "speed_margin": ("nut speed", "m/s"),
+         "motor_speed_margin": ("nut speed at the motor's max. speed", "m/s"),
          "rod_speed_margin": ("rod speed r(q) qd", "m/s"), "envelope_margin": ("terminal voltage", "V"),
          "thermal_margin": ("RMS current", "A"), "spring_margin": ("spring force", "N")}
 
@@ -69,6 +72,7 @@ def joint_margins(req: dict, sea, drive) -> dict:
             "required_continuous_torque_Nm": _rms(F_em) * c / drive.screw_efficiency}
     have = {"force_margin": (drive.peak_force_N, need["required_peak_force_N"]),
             "speed_margin": (v_max, need["required_peak_speed_m_s"]),
+            "motor_speed_margin": (drive.max_nut_speed_m_s, need["required_peak_speed_m_s"]),
             "rod_speed_margin": (v_max, need["required_peak_rod_speed_m_s"]),
             "envelope_margin": (drive.supply_voltage_V, need["required_peak_voltage_V"]),
             "thermal_margin": (drive.continuous_limit_A, need["required_rms_current_A"]),

@@ -10,9 +10,13 @@ Candidates (each from the current SEA and drive, changing as little as possible)
 
 first every single change, then every pair, then ``motor + lead + supply`` with and without the
 spring; the first level that has a candidate with every margin >= ``target`` wins (see
-:func:`propose` for the ranking when none has). The current drive's mode is kept, except that a candidate
-whose stall force is far above its current-limited force is run in ``current`` mode (the power
-stage then works as a current source, as an EPOS 70/10 does in its current mode).
+:func:`propose` for the ranking when none has). A new motor or lead changes the rotor's reflected
+mass ``m_m = (J_rotor + J_screw) (2 pi / lead)**2 + m_nut`` and with it the force the motor must make
+(``m_m a_m`` is part of the requirement, :func:`.requirement.sea_requirement`). Every candidate runs
+behind the EPOS 70/10 (70 V supply, 10 A continuous, 25 A peak: :data:`seasim.drive.motors.EPOS_70_10`).
+The current drive's mode is kept (the margins are the same in both modes; on the exo the H-infinity
+force loop of a current-mode SEA, a lightly damped plant, went into a limit cycle at its force
+limits, docs/drive.md).
 """
 
 from __future__ import annotations
@@ -52,8 +56,6 @@ def candidate(sea, drive, motor=None, lead=None, supply=None, spring=None):
                           screw_inertia_kgm2=drive.screw_inertia_kgm2, screw_efficiency=drive.screw_efficiency,
                           viscous_friction_Nms_per_rad=drive.viscous_friction_Nms_per_rad, mode=drive.mode,
                           terminal=drive.terminal)
-        if d.stall_force_N > 2.0 * d.current_limited_force_N:
-            d = d.replace(mode="current")
     else:
         d = drive
     s = sea.replace(k_s=spring) if spring is not None else sea
