@@ -118,6 +118,8 @@ def test_thermal_model_reaches_its_steady_state():
     expect = r_tot * d.resistance_ohm * 4.0 / (1 - r_tot * d.resistance_ohm * 4.0 * 0.00393)
     assert rise == pytest.approx(expect, rel=2e-3)
     assert d.thermal_current_A == pytest.approx(3.4, abs=0.1)         # near the data sheet's 3.17 A nominal
+    assert d.continuous_limit_A == 3.17                                # the data sheet's, the smaller
+    assert d.replace(motor_nominal_current_A=0.0).continuous_limit_A == d.thermal_current_A
 
 
 def test_sea_file_round_trip_and_bad_content(tmp_path):

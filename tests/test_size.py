@@ -8,10 +8,11 @@ import numpy as np
 import pytest
 
 from seasim.commands.size import size_report
-from seasim.drive import PAPER_DRIVE
+from seasim.drive import GAIT_DRIVE, PAPER_DRIVE
+from seasim.drive.motors import EPOS_70_10, MOTORS
 from seasim.exo import load_exo
 from seasim.exo.control import gravity_torque
-from seasim.params import PAPER_SEA
+from seasim.params import GAIT_SEA, PAPER_SEA
 from seasim.sizing import MARGINS, GaitCase, assess, joint_demand, sea_requirement
 
 KEYS = ("required_peak_force_N", "required_peak_speed_m_s", "required_rms_force_N", "force_margin",
@@ -69,15 +70,44 @@ def test_size_json_keys_and_verdicts(tmp_path, cli):
 
 
 def test_gait_preset_report(tmp_path):
-    """The gait preset: what the sizing says of it (every margin but the thermal one >= 1.1)."""
+    """The gait preset: feasible with every margin >= 1.1 (the worst, the knee's rod speed, 1.34)."""
     rep = size_report("gait", GaitCase(rate_hz=500), do_propose=False, out=tmp_path)
     w = rep["worst_margin"]
-    assert all(v >= 1.1 for k, v in w.items() if k != "thermal_margin"), w
-    assert w["thermal_margin"] < 1.0 and rep["feasible"] is False         # the RE 40 overheats (docs/drive.md)
+    assert rep["feasible"] is True and not rep["below_target"] and not rep["failed"]
+    assert set(w) == set(MARGINS) and min(w.values()) >= 1.1, w
+    assert 1.1 <= w["thermal_margin"] < 1.5 and w["rod_speed_margin"] < 1.5        # no hidden slack
+    assert rep["drive"]["motor"] == MOTORS["re65_48v"].name and rep["drive"]["lead_mm"] == pytest.approx(4.0)
 
 
-def test_proposal_reaches_the_gait_preset_changes(demand):
+def test_margins_hold_the_reflected_inertia_and_the_data_sheet_limits(demand):
+    """The rotor's reflected mass J (2 pi / lead)^2 is part of the required force (exactly m_m a_m; at
+    the ankle it is most of it, at the hip it partly cancels the spring force); the motor's data-sheet nominal current (6.8 A, below the
+    two-node model's 7.9 A) sets the thermal margin, its 5500 rpm the motor-speed margin, and a motor
+    whose data sheet gives no max. speed is not checked (inf)."""
+    light_sea = GAIT_SEA.replace(m_m=GAIT_SEA.nut_mass + 0.01)
+    req, light = sea_requirement(demand, GAIT_SEA, GAIT_DRIVE), sea_requirement(demand, light_sea, GAIT_DRIVE)
+    np.testing.assert_allclose(req["F_em"] - light["F_em"], (GAIT_SEA.m_m - light_sea.m_m) * req["a_m"], atol=1e-6)
+    a = assess(demand, GAIT_SEA, GAIT_DRIVE)
+    ankle = a["joints"]["ankle_l"]
+    assert ankle["required_rms_force_N"] > 2 * assess(demand, light_sea, GAIT_DRIVE)["joints"]["ankle_l"]["required_rms_force_N"]
+    hip = a["joints"]["hip_l"]
+    assert GAIT_DRIVE.reflected_mass_kg == pytest.approx((1340e-7 + 21.4e-7) * (2 * np.pi / 0.004) ** 2)
+    assert GAIT_DRIVE.continuous_limit_A == 6.8 < GAIT_DRIVE.thermal_current_A
+    assert hip["thermal_margin"] == pytest.approx(6.8 / hip["required_rms_current_A"])
+    assert hip["motor_speed_margin"] == pytest.approx(5500 / 60 * 0.004 / hip["required_peak_speed_m_s"])
+    assert assess(demand, PAPER_SEA, PAPER_DRIVE)["worst_margin"]["motor_speed_margin"] == np.inf
+    assert (GAIT_DRIVE.peak_current_A, GAIT_DRIVE.continuous_current_A) == (EPOS_70_10["peak_current_A"],
+                                                                           EPOS_70_10["continuous_current_A"])
+    assert GAIT_DRIVE.supply_voltage_V <= EPOS_70_10["max_duty"] * EPOS_70_10["supply_V"][1]
+
+
+def test_proposal_produces_the_gait_preset(demand):
+    """``seasim size --sea paper`` proposes the gait preset: the RE 65 on a 4 mm screw, 63 V, 300 kN/m."""
     from seasim.sizing import propose
     p = propose(demand, PAPER_SEA, PAPER_DRIVE)
-    assert p["found"] is False and p["still_below_target"] == ["thermal_margin"]
-    assert set(p["change"]) == {"supply", "spring"} and p["change"]["supply"] == 63.0
+    s, d = p.pop("_objects")
+    assert p["found"] is True and p["still_below_target"] == [] and p["worst_margin"] >= 1.1
+    assert p["change"] == {"motor": "re65_48v", "lead": 0.004, "supply": 63.0, "spring": 300e3}
+    assert d == GAIT_DRIVE
+    assert all(getattr(s, f) == pytest.approx(getattr(GAIT_SEA, f), rel=1e-5) for f in ("m_m", "b_m", "f_max", "k_s"))
+    assert s.lead_m == GAIT_SEA.lead_m
