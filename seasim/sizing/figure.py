@@ -13,8 +13,8 @@ __all__ = ["envelope_figure"]
 def envelope_figure(demand, sea, drive, report: dict, path, title: str = "") -> str:
     """Motor force F_em against nut speed v_m over one gait cycle, per joint (left leg; the right
     mirrors it), inside the drive's envelopes: the force-speed line |R i + k_e v / c| <= U (solid),
-    the peak-current limit (dash-dot) and the continuous (thermal) current's force (dotted), with the
-    RMS force (marker). Written to ``path`` (PNG); returns it."""
+    the peak-current limit (dash-dot), the continuous (thermal) current's force (dotted) and the
+    motor's max. speed (dashed, when its data sheet gives one), with the RMS force (marker). Written to ``path`` (PNG); returns it."""
     req = sea_requirement(demand, sea, drive)
     names = [n for n in demand.names if n.endswith("_l")] or list(demand.names)
     fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names), 4.0), squeeze=False)
@@ -32,6 +32,9 @@ def envelope_figure(demand, sea, drive, report: dict, path, title: str = "") -> 
                     label="voltage limit (force-speed line)" if sgn > 0 else None)
             ax.axhline(sgn * F_i, color="C3", ls="-.", lw=1, label="peak current" if sgn > 0 else None)
             ax.axhline(sgn * F_c, color="C2", ls=":", lw=1.2, label="continuous current (thermal)" if sgn > 0 else None)
+            if np.isfinite(drive.max_nut_speed_m_s) and drive.max_nut_speed_m_s < vlim:
+                ax.axvline(sgn * drive.max_nut_speed_m_s, color="C4", ls="--", lw=1,
+                           label="motor's max. speed" if sgn > 0 else None)
         ax.plot(v, F, "C0", lw=1.3, label="requirement over a cycle")
         ax.plot([0], [jr["required_rms_force_N"]], "C0o", ms=6, label="RMS force")
         ax.set_xlim(-vlim, vlim)
