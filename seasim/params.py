@@ -153,13 +153,14 @@ PAPER_SEA = SEAParams().validate()
 """The paper's SEA (section 5) with seasim's physical design."""
 
 
-GAIT_SEA = SEAParams(m_m=336.41, k_s=300.0e3, b_m=92211.9, f_max=30013.4, lead_m=0.004).validate()
+GAIT_SEA = SEAParams(m_m=336.41, k_s=800.0e3, b_m=92211.9, f_max=30013.4, lead_m=0.004).validate()
 """A gait SEA (docs/drive.md), produced by ``seasim size --sea paper`` (the smallest change that makes
 the paper's SEA feasible for the default gait, every margin >= 1.1): a maxon RE 65 48 V (353297) on a
 4 mm ball screw, the EPOS 70/10 at its 70 V supply (63 V at the terminals,
-``seasim.drive.presets.GAIT_DRIVE``) and a 300 kN/m spring. Voltage mode: F_max = F_stall = 30.0 kN at
-63 V (the drive's 25 A limit caps the force at 4347 N), b_m = b_el + b_v / c^2 = 92.0 + 0.17 kN s/m,
-V_max = 0.33 m/s, m_m = 1361.4 gcm^2 x (2 pi / 4 mm)^2 + 0.5 kg nut = 336.4 kg."""
+``seasim.drive.presets.GAIT_DRIVE``) and an 800 kN/m spring (natural frequency 48.8 rad/s, above the
+gait's 39.3 rad/s force bandwidth). Voltage mode: F_max = F_stall = 30.0 kN at 63 V (the drive's 25 A
+limit caps the force at 4347 N), b_m = b_el + b_v / c^2 = 92.0 + 0.17 kN s/m, V_max = 0.33 m/s,
+m_m = 1361.4 gcm^2 x (2 pi / 4 mm)^2 + 0.5 kg nut = 336.4 kg."""
 
 SEA_PRESETS = {"paper": PAPER_SEA, "gait": GAIT_SEA}
 """The shipped SEA presets (``--sea paper|gait``)."""

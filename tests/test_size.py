@@ -70,12 +70,13 @@ def test_size_json_keys_and_verdicts(tmp_path, cli):
 
 
 def test_gait_preset_report(tmp_path):
-    """The gait preset: feasible with every margin >= 1.1 (the worst, the knee's rod speed, 1.34)."""
+    """The gait preset: feasible with every margin >= 1.1 (the worst, the hip's thermal margin, 1.22)."""
     rep = size_report("gait", GaitCase(rate_hz=500), do_propose=False, out=tmp_path)
     w = rep["worst_margin"]
     assert rep["feasible"] is True and not rep["below_target"] and not rep["failed"]
     assert set(w) == set(MARGINS) and min(w.values()) >= 1.1, w
-    assert 1.1 <= w["thermal_margin"] < 1.5 and w["rod_speed_margin"] < 1.5        # no hidden slack
+    assert 1.1 <= w["thermal_margin"] < 1.3 and w["rod_speed_margin"] < 1.5        # no hidden slack
+    assert 1.1 <= w["bandwidth_margin"] < 1.3
     assert rep["drive"]["motor"] == MOTORS["re65_48v"].name and rep["drive"]["lead_mm"] == pytest.approx(4.0)
 
 
@@ -83,7 +84,8 @@ def test_margins_hold_the_reflected_inertia_and_the_data_sheet_limits(demand):
     """The rotor's reflected mass J (2 pi / lead)^2 is part of the required force (exactly m_m a_m; at
     the ankle it is most of it, at the hip it partly cancels the spring force); the motor's data-sheet nominal current (6.8 A, below the
     two-node model's 7.9 A) sets the thermal margin, its 5500 rpm the motor-speed margin, and a motor
-    whose data sheet gives no max. speed is not checked (inf)."""
+    whose data sheet gives no max. speed is not checked (inf); the spring must put the SEA's natural
+    frequency above the gait's force bandwidth."""
     light_sea = GAIT_SEA.replace(m_m=GAIT_SEA.nut_mass + 0.01)
     req, light = sea_requirement(demand, GAIT_SEA, GAIT_DRIVE), sea_requirement(demand, light_sea, GAIT_DRIVE)
     np.testing.assert_allclose(req["F_em"] - light["F_em"], (GAIT_SEA.m_m - light_sea.m_m) * req["a_m"], atol=1e-6)
@@ -96,18 +98,21 @@ def test_margins_hold_the_reflected_inertia_and_the_data_sheet_limits(demand):
     assert hip["thermal_margin"] == pytest.approx(6.8 / hip["required_rms_current_A"])
     assert hip["motor_speed_margin"] == pytest.approx(5500 / 60 * 0.004 / hip["required_peak_speed_m_s"])
     assert assess(demand, PAPER_SEA, PAPER_DRIVE)["worst_margin"]["motor_speed_margin"] == np.inf
+    assert hip["bandwidth_margin"] == pytest.approx(np.sqrt(GAIT_SEA.k_s / GAIT_SEA.m_m) / hip["required_force_bandwidth_rad_s"])
+    soft = assess(demand, GAIT_SEA.replace(k_s=300e3), GAIT_DRIVE)      # limit-cycled on the exo (docs/drive.md)
+    assert soft["worst_margin"]["bandwidth_margin"] < 1.0 and soft["feasible"] is False
     assert (GAIT_DRIVE.peak_current_A, GAIT_DRIVE.continuous_current_A) == (EPOS_70_10["peak_current_A"],
                                                                            EPOS_70_10["continuous_current_A"])
     assert GAIT_DRIVE.supply_voltage_V <= EPOS_70_10["max_duty"] * EPOS_70_10["supply_V"][1]
 
 
 def test_proposal_produces_the_gait_preset(demand):
-    """``seasim size --sea paper`` proposes the gait preset: the RE 65 on a 4 mm screw, 63 V, 300 kN/m."""
+    """``seasim size --sea paper`` proposes the gait preset: the RE 65 on a 4 mm screw, 63 V, 800 kN/m."""
     from seasim.sizing import propose
     p = propose(demand, PAPER_SEA, PAPER_DRIVE)
     s, d = p.pop("_objects")
     assert p["found"] is True and p["still_below_target"] == [] and p["worst_margin"] >= 1.1
-    assert p["change"] == {"motor": "re65_48v", "lead": 0.004, "supply": 63.0, "spring": 300e3}
+    assert p["change"] == {"motor": "re65_48v", "lead": 0.004, "supply": 63.0, "spring": 800e3}
     assert d == GAIT_DRIVE
     assert all(getattr(s, f) == pytest.approx(getattr(GAIT_SEA, f), rel=1e-5) for f in ("m_m", "b_m", "f_max", "k_s"))
     assert s.lead_m == GAIT_SEA.lead_m

@@ -13,7 +13,7 @@ __all__ = ["GAIT_DRIVE", "DRIVE_PRESETS", "resolve_sea", "drive_for_sea"]
 GAIT_DRIVE = drive_for(MOTORS["re65_48v"], 0.004, 63.0)
 """The gait preset's drive, the change ``seasim size --sea paper`` proposes: a maxon RE 65 48 V
 (353297) on a 4 mm ball screw, the EPOS 70/10 at 63 V (its 70 V supply at 0.9 duty), voltage mode
-(docs/drive.md)."""
+(docs/drive.md; the spring, 800 kN/m, is :data:`seasim.params.GAIT_SEA`'s)."""
 
 DRIVE_PRESETS = {"paper": PAPER_DRIVE, "gait": GAIT_DRIVE}
 """Drive of each :data:`seasim.params.SEA_PRESETS` entry."""

@@ -13,12 +13,17 @@ All margins are "available / required" (>= 1: feasible), per joint:
   force-speed line: a point inside the line's quadrants needs less than U);
 - ``thermal_margin``: the continuous current limit (the motor's thermal limit, the power stage's)
   over the RMS current;
-- ``spring_margin``: the spring's force at full travel, K_s x travel, over the peak |F_l|.
+- ``spring_margin``: the spring's force at full travel, K_s x travel, over the peak |F_l|;
+- ``bandwidth_margin``: the SEA's natural frequency sqrt(K_s / m_m) over the force bandwidth the
+  gait asks, ``required_force_bandwidth_rad_s`` (the frequency below which 99 % of the power of
+  F_l(t) lies). Below 1 the force must be made above the resonance of the motor's reflected mass on
+  the spring: once the drive's current limit binds (the back-EMF damping is then out of the loop)
+  the force loop on the exo fell into a limit cycle (docs/drive.md, "spring stiffness for the force
+  bandwidth").
 
-Reported, not a margin: ``required_force_bandwidth_rad_s`` (the frequency below which 99 % of the
-power of F_l(t) lies) beside the SEA's natural frequency sqrt(K_s / m_m). These checks are the
-actuator's physical envelopes along the reference; whether the force loop designed for the SEA stays
-out of saturation on the exo is a closed-loop question that a run answers (docs/drive.md).
+These checks are the actuator's physical envelopes along the reference; whether the force loop
+designed for the SEA stays out of saturation on the exo is a closed-loop question that a run answers
+(docs/drive.md).
 """
 
 from __future__ import annotations
@@ -30,13 +35,14 @@ from .requirement import sea_requirement
 __all__ = ["MARGINS", "joint_margins", "assess"]
 
 MARGINS = ("force_margin", "speed_margin", "motor_speed_margin", "rod_speed_margin", "envelope_margin",
-           "thermal_margin", "spring_margin")
+           "thermal_margin", "spring_margin", "bandwidth_margin")
 """Every margin :func:`joint_margins` reports, in order."""
 
 _WHAT = {"force_margin": ("motor force", "N"), "speed_margin": ("nut speed", "m/s"),
          "motor_speed_margin": ("nut speed at the motor's max. speed", "m/s"),
          "rod_speed_margin": ("rod speed r(q) qd", "m/s"), "envelope_margin": ("terminal voltage", "V"),
-         "thermal_margin": ("RMS current", "A"), "spring_margin": ("spring force", "N")}
+         "thermal_margin": ("RMS current", "A"), "spring_margin": ("spring force", "N"),
+         "bandwidth_margin": ("force bandwidth", "rad/s")}
 
 
 def _rms(x) -> float:
@@ -76,7 +82,8 @@ def joint_margins(req: dict, sea, drive) -> dict:
             "rod_speed_margin": (v_max, need["required_peak_rod_speed_m_s"]),
             "envelope_margin": (drive.supply_voltage_V, need["required_peak_voltage_V"]),
             "thermal_margin": (drive.continuous_limit_A, need["required_rms_current_A"]),
-            "spring_margin": (sea.k_s * sea.spring_travel, need["required_peak_F_l_N"])}
+            "spring_margin": (sea.k_s * sea.spring_travel, need["required_peak_F_l_N"]),
+            "bandwidth_margin": (sea.natural_frequency, need["required_force_bandwidth_rad_s"])}
     out = dict(need)
     out["sea_natural_frequency_rad_s"] = sea.natural_frequency
     failed = []

@@ -33,7 +33,7 @@ __all__ = ["LEADS_M", "SUPPLIES_V", "SPRINGS_N_PER_M", "ARM_SCALES", "candidate"
 
 LEADS_M = tuple(x * 1e-3 for x in (0.5, 0.8, 1.0, 1.1, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0))
 SUPPLIES_V = (25.85, 36.0, 48.0, 63.0)
-SPRINGS_N_PER_M = (78.9e3, 150e3, 200e3, 300e3, 400e3, 600e3)
+SPRINGS_N_PER_M = (78.9e3, 150e3, 200e3, 300e3, 400e3, 600e3, 800e3, 1000e3)
 ARM_SCALES = (1.0, 1.25, 1.5, 2.0)
 
 
