@@ -64,6 +64,8 @@ def test_size_json_keys_and_verdicts(tmp_path, cli):
     assert rep["feasible"] is False and (tmp_path / "size_envelopes.png").is_file()
     for j in rep["joints"].values():
         assert all(k in j for k in KEYS)
+        assert j["motor_speed_margin"] is None          # the RE 40's max. speed was not found: null, strict JSON
+    assert "Infinity" not in r.stdout
     assert any("knee" in f and "rod speed" in f for f in rep["failed"])
     bad = cli("size", "--sea", "nope")
     assert bad.returncode == 2 and "--sea" in bad.stderr and "Traceback" not in bad.stderr
