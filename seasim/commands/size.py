@@ -105,6 +105,8 @@ def _handler(args) -> int:
     for n, j in rep["joints"].items():
         print(f"  {n:8s} {j['required_peak_force_N']:9.0f} {j['required_peak_speed_m_s']:10.3f} "
               f"{j['required_rms_force_N']:8.0f} " + " ".join(f"{j[m]:9.2f}" if math.isfinite(j[m]) else f"{'-':>9s}" for m in MARGINS))
+    if any(not math.isfinite(j[m]) for j in rep["joints"].values() for m in MARGINS):
+        print("  -: not checked (the motor data sheet's figure was not found)")
     for msg in rep["failed"]:
         print(f"  fails: {msg}")
     if rep.get("below_target"):
