@@ -33,6 +33,10 @@ def test_exo_gait_one_cycle(tmp_path):
     assert e["motor_positive_work_J"] > 0 and e["motor_dissipation_J"] > 0
     assert m["energy_residual_pct"] < 2.0                       # the balance closes
     assert m["real_time_factor_with_controllers"] > 0 and m["real_time_factor_without_controllers"] > 0
+    # the run without controllers replays the first 0.2 s through the same simulate: the same motion
+    assert m["replay_max_force_deviation_N"] == 0.0 and m["replay_s"] == pytest.approx(0.2)
+    assert m["controller_cost_ratio"] > 0 and m["controller_cost_ratio_cpu"] > 0
+    assert "first 0.2 s" in m["controller_cost_note"]                 # the spans differ: said so
 
 
 def test_exo_disturbance_matches_the_desired_impedance(tmp_path):

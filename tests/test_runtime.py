@@ -166,14 +166,10 @@ def test_divergence_keeps_the_partial_trace(tmp_path, monkeypatch):
 
 
 def test_replay_of_applied_commands_is_the_same_motion_and_detects_another():
-    """runtime.replay feeds a run's applied commands to mujoco.rollout: the same trajectory (force deviation 0);
-    a changed command gives another motion (the check can fail)."""
-    import mujoco
-
-    from seasim.controllers.pid import PIDController
-    from seasim.rig.model import RigOptions, load_rig
-    from seasim.runtime import SEAChannels, simulate
-    from seasim.runtime.replay import replay
+    """runtime.replay runs the run's applied commands through simulate (a feed-through law): the same
+    trajectory, bit for bit (every measured column equal); a changed command gives another motion (the
+    check can fail)."""
+    from seasim.runtime.replay import replay, replay_law
 
     model = load_rig(opts=RigOptions(load="fixed"))
     ch = SEAChannels.from_model(model)
@@ -181,9 +177,41 @@ def test_replay_of_applied_commands_is_the_same_motion_and_detects_another():
     state0 = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     rate = 2000.0
-    tr = simulate(model, PIDController(1, 1 / rate, ch.f_max), 0.05, rate, {"F_ref": np.full(100, 10.0)},
+    tr = simulate(model, PIDController(1, 1 / rate, ch.f_max), 0.05, rate, {"F_ref": np.full(100, 400.0)},
                   channels=ch, data=data)
-    same = replay(model, state0, tr, ch, 0.05)
-    assert same["max_force_deviation_N"] == 0.0 and same["seconds"] == pytest.approx(0.05)
+    assert np.max(np.abs(tr["sea/F_m_cmd_N"])) > ch.f_max[0]         # saturated: the replay must clip alike
+    for native in ("off", "auto"):
+        same = replay(model, state0, tr, ch, 0.05, native=native)
+        assert same["max_force_deviation_N"] == 0.0 and same["max_measurement_deviation"] == 0.0
+        assert same["seconds"] == pytest.approx(0.05) and same["cpu_s"] > 0 and same["real_time_factor"] > 0
+    assert same["native"].startswith("native on") or "compiler" in same["native"]
+    assert replay_law(2, rate).linear_core() is not None                 # fused into the loop (and native)
     tr.columns["sea/F_m_N"] = tr["sea/F_m_N"] * 1.01
     assert replay(model, state0, tr, ch, 0.05)["max_force_deviation_N"] > 1e-3
+
+
+def test_trace_columns_are_the_logged_values_bit_for_bit():
+    """ControlLoop.trace: each measurement is gain * sensor of its logged window, the applied command the
+    clipped command one sample later, the reference and disturbance tables as given."""
+    model = load_rig(opts=RigOptions(load="fixed"))
+    ch = SEAChannels.from_model(model)
+    data = mujoco.MjData(model)
+    rate, n = 2000.0, 60
+    ref = np.linspace(0.0, 900.0, n)
+    w = np.sin(np.arange(n) * 0.1)
+    loop = ControlLoop(model, data, PIDController(1, 1 / rate, ch.f_max), ch, rate, {"F_ref": ref},
+                       disturbance=w, n_log=n)
+    with loop:
+        loop.step(n * loop.sps)
+    tr = loop.trace()
+    T, k = loop.table, n
+    window = T[:k, loop.nxz:loop.nxz + loop.ns]
+    for j, name in enumerate(loop.meas_names):
+        unit = {"F_l": "N", "x_l": "m", "v_l": "m_per_s", "x_m": "m", "v_m": "m_per_s", "omega": "rad_per_s"}[name]
+        assert np.array_equal(tr[f"sea/{name}_{unit}"], window[:, loop.meas_col[j]] * loop.meas_gain[j])
+    u = T[:k, loop.row_len - 1]
+    assert np.array_equal(tr["sea/F_m_cmd_N"], u)
+    assert np.array_equal(tr["sea/F_m_N"], np.concatenate([[0.0], np.clip(u, -ch.f_max[0], ch.f_max[0])[:-1]]))
+    assert np.max(np.abs(u)) > ch.f_max[0]
+    assert np.array_equal(tr["sea/F_ref_N"], ref) and np.array_equal(tr["sea/w_N"], w)
+    assert np.array_equal(tr.t, loop.log_t)

@@ -48,7 +48,9 @@ def diagnose(m, d, channels: SEAChannels | None = None) -> tuple[str, str, str |
     ``sea`` is the SEA the offending dof, joint or actuator belongs to (found through the name
     prefixes of ``channels``), None when it belongs to none (a person's joint) or is unknown.
     """
-    for i, w in enumerate(d.warning):
+    # fast path: one array read of the counters; the per-warning objects only when one is set
+    warned = d.warning.number.any()
+    for i, w in enumerate(d.warning if warned else ()):
         if w.number:
             name = mujoco.mjtWarning(i).name
             sea, where = None, ""
@@ -63,7 +65,7 @@ def diagnose(m, d, channels: SEAChannels | None = None) -> tuple[str, str, str |
                     f"mujoco warning {name}", sea)
     for name in ("qpos", "qvel", "qacc"):
         arr = getattr(d, name)
-        if not np.all(np.isfinite(arr)):
+        if not np.isfinite(arr).all():
             j = int(np.flatnonzero(~np.isfinite(arr))[0])
             if name == "qpos":
                 joint = next((k for k in range(m.njnt - 1, -1, -1) if m.jnt_qposadr[k] <= j), -1)

@@ -77,20 +77,17 @@ class ControlLoop:
 
     Notes
     -----
-    The hot path is built once, by :meth:`_build_callback`, as a closure over preallocated
-    arrays: the sample test is one float comparison of ``d.time`` with the next sample instant;
-    the log is one table whose row k holds ``[x_k | sensor window_k | references_k | u_k]``,
-    where the sensor window is the slice of ``d.sensordata`` that holds every SEA's sensors.
-    The measurements are gathered and calibrated from the window by a matrix with one nonzero
-    per row (so each is exactly ``gain * sensor``, the value the trace shows). For a linear
-    controller (:class:`LinearController`, :class:`~seasim.controllers.pid.PIDController`) that gather is
-    folded into the controller's matrix, and the table's layout makes one sample one
-    matrix-vector product: row k's ``[x_k, window_k, r_k]`` in, ``[u_k, x_{k+1}]`` out, which
-    is contiguous in memory across rows k and k+1. Commands within the motor limit (the common
-    case) are applied as they are; only saturated samples pay for the clip.
-    :meth:`step` (used by :func:`simulate`) installs the callback only for the physics steps that
-    start at a sample instant, so the steps in between run in MuJoCo's C loop without entering
-    Python at all.
+    The hot path is built once, by :meth:`_build_callback`, as a closure over preallocated arrays:
+    the sample test is one float comparison of ``d.time`` with the next sample instant; the log is
+    one table whose row k holds ``[x_k | sensor window_k | references_k | u_k]`` (the window: the
+    slice of ``d.sensordata`` with every SEA's sensors). The measurements are gathered and calibrated
+    from the window by a matrix with one nonzero per row (each is exactly ``gain * sensor``, the value
+    the trace shows). For a linear controller (:class:`LinearController`,
+    :class:`~seasim.controllers.pid.PIDController`) that gather is folded into the controller's matrix,
+    and one sample is one matrix-vector product: row k's ``[x_k, window_k, r_k]`` in, ``[u_k, x_{k+1}]``
+    out, contiguous across rows k and k+1. Only saturated samples pay for the clip. :meth:`step`
+    (used by :func:`simulate`) installs the callback only for the physics steps that start at a
+    sample instant: the steps in between run in MuJoCo's C loop without entering Python.
     """
 
     def __init__(self, model, data, controller, channels: SEAChannels, rate_hz: float,
@@ -409,28 +406,31 @@ class ControlLoop:
     def trace(self, meta: dict | None = None) -> Trace:
         """The recorded samples as a :class:`Trace` (only the samples reached so far)."""
         k = min(self.k_next, self.n_log)
-        n, nxz, ns = self.ch.n, self.nxz, self.ns
-        T = self.table
-        sig = np.empty((k, len(self.sig_names) * n))
-        sig[:, :self.n_ref] = self.ref_table[np.minimum(np.arange(k), len(self.ref_table) - 1)]
-        sig[:, self.n_ref:] = T[:k, nxz:nxz + ns][:, self.meas_col] * self.meas_gain   # as the controller saw them
-        u = T[:k, self.row_len - n:]
-        sat = np.minimum(np.maximum(u, -self.f_max), self.f_max)
-        applied = sat.copy()
+        n, nxz, n_ref, n_sig, T = self.ch.n, self.nxz, self.n_ref, len(self.sig_names), self.table
+        # one block, a contiguous row per column, each part a transpose of the table in one pass: the
+        # signals (signal-major, as the table; measurements as the controller saw them, gain * sensor), u, applied, w
+        block = np.empty(((n_sig + 3) * n, k))
+        sig, u, applied, w = np.split(block, [n_sig * n, (n_sig + 1) * n, (n_sig + 2) * n])
+        if n_ref:
+            sig[:n_ref] = self.ref_table[np.minimum(np.arange(k), len(self.ref_table) - 1)].T
+        np.multiply(T[:k, nxz + self.meas_col].T, self.meas_gain[:, None], out=sig[n_ref:])
+        u[:] = T[:k, self.row_len - n:].T
+        sat = np.minimum(np.maximum(u, -self.f_max[:, None]), self.f_max[:, None])
         if self.delay and k:
-            applied[1:] = sat[:-1]
-            applied[0] = 0.0
-        w = self.w_table[np.minimum(np.arange(k), len(self.w_table) - 1)]
+            applied[:, 1:], applied[:, 0] = sat[:, :-1], 0.0
+        else:
+            applied[:] = sat
+        w[:] = self.w_table[np.minimum(np.arange(k), len(self.w_table) - 1)].T
         if self.log_states:
             states = (T[1:k + 1, :nxz].reshape(k, n, -1) if self.core is not None else self.log_x[:k])
         cols = {"t_s": self.log_t[:k].copy()}
         for i, sea in enumerate(self.ch.names):
             for j, name in enumerate(self.sig_names):
                 unit = REF_UNITS.get(name) or MEASUREMENTS[name][2]
-                cols[f"{sea}/{name}_{unit}"] = sig[:, j * n + i].copy()
-            cols[f"{sea}/F_m_cmd_N"] = u[:, i].copy()
-            cols[f"{sea}/F_m_N"] = applied[:, i].copy()
-            cols[f"{sea}/w_N"] = w[:, i].copy()
+                cols[f"{sea}/{name}_{unit}"] = sig[j * n + i]
+            cols[f"{sea}/F_m_cmd_N"] = u[i]
+            cols[f"{sea}/F_m_N"] = applied[i]
+            cols[f"{sea}/w_N"] = w[i]
             if self.log_states:
                 for s in range(self.ctrl.n_states):
                     cols[f"{sea}/ctrl_x{s}"] = states[:, i, s].copy()

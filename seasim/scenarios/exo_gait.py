@@ -15,9 +15,14 @@ Metrics: joint-angle RMS error per joint (after the first gait cycle), peak SEA 
 forces, spring deflection against its travel, time in motor saturation, peak cuff interaction
 forces, the SEAs' energy balance (:mod:`seasim.exo.energy`), MuJoCo warnings, and the real-time
 factor (simulated s per wall s) with the controllers and without them on the same trajectory: the
-first ``--rtf-s`` s of applied commands replayed in MuJoCo's C rollout (:func:`seasim.runtime.replay.replay`;
+applied commands of the first ``--rtf-s`` s (default: the whole run) replayed through the same
+:func:`~seasim.runtime.simulate` (:func:`seasim.runtime.replay.replay`: the same divergence checks,
+recording and trace, only the controller replaced by a feed-through of its recorded commands;
 ``replay_max_force_deviation_N`` says how far the replayed motion is from the recorded one, 0 when
-it is the same). ``controller_cost_ratio`` is the factor without over the factor with.
+it is the same). ``controller_cost_ratio`` is the factor without over the factor with, over the same
+span (wall clock); ``controller_cost_ratio_cpu`` the same from this thread's CPU time, which leaves
+out the time other processes held the core. With observers (video, rerun, viewer) the run with
+controllers also renders or logs: no ratio then (``controller_cost_note`` says why).
 """
 
 from __future__ import annotations
@@ -58,9 +63,9 @@ class ExoGaitOptions(ExoImpedanceOptions):
     period: float = opt(1.6, "gait cycle period, s, in [0.4, 10]")
     clearance: float = opt(0.02, "lowest sole point above the floor over the reference, m, in [0, 0.3]")
     gravity_ff: bool = opt(True, "model-based gravity feed-forward (off: --no-gravity-ff)")
-    rtf_s: float = opt(60.0, "simulated seconds of the applied commands replayed without controllers (the same "
-                             "trajectory), for the real-time factor without them, in [0, 60], capped at the run's "
-                             "duration (default: the whole run; 0: no replay)")
+    rtf_s: float = opt(1000.0, "simulated seconds of the applied commands replayed without controllers (the same "
+                               "trajectory), for the real-time factor without them, in [0, 1000], capped at the run's "
+                               "duration (default: the whole run; 0: no replay)")
 
     def validate(self):
         super().validate()
@@ -69,7 +74,7 @@ class ExoGaitOptions(ExoImpedanceOptions):
         CPG(self.period).validate()
         check(0.0 <= self.clearance <= 0.3, "--clearance", self.clearance, "metres in [0, 0.3]")
         check(isinstance(self.gravity_ff, bool), "--gravity-ff", self.gravity_ff, "True or False")
-        check(0 <= self.rtf_s <= 60, "--rtf-s", self.rtf_s, "seconds in [0, 60]")
+        check(0 <= self.rtf_s <= 1000, "--rtf-s", self.rtf_s, "seconds in [0, 1000]")
         check_samples("--cycles", self.cycles, self.cycles * self.period, self.rate)
         return self
 
@@ -105,29 +110,48 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
     mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     cuffs = CuffRecorder(model, exo) if exo.has_person and rerun_sinks(observers) else None
     observers = [*observers, cuffs] if cuffs is not None else observers
-    wall = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.thread_time()
     trace = simulate(model, ctrl, duration, rate, {}, channels=channels, data=data,
                      meta={"scenario": "exo_gait", "period_s": options.period, "cycles": options.cycles,
                            "inner": law.label, "reference": "CPG (synthetic, seasim.exo.gait)"},
                      log_states=options.log_states, observers=observers)
-    wall = time.perf_counter() - wall
+    wall, cpu = time.perf_counter() - wall, time.thread_time() - cpu
     if cuffs is not None:
         log_force_arrows(observers, cuffs.t, cuffs.arrows(), scale=ARROW_SCALE_M_PER_N, color=(40, 140, 230))
     warnings = mujoco_warnings(data)
     trace.columns.update(ctrl.columns(len(trace)))
     trip = safety_annotate(ctrl, trace)
-    # the same trajectory without any controller: the applied commands replayed in MuJoCo's C rollout
-    rtf_off = replayed = None
-    if options.rtf_s > 0:
-        replayed = replay(model, state0, trace, channels, options.rtf_s)
-        rtf_off = replayed["real_time_factor"]
+    # the same trajectory and the same loop work without any controller: the applied commands replayed
+    # through simulate (C callback when a compiler is found, whatever --native says: the cost of a
+    # Python callback is the Python controller's)
+    replayed = replay(model, state0, trace, channels, options.rtf_s, native="auto") if options.rtf_s > 0 else None
+    rtf_on, rtf_on_cpu = duration / wall, duration / cpu if cpu > 0 else None
+    cost = cost_cpu = None
+    note = "no replay (--rtf-s 0)" if replayed is None else "the replay covers the whole run"
+    if replayed is not None:
+        if replayed["seconds"] < duration - 0.5 / rate:
+            note = (f"the replay covers the first {replayed['seconds']:g} s of the {duration:g} s run "
+                    f"(--rtf-s): the factors are over different spans")
+        if observers:
+            note = "observers (video, rerun, viewer) ran in the run with controllers: no cost ratio"
+        else:
+            cost = replayed["real_time_factor"] / rtf_on
+            if rtf_on_cpu and replayed["real_time_factor_cpu"]:
+                cost_cpu = replayed["real_time_factor_cpu"] / rtf_on_cpu
     metrics = gait_metrics(trace, exo, names, options.period, law.label)
     metrics["sea"] = options.sea_setup()[0]
     if drive_of(ctrl) is not None:
         add_drive_metrics(metrics, trace, names, drive_of(ctrl).drives)
-    metrics.update({"real_time_factor_with_controllers": duration / wall,
-                    "real_time_factor_without_controllers": rtf_off,
-                    "controller_cost_ratio": None if rtf_off is None else rtf_off / (duration / wall),
+    metrics.update({"real_time_factor_with_controllers": rtf_on,
+                    "real_time_factor_without_controllers": None if replayed is None else replayed["real_time_factor"],
+                    "controller_cost_ratio": cost,
+                    "real_time_factor_with_controllers_cpu": rtf_on_cpu,
+                    "real_time_factor_without_controllers_cpu": None if replayed is None
+                    else replayed["real_time_factor_cpu"],
+                    "controller_cost_ratio_cpu": cost_cpu,
+                    "controller_cost_note": note,
+                    "replay_s": None if replayed is None else replayed["seconds"],
+                    "replay_native": None if replayed is None else replayed["native"],
                     "replay_max_force_deviation_N": None if replayed is None else replayed["max_force_deviation_N"],
                     "mujoco_warnings": warnings,
                     "duration_s": duration, "period_s": options.period, "cycles": options.cycles,
