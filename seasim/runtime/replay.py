@@ -36,7 +36,7 @@ __all__ = ["replay", "replay_law"]
 
 
 def replay_law(n: int, rate_hz: float) -> LinearController:
-    """The controller of a replay: ``u = F_ref`` for each of ``n`` SEAs (no state, no feedback), s at ``rate_hz``."""
+    """The controller of a replay: ``u = F_ref`` for each of ``n`` SEAs (no state, no feedback), at ``rate_hz`` Hz."""
     ss = control.ss(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), np.ones((1, 1)), 1.0 / rate_hz)
     return LinearController(ss, ("F_ref",), n)
 
