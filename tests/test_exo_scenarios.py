@@ -58,6 +58,10 @@ def test_exo_gait_one_cycle(tmp_path, monkeypatch):
         assert 0.5 < m["joint_limit_time_pct"][f"knee_{side}"] < 20.0
     assert set(m["slide_limit_peak_force_N"]) == {f"{j}_{side}_{s}" for j in ("hip", "knee", "ankle")
                                                  for side in "lr" for s in ("nut", "spring")}
+    # the run without controllers replays the first 0.2 s through the same simulate: the same motion
+    assert m["replay_max_force_deviation_N"] == 0.0 and m["replay_s"] == pytest.approx(0.2)
+    assert m["controller_cost_ratio"] > 0 and m["controller_cost_ratio_cpu"] > 0
+    assert "first 0.2 s" in m["controller_cost_note"]                 # the spans differ: said so
 
 
 def test_exo_disturbance_matches_the_desired_impedance(tmp_path):
