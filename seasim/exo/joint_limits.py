@@ -43,7 +43,7 @@ class LimitRecorder:
     def __init__(self, model: mujoco.MjModel | None = None, period_s: float = 1e-3):
         self.period_s = float(period_s)
         self.samples, self.loop, self._slot = 0, None, None
-        self.cost_s = 0.0          # wall time spent in the recorder, s (a scenario timing its run subtracts it)
+        self.cost_s = 0.0          # wall time spent in the recorder, s (its share of a timed run)
         if model is not None:
             self._bind(model)
 
