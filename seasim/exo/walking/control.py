@@ -19,6 +19,15 @@ encoders and the foot IMUs (the foot's pitch: a sole a degree off level moves th
 ``fade_s / 2`` after a touch-down, with both feet on the floor, the new foot's ankle is at
 ``x_other + FK(q_other) - FK(q_new)`` (FK: the hip's x from the ankle).
 
+Swing in the stance foot's frame (``swing_from_stance=True``, with foot placement): the swing leg's
+reference is solved from where the hip *is* (x, height and pelvis pitch by the same odometry: the stance
+foot's IMU and the stance leg's encoders) rather than from where the plan puts it, so the swing foot
+follows its planned path over the floor and lands at the planned instant and foothold even when the pelvis
+is a little ahead, behind or pitched (a pelvis pitched 1 deg puts a swing foot 0.2 m ahead of the hip
+about 4 mm lower: with the plan's landing speed of about 0.2 m/s, 20 ms early). It is blended in over the
+first half of the swing; at touch-down its difference from the plan-frame reference is frozen and blended
+out over ``fade_s`` with the foot-placement shift.
+
 """
 
 from __future__ import annotations
@@ -100,7 +109,7 @@ class WalkController(ExoController):
     def __init__(self, model, data, exo, inner, plan, gains: WalkGains, f_max=2600.0, world=None,
                  log_sensors=(), n_log: int = 0, foot_placement: bool = False, geometry=None,
                  base_height: float | None = None, ankle_max: float = np.inf, fade_s: float = 0.3,
-                 foot_imu_adr=None):
+                 foot_imu_adr=None, swing_from_stance: bool = True):
         self.K_table, self.B_table = gain_tables(plan, gains)
         self.foot_placement = bool(foot_placement)
         q_ref = plan.q_ref.copy() if self.foot_placement else plan.q_ref
@@ -121,15 +130,24 @@ class WalkController(ExoController):
             self.foot_est = plan.feet[0, :, 0].copy()      # ankle x of each foot by odometry, m
             self.placements = []                           # (t0, leg, shift m, landed x m) per step, for the record
             self._dt_plan = float(plan.t[1] - plan.t[0])
+            self.swing_from_stance = bool(swing_from_stance)
 
     def _hip_dx(self, leg: int) -> float:
         """Hip x from the ankle of leg ``leg`` with its foot level (forward kinematics of the encoders)."""
+        return self._hip_from(leg)[0]
+
+    def _hip_from(self, leg: int):
+        """(dx, dz, pitch): the hip relative to the ankle of leg ``leg`` and the pelvis pitch, by odometry
+        (forward kinematics of that leg's encoders from its foot's IMU pitch), m, m, rad."""
         q = self.q[3 * leg:3 * leg + 3]
         a = self._imu[leg]
         sd = self.sensordata
         a_f = 2.0 * np.arctan2(sd[a + 2], sd[a])                 # foot pitch about +y from its IMU
         a_s = a_f + float(q[2])
-        return self.geom.shank * np.sin(a_s) + self.geom.thigh * np.sin(a_s - float(q[1]))
+        a_t = a_s - float(q[1])
+        g = self.geom
+        return (g.shank * np.sin(a_s) + g.thigh * np.sin(a_t), g.shank * np.cos(a_s) + g.thigh * np.cos(a_t),
+                a_t + float(q[0]))
 
     def _place(self, k: int) -> None:
         p = self.plan
@@ -142,13 +160,13 @@ class WalkController(ExoController):
             self._active.append([k0, k1, k2, s, shift, False])
             self.placements.append([k0 / p.rate_hz, s.leg, shift, None])
         keep = []
+        self.sensordata.take(self.q_adr, out=self.q, mode="clip")
         for item in self._active:
-            k0, k1, k2, s, shift, measured = item
+            k0, k1, k2, s, shift, measured = item[:6]
             if k > k2:
                 continue
             keep.append(item)
             if not measured and k >= (k1 + k2) // 2:           # both feet down: where did it land?
-                self.sensordata.take(self.q_adr, out=self.q, mode="clip")
                 other = 1 - s.leg
                 self.foot_est[s.leg] = self.foot_est[other] + self._hip_dx(other) - self._hip_dx(s.leg)
                 item[5] = True
@@ -166,11 +184,30 @@ class WalkController(ExoController):
             i = min(int(f), len(p.t) - 2)
             f -= i
             px = p.pelvis[i, 0] + f * (p.pelvis[i + 1, 0] - p.pelvis[i, 0])
-            ax = p.feet[i, s.leg, 0] + f * (p.feet[i + 1, s.leg, 0] - p.feet[i, s.leg, 0]) - shift * g
+            ax0 = p.feet[i, s.leg, 0] + f * (p.feet[i + 1, s.leg, 0] - p.feet[i, s.leg, 0])
             az = p.feet[i, s.leg, 1] + f * (p.feet[i + 1, s.leg, 1] - p.feet[i, s.leg, 1])
-            qh, qk, qa = leg_ik(self.geom, px, self.base_height + p.pelvis[i, 1], p.pelvis[i, 2], ax, az, clamp=True)
-            qa = min(float(qa), self.ankle_max) if k < k1 else float(qa)
-            self.q_ref[k, 3 * s.leg:3 * s.leg + 3] = (float(qh), float(qk), qa)
+            qh, qk, qa = leg_ik(self.geom, px, self.base_height + p.pelvis[i, 1], p.pelvis[i, 2], ax0 - shift * g, az,
+                                clamp=True)
+            qr = np.array([qh, qk, qa], float)
+            if self.swing_from_stance:
+                if k <= k1:
+                    other = 1 - s.leg
+                    dx, dz, pitch = self._hip_from(other)
+                    oz = p.feet[i, other, 1] + f * (p.feet[i + 1, other, 1] - p.feet[i, other, 1])
+                    qm = np.array(leg_ik(self.geom, self.foot_est[other] + dx, oz + dz, pitch, ax0, az, clamp=True),
+                                  float)
+                    uw = min(2.0 * u, 1.0)
+                    dq = (qm - qr) * (uw * uw * uw * (10 - 15 * uw + 6 * uw * uw))
+                    if len(item) == 6:
+                        item.append(dq)
+                    else:
+                        item[6] = dq
+                else:
+                    dq = item[6] * g
+                qr += dq
+            if k < k1:
+                qr[2] = min(qr[2], self.ankle_max)
+            self.q_ref[k, 3 * s.leg:3 * s.leg + 3] = qr
         self._active = keep
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:

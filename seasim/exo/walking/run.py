@@ -69,10 +69,15 @@ class WalkSetup:
     """Pelvis height below which the walker has fallen, m."""
     foot_placement: bool = True
     """Shift each swing foot's target by the stance foot's odometry error (:class:`~.control.WalkController`)."""
+    swing_from_stance: bool = True
+    """With foot placement: solve the swing leg's reference from the hip's odometry (stance foot IMU and encoders)
+    instead of the planned pelvis (:class:`~.control.WalkController`)."""
 
     def validate(self) -> "WalkSetup":
         resolve_sea(self.sea)
         check(isinstance(self.drive, bool), "--drive", self.drive, "True or False")
+        check(isinstance(self.swing_from_stance, bool), "WalkSetup.swing_from_stance", self.swing_from_stance,
+              "True or False")
         self.gait.validate()
         self.bws.validate()
         self.contact.validate()
@@ -134,7 +139,8 @@ def walk(setup: WalkSetup, observers=(), log_states: bool = False) -> WalkRun:
     ankle_max = float(model.jnt_range[model.joint("ankle_l").id][1]) - ANKLE_MARGIN
     ctrl = WalkController(model, data, exo, inner, plan, setup.gains, channels.f_max, None, (), n,
                           foot_placement=setup.foot_placement, geometry=geom, base_height=setup.gait.pelvis_height,
-                          ankle_max=ankle_max, foot_imu_adr=wm.foot_imu_adr)
+                          ankle_max=ankle_max, foot_imu_adr=wm.foot_imu_adr,
+                          swing_from_stance=setup.swing_from_stance)
     walker = ctrl
     if setup.drive:
         ctrl = DriveController(ctrl, mount_drives(setup.sea, exo), [m.params for m in exo.mounts], 1.0 / setup.rate_hz,
@@ -159,6 +165,7 @@ def walk(setup: WalkSetup, observers=(), log_states: bool = False) -> WalkRun:
                     "real_time_factor": plan.duration / wall, "period_s": setup.gait.period_s,
                     "step_length_m": setup.gait.step_length, "pelvis_height_m": setup.gait.pelvis_height,
                     "foot_placement": setup.foot_placement,
+                    "swing_from_stance": setup.foot_placement and setup.swing_from_stance,
                     "drive": metrics.get("drive"),
                     "foot_placement_shift_mm": [1e3 * pl[2] for pl in getattr(walker, "placements", [])]})
     return WalkRun(trace, rec, plan, metrics, model, exo, wm)
