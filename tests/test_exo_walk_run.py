@@ -1,6 +1,7 @@
 """Short real walks (two to four steps, PID at 2 kHz): the metrics, each claimed effect against a run without
 its cause (same options otherwise)."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -72,6 +73,30 @@ def test_the_cop_follows_the_planned_zmp_not_just_the_feet(walked):
     late = np.interp(rec.t[:n] - 0.25 * GAIT.period_s, plan.t, plan.dyn.zmp_x)
     off = 1e3 * np.sqrt(np.mean((cop - late)[ok] ** 2))
     assert off > 1.5 * walked.metrics["cop_zmp_rms_mm"]
+
+
+def _touchdown_ms(run):
+    """Per planned step: when the landing foot first carries 10 % of the supported weight, ms after the planned instant."""
+    rec, n = run.ground, run.ground.n
+    w = (1.0 - run.walk.bws.fraction) * run.walk.weight
+    out = []
+    for s in run.plan.swings:
+        k = np.flatnonzero((rec.t[:n] > s.t0 + 0.2) & (rec.fz[:n, s.leg] > 0.1 * w))[0]
+        out.append(1e3 * (rec.t[k] - s.t1))
+    return np.array(out)
+
+
+def test_swing_from_the_hips_odometry_lands_on_time_and_keeps_the_cop_on_the_plan():
+    """Baseline: the same walk (gait SEA) with the swing leg solved from the planned pelvis instead of the hip's
+    odometry: its feet land early or late with the pelvis' error, and the CoP leaves the planned ZMP."""
+    setup = WalkSetup(sea="gait", gait=GAIT, rate_hz=2000.0, inner="pid")
+    on = walk(setup)
+    off = walk(dataclasses.replace(setup, swing_from_stance=False))
+    assert on.metrics["steps_completed"] == off.metrics["steps_completed"] == 4
+    td_on, td_off = _touchdown_ms(on), _touchdown_ms(off)
+    assert np.abs(td_on).max() < 15.0 and np.ptp(td_on) < 0.5 * np.ptp(td_off)
+    assert on.metrics["cop_zmp_rms_mm"] < 0.6 * off.metrics["cop_zmp_rms_mm"]
+    assert on.metrics["max_stance_slip_mm"] <= 2.0
 
 
 def test_steps_count_the_feet_that_made_progress(walked):

@@ -54,6 +54,9 @@ class ExoWalkOptions(ExoOptions):
     friction: float = opt(1.0, "sole-floor friction coefficient, in [0.05, 3]")
     noslip: int = opt(5, "MuJoCo no-slip solver iterations, in [0, 100]")
     foot_placement: bool = opt(True, "shift each swing foot against the stance foot's odometry error")
+    swing_from_stance: bool = opt(True, "with foot placement: solve the swing leg from the hip's odometry (stance foot "
+                                        "IMU and encoders), not from the planned pelvis, so the foot lands on time "
+                                        "(off: the paper's SEA walks without BWS, docs/walking.md)")
     stance_stiffness: tuple[float, ...] = opt((1000.0, 1000.0, 2000.0), "stance leg K hip,knee,ankle, N m/rad, each >= 0")
     stance_damping: tuple[float, ...] = opt((80.0, 60.0, 40.0), "stance leg B hip,knee,ankle, N m s/rad, each >= 0")
     swing_stiffness: tuple[float, ...] = opt((400.0, 400.0, 200.0), "swing leg K hip,knee,ankle, N m/rad, each >= 0")
@@ -73,6 +76,7 @@ class ExoWalkOptions(ExoOptions):
             check(isinstance(getattr(self, name), int) and not isinstance(getattr(self, name), bool),
                   "--" + name.replace("_", "-"), getattr(self, name), "an integer")
         check(isinstance(self.foot_placement, bool), "--foot-placement", self.foot_placement, "True or False")
+        check(isinstance(self.swing_from_stance, bool), "--swing-from-stance", self.swing_from_stance, "True or False")
         setup = walk_setup(self)
         check_samples("--steps", self.steps, self.duration_s(), self.rate)
         check(setup.bws.fraction <= 0.9, "--bws", self.bws, "a fraction in [0, 0.9] (the ground must carry some weight)")
@@ -94,7 +98,8 @@ def walk_setup(o: ExoWalkOptions) -> WalkSetup:
                      bws=BWSParams(o.bws, o.bws_stiffness, o.bws_damping),
                      contact=ContactParams(friction=o.friction, noslip_iterations=o.noslip),
                      gains=gains, rate_hz=o.rate, inner=o.inner, weights=o.weights, anti_windup=o.anti_windup,
-                     record_hz=o.record_hz, foot_placement=o.foot_placement).validate()
+                     record_hz=o.record_hz, foot_placement=o.foot_placement,
+                     swing_from_stance=o.swing_from_stance).validate()
 
 
 def run(options: ExoWalkOptions | None = None, out=None, observers=()) -> ScenarioResult:

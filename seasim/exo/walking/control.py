@@ -26,7 +26,10 @@ follows its planned path over the floor and lands at the planned instant and foo
 is a little ahead, behind or pitched (a pelvis pitched 1 deg puts a swing foot 0.2 m ahead of the hip
 about 4 mm lower: with the plan's landing speed of about 0.2 m/s, 20 ms early). It is blended in over the
 first half of the swing; at touch-down its difference from the plan-frame reference is frozen and blended
-out over ``fade_s`` with the foot-placement shift.
+out (minimum-jerk) over the planned double support, so that the new stance leg holds the pelvis to the plan
+by the time the trailing foot lifts off (blended out over ``fade_s`` instead, the new stance leg holds the
+pelvis where it landed for most of its first half: the pelvis then runs 13-26 mm ahead of the plan and the
+centre of pressure with it).
 
 """
 
@@ -131,6 +134,8 @@ class WalkController(ExoController):
             self.placements = []                           # (t0, leg, shift m, landed x m) per step, for the record
             self._dt_plan = float(plan.t[1] - plan.t[0])
             self.swing_from_stance = bool(swing_from_stance)
+            ds = (0.5 - plan.gait.swing_fraction) * plan.gait.period_s
+            self._k_land = max(1.0, ds * r)               # the landing correction fades over the double support
 
     def _hip_dx(self, leg: int) -> float:
         """Hip x from the ankle of leg ``leg`` with its foot level (forward kinematics of the encoders)."""
@@ -203,7 +208,8 @@ class WalkController(ExoController):
                     else:
                         item[6] = dq
                 else:
-                    dq = item[6] * g
+                    v = min((k - k1) / self._k_land, 1.0)
+                    dq = item[6] * (1.0 - v * v * v * (10 - 15 * v + 6 * v * v))
                 qr += dq
             if k < k1:
                 qr[2] = min(qr[2], self.ankle_max)
@@ -218,3 +224,4 @@ class WalkController(ExoController):
         if self.foot_placement and self.k <= self._last:
             self._place(self.k)
         super().update(v, out)
+
