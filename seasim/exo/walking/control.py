@@ -224,4 +224,3 @@ class WalkController(ExoController):
         if self.foot_placement and self.k <= self._last:
             self._place(self.k)
         super().update(v, out)
-
