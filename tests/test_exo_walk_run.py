@@ -76,7 +76,7 @@ def test_the_cop_follows_the_planned_zmp_not_just_the_feet(walked):
 
 
 def _touchdown_ms(run):
-    """Per planned step: when the landing foot first carries 10 % of the supported weight, ms after the planned instant."""
+    """Per planned step: when the landing foot first carries 10 % of the supported weight, ms after plan."""
     rec, n = run.ground, run.ground.n
     w = (1.0 - run.walk.bws.fraction) * run.walk.weight
     out = []

@@ -107,6 +107,8 @@ class WalkController(ExoController):
     gains : WalkGains
     f_max, world, log_sensors, n_log
         As for :class:`ExoController`.
+    swing_from_stance : bool
+        With ``foot_placement``: solve the swing leg's reference from the hip's odometry (module docstring).
     """
 
     def __init__(self, model, data, exo, inner, plan, gains: WalkGains, f_max=2600.0, world=None,
