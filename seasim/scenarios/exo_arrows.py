@@ -7,16 +7,17 @@ cuff, ``-(k q + b qdot)`` along each strap slide's world axis (N). :meth:`CuffRe
 them to :func:`seasim.viz.force_arrows.log_force_arrows` (entity ``/world/cuff_force/<cuff>``).
 :class:`GroundArrowRecorder` does the same for the ground reaction force on each foot (entity
 ``/world/grf/<foot>``): the sum of MuJoCo's floor contact forces on the geoms under that foot body
-(:func:`mujoco.mj_contactForce` in the world frame, the force on the foot), at their force-weighted
+(:func:`seasim.exo.floor.floor_contacts`: the force on the foot, world frame), at their force-weighted
 mean contact point (no contact: a zero arrow at the foot body). It runs between steps, never inside
 the control callback (where ``efc_force`` is one step behind the contacts).
 """
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
-import mujoco
+from ..exo.floor import floor_contacts
 
 __all__ = ["CuffRecorder", "GroundArrowRecorder", "ARROW_SCALE_M_PER_N", "GRF_SCALE_M_PER_N"]
 
@@ -91,16 +92,8 @@ class GroundArrowRecorder:
         elif loop is not self.loop:
             return                                   # only the first simulation
         force = {}
-        for c in range(data.ncon):
-            con = data.contact[c]
-            if self.floor not in (con.geom1, con.geom2):
-                continue
-            other = con.geom2 if con.geom1 == self.floor else con.geom1
+        for other, f, con in floor_contacts(model, data, self.floor, self._f6):
             key = self.key.get(int(model.geom_bodyid[other]))
-            mujoco.mj_contactForce(model, data, c, self._f6)
-            f = con.frame.reshape(3, 3).T @ self._f6[:3]
-            if con.geom1 != self.floor:
-                f = -f
             F, M = force.get(key, (np.zeros(3), np.zeros(3)))
             force[key] = (F + f, M + abs(f[2]) * con.pos)
         self.t.append(float(data.time))

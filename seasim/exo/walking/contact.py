@@ -14,8 +14,9 @@ a contact of the floor with any geom that is not part of a foot, or the pelvis b
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
+
+from ..floor import floor_contacts
 
 __all__ = ["GroundRecorder", "FALL_HEIGHT"]
 
@@ -68,21 +69,12 @@ class GroundRecorder:
         self.t[i] = d.time - (loop.t0 if loop is not None else 0.0)
         fz, fx, mx = np.zeros(2), np.zeros(2), np.zeros(2)
         nonfoot = False
-        for c in range(d.ncon):
-            con = d.contact[c]
-            g1, g2 = con.geom1, con.geom2
-            if g1 != w.floor and g2 != w.floor:
-                continue
-            other = g2 if g1 == w.floor else g1
+        for other, f, con in floor_contacts(m, d, w.floor, self._f6):
             leg = self._sole_of.get(other)
             if leg is None:
                 if other not in self._foot:
                     nonfoot = True
                 continue
-            mujoco.mj_contactForce(m, d, c, self._f6)
-            f = con.frame.reshape(3, 3).T @ self._f6[:3]
-            if g1 != w.floor:
-                f = -f
             fz[leg] += f[2]
             fx[leg] += f[0]
             mx[leg] += f[2] * con.pos[0]
