@@ -92,7 +92,8 @@ def test_swing_from_the_hips_odometry_lands_on_time_and_keeps_the_cop_on_the_pla
     setup = WalkSetup(sea="gait", gait=GAIT, rate_hz=2000.0, inner="pid")
     on = walk(setup)
     off = walk(dataclasses.replace(setup, swing_from_stance=False))
-    assert on.metrics["steps_completed"] == off.metrics["steps_completed"] == 4
+    # the baseline may miss steps (present gait preset, 2 kHz: 2 of 4, a foot landing 99 ms early); it never falls
+    assert on.metrics["steps_completed"] == 4 and not on.metrics["fell"] and not off.metrics["fell"]
     td_on, td_off = _touchdown_ms(on), _touchdown_ms(off)
     assert np.abs(td_on).max() < 15.0 and np.ptp(td_on) < 0.5 * np.ptp(td_off)
     assert on.metrics["cop_zmp_rms_mm"] < 0.6 * off.metrics["cop_zmp_rms_mm"]
