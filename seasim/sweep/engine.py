@@ -42,11 +42,20 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def _worker_exit(signum, frame):
+    raise SystemExit(128 + signum)
+
+
 def _worker_init() -> None:
-    """Pool worker start: SIGTERM kills at once (the parent's CLI turns it into an interrupt, and
+    """Pool worker start: SIGTERM ends the worker (the parent's CLI turns it into an interrupt, and
     ``Pool.terminate`` sends it to stop the workers) and Ctrl-C is left to the parent (a terminal
-    sends SIGINT to the whole process group): no worker prints a traceback."""
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    sends SIGINT to the whole process group): no worker prints a traceback.
+
+    SIGTERM raises ``SystemExit`` rather than killing outright: a worker killed while it waits for
+    its next task dies holding the task queue's lock, and the parent's ``Pool.terminate`` then waits
+    for that lock forever (2 hangs in 12 SIGTERMs to a loaded 2-worker sweep); unwinding releases it.
+    """
+    signal.signal(signal.SIGTERM, _worker_exit)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
