@@ -61,6 +61,22 @@ def test_user_error_in_a_two_worker_pool_is_raised_not_hung():
     assert info.value.field == "--rate" and time.monotonic() - t < 30
 
 
+def _deaf_or_failing(i):
+    """Task 0 blocks SIGTERM and sleeps (a worker stuck where SIGTERM cannot reach it); task 1 fails."""
+    if i == 0:
+        signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGTERM})
+        time.sleep(60)
+    time.sleep(0.5)
+    raise SeasimError("--rate", 3000, "a rate")
+
+
+def test_a_worker_deaf_to_sigterm_is_killed_not_waited_for():
+    t = time.monotonic()
+    with pytest.raises(SeasimError):
+        run_many(_deaf_or_failing, range(2), workers=2, progress=False)
+    assert time.monotonic() - t < 20          # the 5 s grace, then SIGKILL (without it: the 60 s sleep)
+
+
 def test_divergence_in_a_two_worker_pool_exits_3():
     t = time.monotonic()
     code = cli.guarded(lambda: run_many(_raise_diverged, range(6), workers=2, progress=False))

@@ -152,11 +152,35 @@ def run_many(func: Callable[[Any], Any], tasks: Iterable, workers: int | None = 
                 bar.update(1)
         pool.close()
     except BaseException:
-        pool.terminate()
+        _terminate(pool)
         raise
     finally:
         pool.join()
     return results
+
+
+def _terminate(pool, grace_s: float = 5.0) -> None:
+    """``pool.terminate()``, with SIGKILL for a worker still alive ``grace_s`` s after its SIGTERM.
+
+    A worker unwinds on SIGTERM (:func:`_worker_init`), but only once it runs Python again: one
+    blocked inside C code (a lock inherited through ``fork``, a long library call) would keep
+    ``terminate``'s join waiting forever. The pool's workers are its private ``_pool`` list.
+    """
+    done = threading.Event()
+
+    def watchdog():
+        if not done.wait(grace_s):
+            for proc in list(getattr(pool, "_pool", ())):
+                if proc.exitcode is None:
+                    proc.kill()
+
+    guard = threading.Thread(target=watchdog, name="seasim-pool-watchdog", daemon=True)
+    guard.start()
+    try:
+        pool.terminate()
+    finally:
+        done.set()
+        guard.join()
 
 
 def _run_dask(func, tasks, dask, workers, progress, desc, on_result) -> list:
