@@ -16,7 +16,6 @@ Called after each ``mj_step``, the recorder sees the constraint forces of the st
 
 from __future__ import annotations
 
-import time
 
 import mujoco
 import numpy as np
@@ -43,7 +42,6 @@ class LimitRecorder:
     def __init__(self, model: mujoco.MjModel | None = None, period_s: float = 1e-3):
         self.period_s = float(period_s)
         self.samples, self.loop, self._slot = 0, None, None
-        self.cost_s = 0.0          # wall time spent in the recorder, s (its share of a timed run)
         if model is not None:
             self._bind(model)
 
@@ -69,9 +67,7 @@ class LimitRecorder:
                 self._bind(model)
         elif loop is not self.loop:
             return                                   # only the first simulation
-        t0 = time.perf_counter()
         self._record(data)
-        self.cost_s += time.perf_counter() - t0
 
     def _record(self, data) -> None:
         self.samples += 1
