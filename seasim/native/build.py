@@ -4,9 +4,10 @@
 :func:`build` compiles a set of sources into a shared library (``kind="shared"``) or a program
 (``kind="program"``) and returns its path. The output lives in
 ``$XDG_CACHE_HOME/seasim/native/<hash>/`` (``~/.cache`` when ``XDG_CACHE_HOME`` is unset, or
-``$SEASIM_CACHE`` when set), where ``<hash>`` is the SHA-256 of the compiler's identity, the flags
-and every source's name and text: the same sources are compiled once per machine, a changed
-source or flag gets a new folder. The compiler writes into a temporary file in that folder, which
+``$SEASIM_CACHE`` when set), where ``<hash>`` is the SHA-256 of the compiler's identity, the flags,
+every source's name and text and the text of every header under the ``-I`` folders: the same
+sources are compiled once per machine, a changed source, flag or included header (a new MuJoCo
+wheel in the same venv path) gets a new folder. The compiler writes into a temporary file in that folder, which
 is renamed onto the final name only when the compiler succeeded, so a crash never leaves a
 half-written library that a later run would load.
 """
@@ -56,6 +57,20 @@ def compiler_identity(cc: str) -> str:
     return (out.stdout or out.stderr).splitlines()[0] if (out.stdout or out.stderr) else cc
 
 
+def _headers_digest(folder: str) -> str:
+    """SHA-256 of the names and texts of every ``.h`` file under ``folder`` (part of the cache key).
+
+    The folder's path alone is not enough: a venv upgraded from one MuJoCo to another keeps the
+    path of ``mujoco/include`` and changes ``mjData``'s layout (a CI run loaded a library compiled
+    against MuJoCo 4.0.1 headers into 4.2.0 and every native run stopped after its first sample).
+    """
+    h = hashlib.sha256()
+    root = Path(folder)
+    for path in sorted(root.rglob("*.h")) if root.is_dir() else ():
+        h.update(str(path.relative_to(root)).encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
 def cache_dir() -> Path:
     """The folder compiled code is cached in (see module docstring)."""
     root = os.environ.get("SEASIM_CACHE")
@@ -101,6 +116,8 @@ def build(sources: dict, name: str, kind: str = "shared", flags=(), include_dirs
         key.update(part.encode() + b"\0")
     for fname in sorted(sources):
         key.update(fname.encode() + b"\0" + sources[fname].encode() + b"\0")
+    for d in include_dirs:
+        key.update(_headers_digest(str(d)).encode() + b"\0")
     digest = key.hexdigest()[:24]
     folder = Path(out_dir) if out_dir is not None else cache_dir() / digest
     target = folder / name

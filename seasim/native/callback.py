@@ -100,14 +100,23 @@ def numpy_blas():
     return None
 
 
-def load_library(extra: dict | None = None) -> ctypes.CDLL:
-    """Compile (cached by content) and load the loop core with ``extra`` sources, wired to numpy's BLAS."""
+def load_library(extra: dict | None = None, include_dir: str | None = None) -> ctypes.CDLL:
+    """Compile (cached by content) and load the loop core with ``extra`` sources, wired to numpy's BLAS.
+
+    ``include_dir`` (default: the wheel's, :func:`mujoco_include`) holds the MuJoCo headers; a
+    library whose ``mjVERSION_HEADER`` is not the running ``mujoco.mj_version()`` is refused
+    (:class:`CompileError`) rather than loaded with another ``mjData`` layout.
+    """
     srcs = sources(extra)
     path = build(srcs, "libseasim_loop.so", "shared", flags=("-std=c99", "-Wall", "-Wextra", "-Werror"),
-                 include_dirs=(mujoco_include(),))
+                 include_dirs=(include_dir or mujoco_include(),))
     key = str(path)
     if key not in _LIBS:
         lib = ctypes.CDLL(key)
+        compiled, running = lib.seasim_mujoco_header_version(), mujoco.mj_version()
+        if compiled != running:
+            raise CompileError(f"{key} was compiled against MuJoCo headers {compiled}, this is MuJoCo "
+                               f"{running}: delete {path.parent} and run again")
         lib.seasim_set_blas.argtypes = [ctypes.c_void_p] * 3
         lib.seasim_set_active.argtypes = [ctypes.c_void_p]
         blas = numpy_blas()

@@ -88,6 +88,10 @@ static sl_loop *active = NULL;
 
 void seasim_set_active(sl_loop *loop) { active = loop; }
 
+/* the MuJoCo header version this library was compiled against (mjData's layout): the loader
+   refuses a library whose version is not the running MuJoCo's */
+int seasim_mujoco_header_version(void) { return mjVERSION_HEADER; }
+
 /* numpy's own BLAS (set by seasim_set_blas), called as numpy.dot calls it, so that every sum is
    evaluated in the same order as on the Python path; NULL: plain loops (ulp-level differences) */
 typedef void (*sl_gemv_t)(int, int, int64_t, int64_t, double, const double *, int64_t, const double *, int64_t,
