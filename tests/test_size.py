@@ -46,6 +46,28 @@ def test_body_weight_support_loads_the_stance_leg():
     assert np.abs(half.tau[:, knee]).max() > 1.5 * np.abs(full.tau[:, knee]).max()
 
 
+def test_stance_shares_pass_the_load_smoothly_between_the_feet():
+    from seasim.sizing.requirement import STANCE_FRACTION, stance_share
+
+    s = np.linspace(0.0, 1.0, 4001, endpoint=False)
+    left = np.array([stance_share(x) for x in s])
+    right = np.array([stance_share((x + 0.5) % 1.0) for x in s])
+    np.testing.assert_allclose(left + right, 1.0, atol=1e-12)
+    assert left[s >= STANCE_FRACTION].max() == 0.0 and left[(s > 0.1) & (s < 0.5)].min() == 1.0
+    slope = np.pi / (2 * (STANCE_FRACTION - 0.5))                  # the half cosine's steepest, per cycle
+    assert np.abs(np.diff(left)).max() <= 1.0001 * slope * (s[1] - s[0])   # no jump (a step: 0.5 or 1)
+
+
+def test_partial_body_weight_support_loads_the_rotor_like_the_gait_not_like_a_step():
+    """With 30 % BWS the load passes between the feet smoothly: the rotor's inertial force m_m a_m stays
+    within 1.5 x that of the air-stepping gait (a load switched within a sample gave 129 kN at the hips)."""
+    air = sea_requirement(joint_demand(GaitCase(rate_hz=1000)), GAIT_SEA, GAIT_DRIVE)
+    walk = sea_requirement(joint_demand(GaitCase(body_weight_support=0.3, rate_hz=1000)), GAIT_SEA, GAIT_DRIVE)
+    inertial = [GAIT_SEA.m_m * np.abs(r["a_m"]).max(axis=0) for r in (air, walk)]
+    assert np.all(inertial[1] < 1.5 * inertial[0]), inertial
+    assert np.abs(walk["F_l"]).max() > 1.2 * np.abs(air["F_l"]).max()      # the stance load is there
+
+
 def test_paper_sea_is_not_feasible_and_the_knee_speed_is_named(demand):
     a = assess(demand, PAPER_SEA, PAPER_DRIVE)
     assert a["feasible"] is False

@@ -14,8 +14,12 @@ start-up ramp) at the sample rate ``rate_hz``:
    added in step 4;
 3. body-weight support: a fraction ``bws`` of the weight is carried by the frame; the rest,
    ``(1 - bws) m g``, is a vertical ground reaction on the stance feet (stance: the first 60 %
-   of each leg's cycle, shared in double support), applied under the foot at a centre of
-   pressure that rolls from the heel to the forefoot, and its joint torques ``-J^T F`` are added.
+   of each leg's cycle), applied under the foot at a centre of pressure that rolls from the heel
+   to the forefoot, and its joint torques ``-J^T F`` are added. In each double support (10 % of
+   the cycle) the load passes from the trailing to the leading foot along a half cosine
+   (:func:`stance_share`): the shares sum to one and are smooth, so the nut acceleration stays the
+   gait's and not that of a step in the load. The reaction is the static supported weight, without
+   the dynamic peaks of walking (exo_walk measures them: about 1.7 times the weight).
    ``bws = 1`` (the default) is exo_gait's air-stepping with the pelvis held;
 4. per SEA: ``F_l = tau / r(q)``, the rod speed ``v_l = r(q) qd``, the nut speed
    ``v_m = v_l + dF_l/dt / K_s`` (the spring deflects), ``a_m = dv_m/dt``, and the force the
@@ -39,10 +43,28 @@ from ..exo.anthropometry import Anthropometry
 from ..exo.builder import pose_qpos
 from ..exo.gait import CPG, gait_reference
 
-__all__ = ["GaitCase", "JointDemand", "joint_demand", "sea_requirement", "STANCE_FRACTION"]
+__all__ = ["GaitCase", "JointDemand", "joint_demand", "sea_requirement", "stance_share", "STANCE_FRACTION"]
 
 STANCE_FRACTION = 0.6
 """Share of the gait cycle in stance (heel strike at phase 0), for the ground reaction."""
+
+
+def stance_share(s: float) -> float:
+    """Share of the supported load on a foot at gait phase ``s`` in [0, 1) (heel strike at 0).
+
+    0 in swing, 1 in single support; across each double support (the first and the last
+    ``STANCE_FRACTION - 0.5`` of the cycle's stance, with the two legs half a cycle apart) a half
+    cosine from 0 to 1 after heel strike and from 1 to 0 before toe-off, so that the two feet's
+    shares sum to 1 and their rate is continuous.
+    """
+    ds = STANCE_FRACTION - 0.5
+    if s >= STANCE_FRACTION:
+        return 0.0
+    if s < ds:
+        return 0.5 - 0.5 * math.cos(math.pi * s / ds)
+    if s > 0.5:
+        return 0.5 + 0.5 * math.cos(math.pi * (s - 0.5) / ds)
+    return 1.0
 
 
 @dataclass(frozen=True)
@@ -126,8 +148,7 @@ def joint_demand(case: GaitCase = GaitCase()) -> JointDemand:
         tau[k] = data.qfrc_inverse[dof] + data.qfrc_inverse[hdof]
         if load > 0:
             s = [((phase[k] + (0 if side == "l" else math.pi)) / (2 * math.pi)) % 1.0 for side in "lr"]
-            stance = [x < STANCE_FRACTION for x in s]
-            share = [1.0 / sum(stance) if st else 0.0 for st in stance] if any(stance) else [0.0, 0.0]
+            share = [stance_share(x) for x in s]
             for leg, side in enumerate("lr"):
                 if not share[leg]:
                     continue
