@@ -160,6 +160,9 @@ def test_drive_in_the_loop_is_bit_identical_until_a_limit_acts(tmp_path):
         res[flag] = np.load(tmp_path / flag / "exo_gait.npz")
         if flag == "--drive":
             m = r.metrics
+            from seasim.scenarios import headline_misses
+
+            assert headline_misses("exo_gait", m) == []        # the drive's figures are among the first printed
     on, off = res["--drive"], res["--no-drive"]
     names = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
     limited = np.any([on[f"{n}/drive_limited"] > 0 for n in names], axis=0)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from seasim.errors import SeasimError
-from seasim.scenarios import parse_options, run_scenario
+from seasim.scenarios import headline_misses, parse_options, run_scenario
 
 
 def _run(name, tmp_path, *args):
@@ -29,6 +29,8 @@ def test_exo_gait_one_cycle(tmp_path, monkeypatch):
     monkeypatch.setattr(figures, "save_figure", record)
     res, out = _run("exo_gait", tmp_path, "--cycles", "1", "--rtf-s", "0.2", "--no-drive")
     m = res.metrics
+    # every metric the CLI prints first is there, but the drive's (--no-drive)
+    assert headline_misses("exo_gait", m) == ["peak_current_A", "rms_current_A", "winding_temp_rise_K", "copper_loss_J"]
     assert (out / "exo_gait.npz").is_file() and (out / "metrics.json").is_file()
     assert len(res.figures) == 4 and all(p.is_file() for p in res.figures)
     titles = [t for t, _, _ in seen]
@@ -68,6 +70,7 @@ def test_exo_disturbance_matches_the_desired_impedance(tmp_path):
     res, _ = _run("exo_disturbance", tmp_path, "--duration", "3", "--t-f", "2", "--sigma", "0.3", "--omega", "6",
                   "--amplitude", "200", "--no-compare")
     m = res.metrics
+    assert headline_misses("exo_disturbance", m) == ["hinf_better_than_pid_vs_baseline.*"]   # --no-compare
     for ch in ("output", "input"):
         assert m[ch]["mujoco_warnings"] == [] and m[ch]["floor_contacts"] > 0     # standing on the floor
     for knee in ("knee_l", "knee_r"):
@@ -83,6 +86,7 @@ def test_exo_disturbance_matches_the_desired_impedance(tmp_path):
 def test_exo_transparency_force_control_beats_unpowered(tmp_path):
     res, _ = _run("exo_transparency", tmp_path, "--cycles", "1")
     m = res.metrics
+    assert headline_misses("exo_transparency", m) == []
     assert m["zero_force"]["mujoco_warnings"] == [] and m["unpowered"]["mujoco_warnings"] == []
     assert m["zero_force"]["cuff_rms_all_N"] > 1.0
     assert m["rms_ratio_unpowered_to_zero_force"] > 1.5

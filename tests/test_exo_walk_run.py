@@ -127,6 +127,10 @@ def test_exo_walk_cli_writes_metrics_video_and_grf_arrows(tmp_path, cli):
                 "zmp_in_support_pct", "cop_zmp_rms_mm", "saturation_pct", "energy_residual_pct", "mujoco_warnings"):
         assert key in m
     assert m["steps_completed"] == 1 and m["fell"] is False and m["sea"] == "paper"
+    from seasim.scenarios import headline_misses
+
+    assert headline_misses("exo_walk", m) == []
+    assert res.stdout.splitlines()[1:4] == ["  sea: paper", "  inner_loop: PID", "  steps_completed: 1"]
     assert (out / "exo_walk.npz").is_file() and (out / "exo_walk_ground.npz").is_file()
     assert len(list(out.glob("exo_walk_*.png"))) == 4
     import imageio_ffmpeg

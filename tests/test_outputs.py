@@ -69,6 +69,35 @@ def test_headline_prints_nested_metrics():
     assert scenarios.headline({f"k{i}": i for i in range(40)}, limit=5)[-1] == "... 35 more in metrics.json"
 
 
+def test_headline_shows_the_chosen_metrics_in_their_order():
+    m = {"weights": "paper", "hinf": {"rise_time_s": 0.03, "overshoot_pct": 1.0},
+         "pid": {"rise_time_s": 0.01, "overshoot_pct": 19.0}, "curve": [1, 2]}
+    assert scenarios.headline(m, ("*.overshoot_pct", "hinf.rise_time_s", "nothing.*")) == [
+        "hinf.overshoot_pct: 1", "pid.overshoot_pct: 19", "hinf.rise_time_s: 0.03", "... 2 more in metrics.json"]
+
+
+@pytest.mark.parametrize("name", list(scenarios.SCENARIOS))
+def test_every_scenario_chooses_its_headline(name):
+    keys = scenarios.get(name).headline
+    assert keys and len(keys) == len(set(keys)) and len(keys) <= scenarios.HEADLINE_LINES
+
+
+SHORT_RIG = {"pid_step": ["--duration", "0.1"],
+             "step_uncertainty": ["--duration", "0.1", "--samples", "2", "--workers", "1"],
+             "closed_loop_bode": ["--frequencies", "15", "--settle", "0.2"], "force_disturbance": ["--duration", "3"],
+             "impedance_trapezoid": ["--duration", "1"], "impedance_zero_ref": ["--duration", "1"]}
+
+
+@pytest.mark.parametrize("name", list(SHORT_RIG))
+def test_the_headline_a_rig_scenario_prints_is_in_its_metrics(name, tmp_path, capsys):
+    """The exo scenarios check theirs where they run (tests/test_exo_scenarios.py, tests/test_exo_walk_run.py)."""
+    assert scenarios.run_cli(name, ["--out", str(tmp_path), *SHORT_RIG[name]]) == 0
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert scenarios.headline_misses(name, metrics) == []
+    printed = capsys.readouterr().out.splitlines()[1:]
+    assert printed[0].split(":")[0].strip() == scenarios.headline(metrics, scenarios.get(name).headline)[0].split(":")[0]
+
+
 class _Tty(io.StringIO):
     def isatty(self):
         return True

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from fnmatch import fnmatchcase
 from dataclasses import replace
 from pathlib import Path
 
@@ -35,7 +36,8 @@ from .base import Scenario, ScenarioOptions, ScenarioResult
 from .cli_options import add_arguments, from_namespace
 
 __all__ = ["Scenario", "ScenarioOptions", "ScenarioResult", "SCENARIOS", "SCENARIO_MODULES", "get", "names",
-           "run", "run_scenario", "parser_for", "parse_options", "main", "run_cli", "save_partial", "headline"]
+           "run", "run_scenario", "parser_for", "parse_options", "main", "run_cli", "save_partial", "headline",
+           "headline_misses", "scalar_metrics"]
 
 SCENARIOS: dict[str, Scenario] = {m.SCENARIO.name: m.SCENARIO for m in (
     pid_step, step_uncertainty, closed_loop_bode, force_disturbance, impedance_trapezoid, impedance_zero_ref,
@@ -153,7 +155,7 @@ def run_cli(name: str, argv: list[str], prog: str | None = None) -> int:
     result = run_scenario(name, options)
     out = Path(options.out) if options.out is not None else Path("out") / name
     print(f"{name}: wrote {len(result.traces)} trace(s), metrics.json and {len(result.figures)} figure(s) to {out}")
-    for line in headline(result.metrics):
+    for line in headline(result.metrics, get(name).headline):
         print("  " + line)
     for path in result.media:
         print(f"  {'video' if path.suffix == '.mp4' else 'rerun recording'}: {path}")
@@ -164,21 +166,46 @@ HEADLINE_LINES = 30
 """Most metric lines :func:`main` prints (the rest are in metrics.json)."""
 
 
-def headline(metrics: dict, limit: int = HEADLINE_LINES) -> list[str]:
-    """``key: value`` lines of the scalar metrics, one level of nested dicts as ``outer.key``."""
+def scalar_metrics(metrics: dict) -> dict:
+    """The scalars of ``metrics`` (numbers, strings, booleans, None) by dotted key (``outer.inner.key``)."""
+    scalars = {}
+
+    def flatten(d: dict, prefix: str):
+        for key, value in d.items():
+            if isinstance(value, (int, float, str, bool)) or value is None:
+                scalars[prefix + str(key)] = value
+            elif isinstance(value, dict):
+                flatten(value, f"{prefix}{key}.")
+
+    flatten(metrics, "")
+    return scalars
+
+
+def headline(metrics: dict, keys=(), limit: int = HEADLINE_LINES) -> list[str]:
+    """``key: value`` lines of the scalar metrics (:func:`scalar_metrics`).
+
+    ``keys`` (a :attr:`Scenario.headline`) chooses the lines and their order (:mod:`fnmatch`
+    patterns on the dotted keys: ``*`` also matches dots); without it, the first ``limit`` scalars.
+    The last line counts the scalars not shown.
+    """
     def show(v):
         return f"{v:.6g}" if isinstance(v, float) else str(v)
 
-    lines = []
-    for key, value in metrics.items():
-        if isinstance(value, (int, float, str, bool)) or value is None:
-            lines.append(f"{key}: {show(value)}")
-        elif isinstance(value, dict):
-            lines += [f"{key}.{k}: {show(v)}" for k, v in value.items()
-                      if isinstance(v, (int, float, str, bool)) and not isinstance(v, dict)]
-    if len(lines) > limit:
-        lines = lines[:limit] + [f"... {len(lines) - limit} more in metrics.json"]
+    scalars = scalar_metrics(metrics)
+    if keys:
+        chosen = list(dict.fromkeys(k for pattern in keys for k in scalars if fnmatchcase(k, pattern)))
+    else:
+        chosen = list(scalars)[:limit]
+    lines = [f"{k}: {show(scalars[k])}" for k in chosen[:limit]]
+    if len(scalars) > len(lines):
+        lines.append(f"... {len(scalars) - len(lines)} more in metrics.json")
     return lines
+
+
+def headline_misses(name: str, metrics: dict) -> list[str]:
+    """The patterns of scenario ``name``'s :attr:`~Scenario.headline` that no scalar of ``metrics`` matches."""
+    keys = scalar_metrics(metrics)
+    return [p for p in get(name).headline if not any(fnmatchcase(k, p) for k in keys)]
 
 
 def main(name: str, argv: list[str] | None = None, prog: str | None = None) -> int:

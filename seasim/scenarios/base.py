@@ -111,6 +111,10 @@ class Scenario:
     summary: str
     options: type
     run: Callable[..., ScenarioResult]
+    headline: tuple[str, ...] = ()
+    """The metrics the command line prints, in this order: dotted keys of ``metrics.json``, ``*``
+    matching any part (``"*.overshoot_pct"``: every controller's). Empty: the first scalar
+    metrics. The rest are counted, and all are in ``metrics.json``."""
 
 
 def prepare(options, cls: type, out, name: str):

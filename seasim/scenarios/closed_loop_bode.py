@@ -140,4 +140,5 @@ def run(options: ClosedLoopBodeOptions | None = None, out=None, observers=()) ->
 
 
 SCENARIO = Scenario("closed_loop_bode", "Figure 9: closed-loop F_l/F_ref by multisine excitation in MuJoCo",
-                    ClosedLoopBodeOptions, run)
+                    ClosedLoopBodeOptions, run,
+                    headline=("weights", "*.sim_rad_s", "*.lti_rad_s", "*.peak_gain_db", "*.max_err_db"))

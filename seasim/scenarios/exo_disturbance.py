@@ -261,4 +261,7 @@ def _r_at(exo, q_joint: np.ndarray, i: int) -> np.ndarray:
 
 
 SCENARIO = Scenario("exo_disturbance", "standing exo; the paper's Gaussian-windowed disturbance at the knee SEAs",
-                    ExoDisturbanceOptions, run)
+                    ExoDisturbanceOptions, run,
+                    headline=("inner_loop", "deviation_vs_baseline_deg.*", "*.knee_?.ratio_measured_to_predicted",
+                              "force_error_vs_baseline_peak_N.*.*", "force_error_vs_baseline_rms_N.*.*",
+                              "hinf_better_than_pid_vs_baseline.*", "baseline_drift_deg"))

@@ -229,4 +229,9 @@ def add_drive_metrics(metrics: dict, trace, names, drives) -> dict:
 
 
 SCENARIO = Scenario("exo_gait", "exo with the person tracks a CPG walking reference, pelvis held above the floor",
-                    ExoGaitOptions, run)
+                    ExoGaitOptions, run,
+                    headline=("sea", "inner_loop", "rms_error_deg.*", "joints.*.saturation_pct", "peak_F_l_N_max",
+                              "peak_cuff_force_N_max", "peak_current_A", "rms_current_A", "winding_temp_rise_K",
+                              "copper_loss_J", "energy_residual_pct", "real_time_factor_with_controllers",
+                              "real_time_factor_without_controllers", "controller_cost_ratio",
+                              "controller_cost_ratio_cpu"))

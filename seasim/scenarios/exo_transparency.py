@@ -216,4 +216,7 @@ def run(options: ExoTransparencyOptions | None = None, out=None, observers=()) -
 
 
 SCENARIO = Scenario("exo_transparency", "the person walks; exo in zero-force mode vs motors unpowered (cuff forces)",
-                    ExoTransparencyOptions, run)
+                    ExoTransparencyOptions, run,
+                    headline=("inner_loop", "terminal", "*.cuff_rms_all_N", "*.cuff_peak_all_N",
+                              "rms_ratio_unpowered_to_zero_force", "human_motion_difference_max_rms_deg",
+                              "same_human_motion_within_1deg", "zero_force.drive.max.*"))

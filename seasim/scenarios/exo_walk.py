@@ -128,4 +128,9 @@ def run(options: ExoWalkOptions | None = None, out=None, observers=()) -> Scenar
 
 
 SCENARIO = Scenario("exo_walk", "exo with the person walks overground with body-weight support (ZMP-planned)",
-                    ExoWalkOptions, run)
+                    ExoWalkOptions, run,
+                    headline=("sea", "inner_loop", "steps_completed", "steps_planned", "fell", "fall_reason",
+                              "bws_fraction", "max_stance_slip_mm", "zmp_in_support_pct", "cop_zmp_rms_mm",
+                              "peak_vertical_grf_ratio", "saturation_pct.*", "drive.peak_current_A",
+                              "drive.rms_current_A", "drive.winding_temp_rise_K", "energy_residual_pct",
+                              "real_time_factor"))

@@ -113,4 +113,6 @@ def _legend(label: str, m: dict) -> str:
 
 
 SCENARIO = Scenario("force_disturbance", "Figures 10-11: trapezoidal force reference with Gaussian-windowed disturbance",
-                    ForceDisturbanceOptions, run)
+                    ForceDisturbanceOptions, run,
+                    headline=("weights", "*.peak_error_N", "*.rms_error_N", "*.peak_motor_force_N",
+                              "*.agreement_pct", "window_covered"))

@@ -30,4 +30,6 @@ def run(options: ImpedanceTrapezoidOptions | None = None, out=None, observers=()
 
 
 SCENARIO = Scenario("impedance_trapezoid", "Figure 12: impedance control, trapezoidal position reference, disturbance",
-                    ImpedanceTrapezoidOptions, run)
+                    ImpedanceTrapezoidOptions, run,
+                    headline=("weights", "*.rms_error_mm", "*.rms_error_pct", "*.peak_error_mm",
+                              "*.peak_motor_force_N", "agreement_pct"))

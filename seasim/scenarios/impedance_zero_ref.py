@@ -33,4 +33,6 @@ def run(options: ImpedanceZeroRefOptions | None = None, out=None, observers=()) 
 
 
 SCENARIO = Scenario("impedance_zero_ref", "Figure 13: impedance control, zero reference, end-effector follows Z(s) F_l",
-                    ImpedanceZeroRefOptions, run)
+                    ImpedanceZeroRefOptions, run,
+                    headline=("weights", "*.rms_error_mm", "*.rms_error_pct", "*.peak_error_mm",
+                              "*.peak_motor_force_N", "agreement_pct"))

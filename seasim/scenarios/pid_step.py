@@ -75,4 +75,6 @@ def run(options: PidStepOptions | None = None, out=None, observers=()) -> Scenar
 
 
 SCENARIO = Scenario("pid_step", "10 N force step on the fixed-load bench under the paper's PID",
-                    PidStepOptions, run)
+                    PidStepOptions, run,
+                    headline=("overshoot_pct", "rise_time_s", "settling_time_s", "final_value", "stable",
+                              "peak_motor_force_N", "agreement_rms_pct_of_step"))

@@ -151,4 +151,7 @@ def run(options: StepUncertaintyOptions | None = None, out=None, observers=()) -
 
 
 SCENARIO = Scenario("step_uncertainty", "Figure 8: 10 N force step, nominal, 8 corners and Monte Carlo of +-50 %",
-                    StepUncertaintyOptions, run)
+                    StepUncertaintyOptions, run,
+                    headline=("weights", "*.overshoot_pct", "*.rise_time_s", "*.settling_time_s",
+                              "*.corners_stable_count", "*.corners_overshoot_pct_max", "*.mc_stable",
+                              "*.mc_overshoot_pct_median", "*.agreement_pct"))
