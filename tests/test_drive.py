@@ -89,6 +89,24 @@ def test_current_mode_reaches_the_same_corners():
     assert out[0] - p.b_m * 0.1 == pytest.approx(PAPER_SEA.f_max - PAPER_SEA.b_m * 0.1, rel=1e-3)
 
 
+def test_current_mode_flags_only_commands_a_limit_narrows():
+    """drive_limited marks the samples where the current or voltage limit narrowed the command, not the
+    ulp of an unlimited command's round trip through the current (38.5 % of 1000 random commands were
+    flagged before) nor the current loop's lag."""
+    d = PAPER_DRIVE.replace(mode="current")
+    p = d.sea_params(PAPER_SEA)
+    rng = np.random.default_rng(0)
+    cmds = np.r_[rng.uniform(-100.0, 100.0, 500), [1e6, -1e6]]
+    for loop_hz in (0.0, 500.0):
+        dd = d.replace(current_loop_hz=loop_hz)
+        dc = DriveController(_Const(0.0), [dd], [p], 1e-4, n_log=len(cmds))
+        v, out = np.zeros((1, len(dc.inputs))), np.zeros(1)
+        for c in cmds:
+            dc.inner.value = c
+            dc.update(v, out)
+        assert dc.log_lim[:500].sum() == 0.0 and dc.log_lim[500:, 0].tolist() == [1.0, 1.0], loop_hz
+
+
 def test_unpowered_terminal_conditions():
     p, v = PAPER_SEA, np.array([0.05, -0.05])
     out, dc = _drive(PAPER_DRIVE, p, 999.0, v, powered=False)

@@ -211,8 +211,10 @@ class DriveController:
                     t_lo = max(max(-self.i_max[j], i_lo) * self.fpa[j], -self.f_max[j])
                     t_hi = min(min(self.i_max[j], i_hi) * self.fpa[j], self.f_max[j])
                     target[j] = cmd[j] if t_lo <= cmd[j] <= t_hi else min(max(cmd[j], t_lo), t_hi)
-            limited = bool((out != cmd).any())
-            self._lim[:] = out != cmd
+            # limited: a static limit narrowed the command (not the current loop's lag, nor the ulp
+            # of the round trip cmd / fpa * fpa of an unlimited current-mode command)
+            np.not_equal(target, cmd, out=self._lim, casting="unsafe")
+            limited = bool(self._lim.any())
             if limited and self.cond is not None:
                 self.cond.apply(cmd, target)
         if powered and self.f_c.any():

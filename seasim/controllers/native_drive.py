@@ -170,7 +170,7 @@ void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, 
             }
         }
         for (i = 0; i < n; ++i) {
-            s->lim[i] = u[i] != s->cmd[i] ? 1.0 : 0.0;
+            s->lim[i] = s->target[i] != s->cmd[i] ? 1.0 : 0.0;  /* a static limit, not the lag or an ulp */
             limited |= s->lim[i] != 0.0;
         }
         if (limited && s->has_cond) condition(s, s->cmd, k_loop);
