@@ -89,6 +89,27 @@ def test_current_mode_reaches_the_same_corners():
     assert out[0] - p.b_m * 0.1 == pytest.approx(PAPER_SEA.f_max - PAPER_SEA.b_m * 0.1, rel=1e-3)
 
 
+def test_winding_lag_is_the_exact_first_order_response_of_the_winding():
+    """Voltage mode with winding_lag, a voltage step held at v_m = 0: the mean current of sample k is
+    i_ss (1 - b a^k), a = exp(-dt R / L), b = (1 - a) L / (R dt) (L di/dt = u - R i integrated over each
+    sample); the nut force is b_el v_m + F/A x that current; without the lag the step is at once."""
+    d = PAPER_DRIVE.replace(winding_lag=True)
+    dt, tau = 1e-4, d.inductance_H / d.resistance_ohm
+    a, b = math.exp(-dt / tau), (1 - math.exp(-dt / tau)) * tau / dt
+    dc = DriveController(_Const(500.0), [d], [PAPER_SEA], dt, n_log=30)
+    v, out, seen = np.zeros((1, len(dc.inputs))), np.zeros(1), []
+    for _ in range(30):
+        dc.update(v, out)
+        seen.append(out[0])
+    i_ss = 500.0 / d.force_per_amp_N_per_A
+    k = np.arange(30)
+    np.testing.assert_allclose(dc.log_i[:30, 0], i_ss * (1 - b * a ** k), rtol=1e-12)
+    np.testing.assert_allclose(seen, d.force_per_amp_N_per_A * dc.log_i[:30, 0], rtol=1e-12)
+    assert seen[0] < 0.25 * 500.0 and abs(seen[-1] - 500.0) < 1e-4 * 500.0 and dc.log_lim[:30].sum() == 0   # ~10 tau
+    out, _ = _drive(PAPER_DRIVE, PAPER_SEA, 500.0, [0.0])
+    assert out[0] == 500.0                                               # the default: eq. 3, no lag
+
+
 def test_current_mode_flags_only_commands_a_limit_narrows():
     """drive_limited marks the samples where the current or voltage limit narrowed the command, not the
     ulp of an unlimited command's round trip through the current (38.5 % of 1000 random commands were

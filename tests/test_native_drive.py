@@ -84,6 +84,13 @@ def test_exo_current_mode_and_mixed_modes():
     _exo_pair([TIGHT, CURRENT] * 3, duration=0.015)                      # the per-SEA path
 
 
+def test_exo_voltage_mode_with_the_winding_lag():
+    lagged = dataclasses.replace(TIGHT, winding_lag=True)
+    a = _exo_pair([lagged] * 6)
+    assert _col(a, "/drive_limited").mean() > 0.01
+    _exo_pair([lagged, TIGHT, CURRENT] * 2, duration=0.015)              # mixed with the other modes
+
+
 @pytest.mark.parametrize("terminal", ["shorted", "open", "disabled"])
 def test_exo_unpowered_terminals(terminal):
     low = dataclasses.replace(PAPER_DRIVE, terminal=terminal, supply_voltage_V=0.05)  # the diodes conduct early

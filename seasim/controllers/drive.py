@@ -9,7 +9,9 @@ inner controller computes the force command F_m; per control sample and per SEA 
   * ``voltage`` mode (the paper's): the command is the terminal voltage as a force,
     F_m = F_stall u / U, clipped to +-F_max (the actuator's ctrlrange); the plant carries the
     electrical damping b_el in b_m. The current ``i = (F_m - b_el v_m) / (eta k_t / c)`` is held
-    within +-I_peak by narrowing the command to ``b_el v_m +- F(I_peak)``;
+    within +-I_peak by narrowing the command to ``b_el v_m +- F(I_peak)``. With the drive's
+    ``winding_lag`` the current follows through the winding's L / R: the command is the voltage
+    held over the sample, the force the one the sample's mean current makes;
   * ``current`` mode: the command is the current demand (F_m / (eta k_t / c)), clipped to
     +-I_peak, optionally lagged by the current loop, and held within the voltage the supply can
     drive at the speed, ``|R i + k_e v_m / c| <= U`` (the force-speed line); the plant has only
@@ -90,7 +92,9 @@ class DriveController:
         self.i_vm = self.inputs.index("v_m")
         arr = lambda f: np.array([f(d, p) for d, p in zip(self.drives, self.seas)], float)   # noqa: E731
         self.voltage_mode = np.array([d.mode == "voltage" for d in self.drives])
-        self.all_voltage = bool(self.voltage_mode.all())
+        self.winding_lag = np.array([d.mode == "voltage" and d.winding_lag and d.inductance_H > 0
+                                     for d in self.drives])
+        self.all_voltage = bool(self.voltage_mode.all() and not self.winding_lag.any())
         self.fpa = arr(lambda d, p: d.force_per_amp_N_per_A)
         self.b_el = arr(lambda d, p: d.b_electrical)
         self.f_max = arr(lambda d, p: p.f_max)
@@ -102,6 +106,12 @@ class DriveController:
         self.i_max = arr(lambda d, p: d.peak_current_A)
         self.lag = arr(lambda d, p: 1.0 - math.exp(-2 * math.pi * d.current_loop_hz * self.dt)
                        if d.current_loop_hz > 0 else 1.0)
+        # the winding's L di/dt = u - R i - k_e v_m / c over a sample with u and v_m held, from the
+        # current i0 at its start: i(t) = i_ss + (i0 - i_ss) exp(-t / tau), tau = L / R; the sample
+        # applies its mean, i_ss + (i0 - i_ss) wl_b, and ends at i_ss + (i0 - i_ss) wl_a
+        tau = arr(lambda d, p: d.inductance_H / d.resistance_ohm)
+        self.wl_a = np.where(self.winding_lag, np.exp(-self.dt / np.where(tau > 0, tau, 1.0)), 0.0)
+        self.wl_b = np.where(self.winding_lag, (1.0 - self.wl_a) * tau / self.dt, 0.0)
         self.term = [d.terminal for d in self.drives]
         th = [d.thermal for d in self.drives]
         self.rth1 = np.array([t.r_th_winding_housing_K_per_W for t in th])
@@ -134,6 +144,9 @@ class DriveController:
     def reset(self) -> None:
         self.inner.reset()
         self.i = np.zeros(self.n)
+        if not hasattr(self, "i_end"):
+            self.i_end = np.zeros(self.n)
+        self.i_end[:] = 0.0             # the winding's current at the end of the last sample (winding_lag)
         self.log_lim[:] = 0.0
         self.k = 0
 
@@ -169,6 +182,7 @@ class DriveController:
             np.multiply(self.b_el, v_m, out=self._bv)
             np.subtract(out, self._bv * self.voltage_mode, out=i)
             i /= self.fpa
+            self.i_end[:] = i
             limited = False
         elif self.all_voltage:
             bv, lo, hi = self._bv, self._lo, self._hi
@@ -197,8 +211,13 @@ class DriveController:
                     hi = min(bv + self.f_i[j], self.f_max[j])
                     if not lo <= cmd[j] <= hi:
                         out[j] = min(max(cmd[j], lo), hi)
-                    i[j] = (out[j] - bv) / self.fpa[j]
                     target[j] = out[j]
+                    i[j] = (out[j] - bv) / self.fpa[j]
+                    if self.winding_lag[j]:
+                        i_ss, i0 = i[j], self.i_end[j]
+                        i[j] = i_ss + (i0 - i_ss) * self.wl_b[j]
+                        self.i_end[j] = i_ss + (i0 - i_ss) * self.wl_a[j]
+                        out[j] = bv + i[j] * self.fpa[j]
                 else:
                     dem = min(max(cmd[j] / self.fpa[j], -self.i_max[j]), self.i_max[j])
                     ij = self.i[j] + self.lag[j] * (dem - self.i[j])

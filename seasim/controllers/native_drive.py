@@ -5,8 +5,9 @@ the exo cascade or the faulty sensor, or a PID / linear law as an ``sl_group``) 
 ``seasim_drive_update``, which does per sample, in the same order and arithmetic as
 :meth:`DriveController.update`: the inner law on the inputs without ``v_m``; then, powered, the
 voltage-mode current limit (the command narrowed to ``b_el v_m +- F(I_peak)`` and +-F_max) or the
-current-mode demand (clip to +-I_peak, the current loop's lag, the supply's force-speed line) and
-the Coulomb friction; with ``condition=True``, where the drive limited the command, the
+current-mode demand (clip to +-I_peak, the current loop's lag, the supply's force-speed line), the
+voltage-mode winding lag (``winding_lag``: the sample's mean current through L / R) and the Coulomb
+friction; with ``condition=True``, where the drive limited the command, the
 anti-windup of the inner force laws conditioned on the command it delivers
 (:class:`~seasim.controllers.windup.DriveConditioning`, on the laws' own state arrays, and the
 loop's state log rewritten for those rows); unpowered, the terminal condition (shorted, open,
@@ -60,6 +61,10 @@ DRIVE = Struct("sl_drive", [
     ("delta", "wf8", "n scratch: delivered - the law's own clip, N"),
     ("c_log", "wf8", "n_c_log x n x ns_c_log: the loop's state log, rewritten where conditioned (NULL: none)"),
     ("n_c_log", "i8", "rows of c_log"), ("ns_c_log", "i8", "states per SEA in c_log"),
+    ("wlag", "pi8", "n: 1 where the voltage-mode current lags through the winding's L / R"),
+    ("wl_a", "pf8", "n: exp(-dt R / L), the lag's decay over a sample"),
+    ("wl_b", "pf8", "n: (1 - wl_a) L / (R dt), the mean of the decay over a sample"),
+    ("i_end", "wf8", "n: the winding's current at the end of the last sample, A"),
 ])
 
 SOURCE = r"""
@@ -125,6 +130,7 @@ void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, 
             F = s->vmode[i] ? braking + e : braking;
             u[i] = F;
             cur[i] = (F - e * (s->vmode[i] ? 1.0 : 0.0)) / s->fpa[i];
+            s->i_end[i] = cur[i];
         }
     } else if (s->all_voltage) {
         for (i = 0; i < n; ++i) {
@@ -153,8 +159,14 @@ void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, 
                 double bv = s->b_el[i] * vm;
                 double lo = pmax(bv - s->f_i[i], -s->f_max[i]), hi = pmin(bv + s->f_i[i], s->f_max[i]);
                 if (!(lo <= cmd && cmd <= hi)) u[i] = pmin(pmax(cmd, lo), hi);
-                cur[i] = (u[i] - bv) / s->fpa[i];
                 s->target[i] = u[i];
+                cur[i] = (u[i] - bv) / s->fpa[i];
+                if (s->wlag[i]) {                           /* the winding's L / R: the sample's mean current */
+                    double i_ss = cur[i], i0 = s->i_end[i];
+                    cur[i] = i_ss + (i0 - i_ss) * s->wl_b[i];
+                    s->i_end[i] = i_ss + (i0 - i_ss) * s->wl_a[i];
+                    u[i] = bv + cur[i] * s->fpa[i];
+                }
             } else {
                 double dem = pmin(pmax(cmd / s->fpa[i], -s->i_max[i]), s->i_max[i]), emf, ij, i_lo, i_hi, t_lo, t_hi;
                 ij = s->i_prev[i] + s->lag[i] * (dem - s->i_prev[i]);
@@ -227,7 +239,8 @@ def drive_update(dc):
                 vmode=dc.voltage_mode.astype(np.int64), term=np.array([TERMINALS.index(t) for t in dc.term], np.int64),
                 fpa=dc.fpa, b_el=dc.b_el, f_max=dc.f_max, f_i=dc.f_i, f_c=dc.f_c, U=dc.U, R=dc.R, ke_c=dc.ke_c,
                 i_max=dc.i_max, lag=dc.lag, i_prev=i_prev, cmd=np.zeros(n), lim=np.zeros(n), n_log=dc.n_log,
-                log_i=dc.log_i, log_v=dc.log_v, log_lim=dc.log_lim, k=dc.k, target=dc._target)
+                log_i=dc.log_i, log_v=dc.log_v, log_lim=dc.log_lim, k=dc.k, target=dc._target,
+                wlag=dc.winding_lag.astype(np.int64), wl_a=dc.wl_a, wl_b=dc.wl_b, i_end=dc.i_end)
     cond = dc.cond
     if cond is not None:
         vals.update(has_cond=1, c_adr=cond.addresses(), c_m=cond.m, c_mmax=cond.g.shape[1], c_g=cond.g,

@@ -118,6 +118,9 @@ class DriveParams:
     """Terminal inductance, H (sets the electrical time constant L / R; see ``current_loop_hz``)."""
     current_loop_hz: float = 0.0
     """Current mode: bandwidth of the drive's current loop as a first-order lag, Hz (0: ideal)."""
+    winding_lag: bool = False
+    """Voltage mode: the current follows the terminal voltage through the winding's L / R lag
+    (exact for a voltage held over each control sample); False: at once, as eq. 3 assumes."""
     supply_voltage_V: float = 25.85
     """Largest terminal voltage the power stage applies, V (EPOS 70/10: 0.9 x its 11-70 V supply)."""
     peak_current_A: float = 25.0
@@ -232,6 +235,9 @@ class DriveParams:
         check(self.terminal in TERMINALS, "drive.terminal", self.terminal, "one of " + ", ".join(TERMINALS))
         for f in dataclasses.fields(self):
             if f.name in ("motor", "controller", "mode", "terminal", "thermal"):
+                continue
+            if f.name == "winding_lag":
+                check(isinstance(self.winding_lag, bool), "drive.winding_lag", self.winding_lag, "true or false")
                 continue
             v = getattr(self, f.name)
             check(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v),

@@ -110,6 +110,8 @@ def load_sea_joints(path, joints, option: str = "--sea-params") -> dict:
 
 
 def _value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
     return repr(float(v))
