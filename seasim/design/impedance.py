@@ -204,7 +204,6 @@ def pid_impedance_controller(spec: ImpedanceSpec, dt: float | None = None, gains
     pid = control.ss(pid)
     s = spec.z_sign
     # F_ref = s*zinv*(x_l - x_ref); e_F = F_ref - F_l; F_m = PID(e_F)
-    nz = zi.A.shape[0]
     bpre = zi.B @ np.array([[-s, s, 0.0]])
     cpre = zi.C
     dpre = zi.D @ np.array([[-s, s, 0.0]]) + np.array([[0.0, 0.0, -1.0]])

@@ -67,7 +67,7 @@ def figure7(design: ControllerDesign, path: os.PathLike) -> Path:
     axes[0].semilogx(OMEGA, _db(s), label="$S$")
     axes[0].semilogx(OMEGA, _db(w.we_inv()), "--", label=r"$W_e^{-1}$")
     fig.suptitle(f"Figure 7: {design.kind} controller ({w.name} weights), gamma = {design.gamma:.3g}")
-    axes[0].set_title(f"S vs $W_e^{{-1}}$")
+    axes[0].set_title("S vs $W_e^{-1}$")
     axes[1].semilogx(OMEGA, _db(ks), label="$KS$")
     axes[1].semilogx(OMEGA, _db(w.wu_inv()), "--", label=r"$W_u^{-1}$")
     axes[1].set_title(f"KS [{unit}] vs $W_u^{{-1}}$")

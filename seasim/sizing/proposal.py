@@ -24,8 +24,6 @@ from __future__ import annotations
 import dataclasses
 import itertools
 
-import numpy as np
-
 from ..drive.motors import MOTORS, drive_for
 from .margins import assess
 

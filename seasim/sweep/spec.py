@@ -237,7 +237,7 @@ def parse_spec(data: dict, source: str = "") -> SweepSpec:
     study = get_study(data["scenario"], "scenario")
     seed = data.get("seed", 0)
     check(isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed <= MAX_SEED, "seed", seed,
-          f"an integer in [0, 2**63 - 1]")
+          "an integer in [0, 2**63 - 1]")
     samples = data.get("samples", 1)
     check(isinstance(samples, int) and not isinstance(samples, bool) and 1 <= samples <= MAX_ROWS, "samples",
           samples, f"an integer in [1, {MAX_ROWS}]")
