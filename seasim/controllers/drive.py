@@ -131,6 +131,7 @@ class DriveController:
         if self.cond is not None and not self.cond:
             self.cond = None
         self._cmd, self._target = np.zeros(n), np.zeros(n)
+        self.i_end = np.zeros(n)        # the winding's current at the end of the last sample (winding_lag)
         self.reset()
 
     @property
@@ -144,9 +145,7 @@ class DriveController:
     def reset(self) -> None:
         self.inner.reset()
         self.i = np.zeros(self.n)
-        if not hasattr(self, "i_end"):
-            self.i_end = np.zeros(self.n)
-        self.i_end[:] = 0.0             # the winding's current at the end of the last sample (winding_lag)
+        self.i_end[:] = 0.0
         self.log_lim[:] = 0.0
         self.k = 0
 
