@@ -44,6 +44,7 @@ def test_example_file_is_the_paper_sea_with_every_field_and_its_unit():
     ("[sea]\nspring = 3.0\n", r"sea.spring.*SEAParams field"),
     ('[sea]\nk_s = "stiff"\n', r"sea.k_s.*a number"),
     ("[drive]\nsupply_V = 3.0\n", r"drive.supply_V"),
+    ("[drive]\nwinding_lag = 1\n", r"drive.winding_lag = 1 .*true or false"),
     ("[motor]\nx = 1\n", r"\[motor\]"),
     ("[sea\n", r"valid TOML"),
 ])
