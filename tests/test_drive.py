@@ -110,6 +110,33 @@ def test_winding_lag_is_the_exact_first_order_response_of_the_winding():
     assert out[0] == 500.0                                               # the default: eq. 3, no lag
 
 
+def test_the_bench_with_the_winding_lag_follows_the_lti_loop_with_the_winding():
+    """The rig's 10 N step (PID, 2 kHz, paper's SEA) with winding_lag against the sampled LTI loop of
+    eq. 5 with the winding (design.plant.winding_force_tf) and without it. Measured here: RMS 0.044 %
+    of the step against 0.45 % (and 0.0086 / 0.15 % for the H-infinity 'paper' law)."""
+    import control
+
+    from seasim.design.laws import force_law
+    from seasim.design.plant import force_tf, winding_force_tf
+    from seasim.design.prediction import predict, sampled_force_loop
+    from seasim.rig.model import load_rig
+    from seasim.runtime import simulate
+
+    p, d, rate = PAPER_SEA, PAPER_DRIVE.replace(winding_lag=True), 2000.0
+    np.testing.assert_allclose(winding_force_tf(p, d.replace(inductance_H=0.0)).den[0][0] / p.k_s,
+                               force_tf(p).den[0][0], rtol=1e-12)           # L = 0: eq. 5
+    law = force_law("pid", None, rate, p)
+    n = int(0.15 * rate)
+    F = np.r_[np.zeros(10), np.full(n - 10, 10.0)]
+    dc = DriveController(law.runtime(1, np.array([p.f_max])), [d], [p], 1 / rate, ["sea"], n_log=n)
+    y = simulate(load_rig(p), dc, n / rate, rate, {"F_ref": F})["sea/F_l_N"]
+    rms = {}
+    for name, plant in (("with", winding_force_tf(p, d)), ("without", force_tf(p))):
+        pred = predict(sampled_force_loop(p, law.ss, 1, plant=control.ss(plant)), F)["F_l_N"][:len(y)]
+        rms[name] = 100 * np.sqrt(np.mean((y - pred) ** 2)) / 10.0
+    assert rms["with"] < 0.1 and rms["without"] > 4 * rms["with"], rms
+
+
 def test_current_mode_flags_only_commands_a_limit_narrows():
     """drive_limited marks the samples where the current or voltage limit narrowed the command, not the
     ulp of an unlimited command's round trip through the current (38.5 % of 1000 random commands were

@@ -95,7 +95,8 @@ def test_the_headline_a_rig_scenario_prints_is_in_its_metrics(name, tmp_path, ca
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert scenarios.headline_misses(name, metrics) == []
     printed = capsys.readouterr().out.splitlines()[1:]
-    assert printed[0].split(":")[0].strip() == scenarios.headline(metrics, scenarios.get(name).headline)[0].split(":")[0]
+    expected = scenarios.headline(metrics, scenarios.get(name).headline)
+    assert printed[:len(expected)] == ["  " + line for line in expected]
 
 
 class _Tty(io.StringIO):

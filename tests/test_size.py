@@ -53,7 +53,8 @@ def test_stance_shares_pass_the_load_smoothly_between_the_feet():
     left = np.array([stance_share(x) for x in s])
     right = np.array([stance_share((x + 0.5) % 1.0) for x in s])
     np.testing.assert_allclose(left + right, 1.0, atol=1e-12)
-    assert left[s >= STANCE_FRACTION].max() == 0.0 and left[(s > 0.1) & (s < 0.5)].min() == 1.0
+    ds = STANCE_FRACTION - 0.5                                     # each double support
+    assert left[s >= STANCE_FRACTION].max() == 0.0 and left[(s > ds) & (s < 0.5)].min() == 1.0
     slope = np.pi / (2 * (STANCE_FRACTION - 0.5))                  # the half cosine's steepest, per cycle
     assert np.abs(np.diff(left)).max() <= 1.0001 * slope * (s[1] - s[0])   # no jump (a step: 0.5 or 1)
 

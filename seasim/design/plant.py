@@ -29,13 +29,36 @@ import numpy as np
 from ..params import PAPER_SEA, SEAParams
 from .weights import Weights
 
-__all__ = ["force_tf", "force_frf", "sea_state_space", "paper_augmented_plant", "augw_plant"]
+__all__ = ["force_tf", "winding_force_tf", "force_frf", "sea_state_space", "paper_augmented_plant", "augw_plant"]
 
 
 def force_tf(p: SEAParams = PAPER_SEA) -> control.TransferFunction:
     """Eq. 5: F_l/F_m = 1 / (m_m/K_s s^2 + b_m/K_s s + 1) for the fixed load (x_l = 0)."""
     p.validate()
     return control.tf([1.0], [p.m_m / p.k_s, p.b_m / p.k_s, 1.0])
+
+
+def winding_force_tf(p: SEAParams, drive) -> control.TransferFunction:
+    """Eq. 5 with the motor winding's inductance: F_l over the voltage-mode command F_m.
+
+    In voltage mode the plant's ``b_m`` holds the electrical damping ``b_el`` (the back-EMF through
+    R). With the winding's ``L di/dt = u - R i - k_e v / c`` the force at the nut lags the command
+    and the back-EMF by ``tau = L / R``:
+    ``F_l / F_m = K_s / ((m_m s^2 + (b_m - b_el) s + K_s)(tau s + 1) + b_el s)``, which is
+    :func:`force_tf` for ``L = 0``.
+
+    Parameters
+    ----------
+    p : SEAParams
+        The SEA (fixed load).
+    drive : seasim.drive.DriveParams
+        Its drive in voltage mode (``inductance_H``, ``resistance_ohm``, ``b_electrical``).
+    """
+    p.validate()
+    tau = drive.inductance_H / drive.resistance_ohm
+    b_el = drive.b_electrical
+    den = np.polyadd(np.polymul([p.m_m, p.b_m - b_el, p.k_s], [tau, 1.0]), [b_el, 0.0])
+    return control.tf([p.k_s], den)
 
 
 def force_frf(p: SEAParams, w) -> np.ndarray:
