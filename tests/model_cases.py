@@ -1,0 +1,123 @@
+"""The compiled models whose arrays must not change when the model layer is rebuilt.
+
+Each case returns an ``MjModel``; :func:`fingerprint` hashes every numeric array of it (and the
+option struct) so that ``tests/data/model_fingerprints.json`` holds what today's builders compile.
+``python tests/model_cases.py`` rewrites that file (only when a change of the models is intended).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+REFERENCE = Path(__file__).parent / "data" / "model_fingerprints.json"
+DATA = Path(__file__).parent / "data" / "urdf"
+ERD = DATA / "example-robot-data" / "robots"
+
+SKIP = {"paths"}
+"""Arrays that hold where the files were (temporary folders), not what the model is."""
+
+
+def fingerprint(model: mujoco.MjModel) -> dict:
+    out = {}
+    for name in sorted(dir(model)):
+        if name.startswith("_") or name in SKIP:
+            continue
+        try:
+            val = getattr(model, name)
+        except Exception:  # noqa: BLE001 - a property MuJoCo cannot read for this model
+            continue
+        if isinstance(val, np.ndarray):
+            a = np.ascontiguousarray(val)
+            out[name] = [list(a.shape), str(a.dtype), hashlib.sha256(a.tobytes()).hexdigest()[:16]]
+    for name in sorted(dir(model.opt)):
+        if name.startswith("_"):
+            continue
+        val = getattr(model.opt, name)
+        if isinstance(val, (int, float, np.ndarray)):
+            a = np.ascontiguousarray(np.asarray(val, dtype=float))
+            out[f"opt.{name}"] = [list(a.shape), "float64", hashlib.sha256(a.tobytes()).hexdigest()[:16]]
+    return out
+
+
+def _rig(load: str, sea: str = "paper") -> mujoco.MjModel:
+    from seasim.drive.presets import resolve_sea
+    from seasim.rig.model import RigOptions, load_rig
+
+    return load_rig(resolve_sea(sea)[1], RigOptions(load=load))
+
+
+def _exo(person: bool, sea: str = "paper") -> mujoco.MjModel:
+    from seasim.drive.presets import resolve_sea
+    from seasim.exo import load_exo
+
+    return load_exo(person=person, sea=None if sea == "paper" else resolve_sea(sea)[1])[0]
+
+
+def _walk(sea: str) -> mujoco.MjModel:
+    from seasim.drive.presets import resolve_sea
+    from seasim.exo.walking.model import walking_model
+    from seasim.exo.walking.run import walking_exo
+    from seasim.exo.walking.steps import GaitParams
+
+    exo = walking_exo(resolve_sea(sea)[1] if sea != "paper" else None, GaitParams().pelvis_height)
+    return walking_model(exo)[0]
+
+
+IMPORTS = {
+    "lower_limb_exo": (DATA / "exoskeleton_description/urdf/exoskeleton.urdf", dict(sea=("knee_joint", "ankle_joint"))),
+    "bolt_biped": (ERD / "bolt_description/robots/bolt.urdf",
+                   dict(sea=("FL_KFE", "FR_KFE"), ranges={"FL_KFE": (-120, 0), "FR_KFE": (-120, 0)})),
+    "solo12_quadruped": (ERD / "solo_description/robots/solo12.urdf",
+                         dict(sea=("FL_KFE",), ranges={"FL_KFE": (-150, -30)}, base="free")),
+    "double_pendulum": (ERD / "double_pendulum_description/urdf/double_pendulum_continuous.urdf",
+                        dict(sea=("joint2",), ranges={"joint2": (-60, 60)})),
+    "panda_mimic": (ERD / "panda_description/urdf/panda_collision.urdf",
+                    dict(sea=("panda_joint4",), ranges={"panda_joint4": (-150, -30)})),
+    "simple_humanoid": (ERD / "simple_humanoid_description/urdf/simple_humanoid.urdf",
+                        dict(sea=("LLEG_HIP_P", "LLEG_KNEE", "LLEG_ANKLE_P", "RLEG_HIP_P", "RLEG_KNEE", "RLEG_ANKLE_P"),
+                             ranges={"LLEG_KNEE": (0, 110), "RLEG_KNEE": (0, 110)})),
+    "a1_quadruped": (ERD / "a1_description/urdf/a1.urdf", dict(sea=("FR_calf_joint",))),
+    "trifinger": (ERD / "finger_edu_description/robots/finger_edu.urdf",
+                  dict(sea=("finger_middle_to_lower_joint",), ranges={"finger_middle_to_lower_joint": (-60, 60)})),
+    "r2d2": (DATA / "urdf_tutorial/urdf/07-physics.urdf", dict(sea=("head_swivel",), ranges={"head_swivel": (-45, 45)})),
+}
+
+
+def _import(name: str) -> mujoco.MjModel:
+    from seasim.exo.importer import ImportOptions, import_urdf
+
+    urdf, kw = IMPORTS[name]
+    with tempfile.TemporaryDirectory() as d:
+        import_urdf(urdf, ImportOptions(**kw), Path(d) / "model", warn=lambda m: None)
+        return mujoco.MjModel.from_xml_path(str(Path(d) / "model" / "scene.xml"))
+
+
+CASES = {
+    "rig_fixed": lambda: _rig("fixed"),
+    "rig_free": lambda: _rig("free"),
+    "rig_free_gait": lambda: _rig("free", "gait"),
+    "exo_person": lambda: _exo(True),
+    "exo_alone": lambda: _exo(False),
+    "exo_person_gait": lambda: _exo(True, "gait"),
+    "exo_walk_paper": lambda: _walk("paper"),
+    "exo_walk_gait": lambda: _walk("gait"),
+    **{f"import_{n}": (lambda n=n: _import(n)) for n in IMPORTS},
+}
+
+
+def main() -> int:
+    ref = {"mujoco": mujoco.__version__, "models": {name: fingerprint(make()) for name, make in CASES.items()}}
+    REFERENCE.write_text(json.dumps(ref, indent=0, sort_keys=True) + "\n")
+    print(f"wrote {REFERENCE.name}: {len(ref['models'])} models")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
