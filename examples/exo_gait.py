@@ -31,8 +31,10 @@ def main(argv=None):
     for c in knee:
         print(f"  {c}: peak |F_l| = {np.max(np.abs(tr[c])):.1f} N")
     print("  joint angle RMS error, deg:", result.metrics["rms_error_deg"])
-    print(f"  peak cuff force {result.metrics['peak_cuff_force_N_max']:.1f} N, "
-          f"real-time factor {result.metrics['real_time_factor_with_controllers']:.2f}")
+    print(
+        f"  peak cuff force {result.metrics['peak_cuff_force_N_max']:.1f} N, "
+        f"real-time factor {result.metrics['real_time_factor_with_controllers']:.2f}"
+    )
     return result
 
 

@@ -25,8 +25,10 @@ def main(argv=None):
     if args.k_s is not None:
         sea = sea.replace(k_s=args.k_s).validate()
     r = measure_frf(sea)
-    print(f"K_s = {sea.k_s:g} N/m: max error {r.frf_max_err_db:.3f} dB, {r.frf_max_err_deg:.2f} deg "
-          f"up to {r.err_band_rad_s:g} rad/s; identified k = {r.k_identified_N_per_m:.1f} N/m")
+    print(
+        f"K_s = {sea.k_s:g} N/m: max error {r.frf_max_err_db:.3f} dB, {r.frf_max_err_deg:.2f} deg "
+        f"up to {r.err_band_rad_s:g} rad/s; identified k = {r.k_identified_N_per_m:.1f} N/m"
+    )
     return r
 
 

@@ -28,13 +28,13 @@ def main(argv=None):
     ap.add_argument("--out", type=Path, default=Path("out/example_rig"))
     args = ap.parse_args(argv)
 
-    sea, drive = load_sea_file(args.sea_params)                         # SEAParams, DriveParams
-    d = design("force", sea, "paper", rate_hz=10000)                    # H-infinity synthesis
+    sea, drive = load_sea_file(args.sea_params)  # SEAParams, DriveParams
+    d = design("force", sea, "paper", rate_hz=10000)  # H-infinity synthesis
     print(f"designed: order {d.order}, gamma {d.gamma:.3f}, {d.rate_hz:g} Hz")
     ctrl = save_controller(d, args.out / "force.json")
 
     options = ForceDisturbanceOptions(controller=ctrl, sea_params=args.sea_params, duration=args.duration)
-    result = run("force_disturbance", options, out=args.out)            # traces, metrics, figures
+    result = run("force_disturbance", options, out=args.out)  # traces, metrics, figures
     tr = result.traces["disturbance_hinf"]
     print("H-infinity peak error in the disturbance window:", f"{result.metrics['hinf']['peak_error_N']:.3f} N")
 

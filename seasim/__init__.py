@@ -12,8 +12,10 @@ import sys as _sys
 def _default_gl() -> str:
     import ctypes
 
-    for platform, libs in (("egl", ("libEGL.so.1", "libEGL.so")),
-                           ("osmesa", ("libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"))):
+    for platform, libs in (
+        ("egl", ("libEGL.so.1", "libEGL.so")),
+        ("osmesa", ("libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so")),
+    ):
         for lib in libs:
             try:
                 ctypes.CDLL(lib)
@@ -27,6 +29,7 @@ def _import_mujoco() -> str | None:
     """Import mujoco; on a GL failure re-import it with rendering disabled and return the reason."""
     try:
         import mujoco  # noqa: F401
+
         return None
     except Exception as exc:  # bad MUJOCO_GL value or its libraries missing
         reason = f"{type(exc).__name__}: {exc}"
@@ -46,8 +49,8 @@ if _sys.platform.startswith("linux") and not _os.environ.get("MUJOCO_GL"):
 _GL_ERROR = _import_mujoco()
 """Why MuJoCo could not load the OpenGL platform named by MUJOCO_GL (None: it could)."""
 
-from .errors import SeasimError, SimulationDiverged
-from .params import PAPER_SEA, SEAParams
+from .errors import SeasimError, SimulationDiverged  # noqa: E402 (after MUJOCO_GL is chosen)
+from .params import PAPER_SEA, SEAParams  # noqa: E402
 
 __all__ = ["SeasimError", "SimulationDiverged", "SEAParams", "PAPER_SEA", "__version__"]
 __version__ = "0.1.0"

@@ -24,8 +24,18 @@ from typing import Callable
 
 from .errors import SeasimError
 
-__all__ = ["atomic_path", "write_text", "write_bytes", "write_json", "check_target", "fsync_path", "read_limited",
-           "stale_temporaries", "TEMP_TAG", "make_out_folder"]
+__all__ = [
+    "atomic_path",
+    "write_text",
+    "write_bytes",
+    "write_json",
+    "check_target",
+    "fsync_path",
+    "read_limited",
+    "stale_temporaries",
+    "TEMP_TAG",
+    "make_out_folder",
+]
 
 TEMP_TAG = ".seasim-"
 """Marker in the names of temporary files (``.<name>.seasim-<pid>-<random><suffix>``)."""
@@ -33,8 +43,14 @@ TEMP_TAG = ".seasim-"
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 
-_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISLNK, "a symbolic link"), (stat.S_ISCHR, "a character device"),
-          (stat.S_ISBLK, "a block device"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISSOCK, "a socket"))
+_KINDS = (
+    (stat.S_ISDIR, "a directory"),
+    (stat.S_ISLNK, "a symbolic link"),
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISFIFO, "a FIFO"),
+    (stat.S_ISSOCK, "a socket"),
+)
 
 
 def _kind(mode: int) -> str:
@@ -58,8 +74,9 @@ def check_target(path: os.PathLike, field: str = "output file") -> Path:
     except OSError as exc:
         raise SeasimError(field, str(path), f"a writable path ({exc.strerror})") from None
     if not stat.S_ISREG(st.st_mode):
-        raise SeasimError(field, str(path), f"a regular file or a new name (it is {_kind(st.st_mode)}; "
-                          "seasim never replaces one)")
+        raise SeasimError(
+            field, str(path), f"a regular file or a new name (it is {_kind(st.st_mode)}; seasim never replaces one)"
+        )
     return path
 
 
@@ -113,9 +130,13 @@ def stale_temporaries(path: os.PathLike) -> list[Path]:
     for entry in entries:
         if not entry.name.startswith(prefix):
             continue
-        pid_text = entry.name[len(prefix):].split("-", 1)[0]
-        if pid_text.isdigit() and int(pid_text) != os.getpid() and not _pid_alive(int(pid_text)) \
-                and entry.is_file(follow_symlinks=False):
+        pid_text = entry.name[len(prefix) :].split("-", 1)[0]
+        if (
+            pid_text.isdigit()
+            and int(pid_text) != os.getpid()
+            and not _pid_alive(int(pid_text))
+            and entry.is_file(follow_symlinks=False)
+        ):
             stale.append(Path(entry.path))
     return stale
 
@@ -126,7 +147,7 @@ def fsync_path(path: os.PathLike, directory: bool = False) -> None:
     try:
         fd = os.open(path, flags)
     except OSError:
-        if directory:       # some file systems cannot open folders: the rename is then as durable as it gets
+        if directory:  # some file systems cannot open folders: the rename is then as durable as it gets
             return
         raise
     try:
@@ -142,15 +163,22 @@ def _make_parent(path: Path, field: str) -> None:
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise SeasimError(field, str(path), f"a path whose folder exists or can be made "
-                          f"({exc.strerror}: {exc.filename or path.parent})") from None
+        raise SeasimError(
+            field,
+            str(path),
+            f"a path whose folder exists or can be made ({exc.strerror}: {exc.filename or path.parent})",
+        ) from None
     if not path.parent.is_dir():
         raise SeasimError(field, str(path), f"a path whose folder is a directory ({path.parent} is not)")
 
 
 @contextmanager
-def atomic_path(path: os.PathLike, suffix: str | None = None, verify: Callable[[Path], None] | None = None,
-                field: str = "output file"):
+def atomic_path(
+    path: os.PathLike,
+    suffix: str | None = None,
+    verify: Callable[[Path], None] | None = None,
+    field: str = "output file",
+):
     """Yield a temporary path next to ``path``; rename it onto ``path`` if the block succeeds.
 
     Parameters
@@ -184,8 +212,8 @@ def atomic_path(path: os.PathLike, suffix: str | None = None, verify: Callable[[
         fsync_path(tmp)
         if verify is not None:
             verify(Path(tmp))
-        os.chmod(tmp, 0o666 & ~_UMASK)      # mkstemp makes 0600; give the file the usual mode
-        check_target(path, field)          # it may have become something else while we wrote
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file the usual mode
+        check_target(path, field)  # it may have become something else while we wrote
         os.replace(tmp, path)
         fsync_path(path.parent, directory=True)
     except BaseException as exc:
@@ -193,9 +221,10 @@ def atomic_path(path: os.PathLike, suffix: str | None = None, verify: Callable[[
             os.unlink(tmp)
         except OSError:
             pass
-        if isinstance(exc, OSError):      # full disk, file too large, I/O error: name the final path
-            raise SeasimError(field, str(path), f"a path that can be written completely "
-                              f"({exc.strerror or exc})") from exc
+        if isinstance(exc, OSError):  # full disk, file too large, I/O error: name the final path
+            raise SeasimError(
+                field, str(path), f"a path that can be written completely ({exc.strerror or exc})"
+            ) from exc
         raise
 
 

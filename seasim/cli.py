@@ -25,22 +25,54 @@ import argparse
 import importlib
 import sys
 
-from .errors import (EXIT_DIVERGED, EXIT_INTERRUPTED, EXIT_TERMINATED, EXIT_USER_ERROR, OneLineParser,
-                     Terminated, guarded as _guarded)
+from .errors import (
+    EXIT_DIVERGED,
+    EXIT_INTERRUPTED,
+    EXIT_TERMINATED,
+    EXIT_USER_ERROR,
+    OneLineParser,
+    Terminated,
+)
+from .errors import guarded as _guarded
 from .runtime.mjlog import log_into
 
-__all__ = ["main", "build_parser", "guarded", "Terminated", "OneLineParser", "COMMANDS", "EXIT_USER_ERROR", "EXIT_DIVERGED", "EXIT_INTERRUPTED",
-           "EXIT_TERMINATED"]
+__all__ = [
+    "main",
+    "build_parser",
+    "guarded",
+    "Terminated",
+    "OneLineParser",
+    "COMMANDS",
+    "EXIT_USER_ERROR",
+    "EXIT_DIVERGED",
+    "EXIT_INTERRUPTED",
+    "EXIT_TERMINATED",
+]
 
-COMMANDS = ("list", "run", "validate", "design", "robust", "size", "reproduce", "bench", "sweep", "import-urdf",
-            "export-c", "compare")
+COMMANDS = (
+    "list",
+    "run",
+    "validate",
+    "design",
+    "robust",
+    "size",
+    "reproduce",
+    "bench",
+    "sweep",
+    "import-urdf",
+    "export-c",
+    "compare",
+)
 """Subcommand modules in :mod:`seasim.commands`, in the order ``--help`` lists them."""
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every subcommand (a missing command module is an import error, not a gap)."""
-    parser = OneLineParser(prog="seasim", description="MuJoCo simulation of series elastic actuators "
-                           "under robust H-infinity force and impedance control.")
+    parser = OneLineParser(
+        prog="seasim",
+        description="MuJoCo simulation of series elastic actuators "
+        "under robust H-infinity force and impedance control.",
+    )
     parser.add_argument("--debug", action="store_true", help="show tracebacks for errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=OneLineParser)
     sub.required = True

@@ -16,8 +16,20 @@ import threading
 from contextlib import contextmanager
 from typing import Callable
 
-__all__ = ["PicklableError", "SeasimError", "SimulationDiverged", "check", "short_repr", "guarded", "Terminated",
-           "OneLineParser", "EXIT_USER_ERROR", "EXIT_DIVERGED", "EXIT_INTERRUPTED", "EXIT_TERMINATED"]
+__all__ = [
+    "PicklableError",
+    "SeasimError",
+    "SimulationDiverged",
+    "check",
+    "short_repr",
+    "guarded",
+    "Terminated",
+    "OneLineParser",
+    "EXIT_USER_ERROR",
+    "EXIT_DIVERGED",
+    "EXIT_INTERRUPTED",
+    "EXIT_TERMINATED",
+]
 
 MAX_VALUE_CHARS = 200
 """Longest ``repr`` of a bad value quoted in a message (longer ones are cut, keeping the message one line)."""
@@ -97,8 +109,16 @@ class SimulationDiverged(PicklableError, RuntimeError):
         Simulated time of ``last_state``, s.
     """
 
-    def __init__(self, message: str, time: float, trace=None, sea: str | None = None,
-                 quantity: str | None = None, last_state=None, last_good_time: float | None = None):
+    def __init__(
+        self,
+        message: str,
+        time: float,
+        trace=None,
+        sea: str | None = None,
+        quantity: str | None = None,
+        last_state=None,
+        last_good_time: float | None = None,
+    ):
         self.time = time
         self.trace = trace
         self.sea = sea
@@ -111,8 +131,13 @@ class SimulationDiverged(PicklableError, RuntimeError):
 
     def diagnosis(self) -> dict:
         """The diagnosis as a JSON-ready dict (time, SEA, quantity, message, last good time)."""
-        return {"time_s": float(self.time), "sea": self.sea, "quantity": self.quantity,
-                "message": str(self), "last_good_time_s": self.last_good_time}
+        return {
+            "time_s": float(self.time),
+            "sea": self.sea,
+            "quantity": self.quantity,
+            "message": str(self),
+            "last_good_time_s": self.last_good_time,
+        }
 
 
 def check(ok: bool, field: str, value: object, allowed: str) -> None:
@@ -183,7 +208,7 @@ def _silence_stdout() -> None:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, fd)
         os.close(devnull)
-    except (OSError, ValueError, AttributeError):   # io.UnsupportedOperation is both: captured streams
+    except (OSError, ValueError, AttributeError):  # io.UnsupportedOperation is both: captured streams
         pass
 
 
@@ -191,8 +216,11 @@ def _os_error_line(exc: OSError) -> str:
     reason = exc.strerror or str(exc) or type(exc).__name__
     names = [str(n) for n in (exc.filename, getattr(exc, "filename2", None)) if n is not None]
     if not names:
-        if isinstance(exc, (BrokenPipeError, _StdoutError)) or exc.errno in (errno.EPIPE, errno.ENOSPC) \
-                or _stdout_failed():
+        if (
+            isinstance(exc, (BrokenPipeError, _StdoutError))
+            or exc.errno in (errno.EPIPE, errno.ENOSPC)
+            or _stdout_failed()
+        ):
             _silence_stdout()
             names = ["standard output"]
             if exc.errno == errno.EPIPE:
@@ -253,12 +281,16 @@ def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
         if debug:
             raise
         what = " ".join(str(exc).split())[:160] or "out of memory"
-        _say(f"seasim: error: memory = {what!r} is invalid: allowed options whose work fits in memory "
-             "(lower a rate, duration, count or size)")
+        _say(
+            f"seasim: error: memory = {what!r} is invalid: allowed options whose work fits in memory "
+            "(lower a rate, duration, count or size)"
+        )
         return EXIT_USER_ERROR
     except RecursionError:
         if debug:
             raise
-        _say("seasim: error: input = <nested too deeply> is invalid: allowed input nested at most a few "
-             "hundred levels deep")
+        _say(
+            "seasim: error: input = <nested too deeply> is invalid: allowed input nested at most a few "
+            "hundred levels deep"
+        )
         return EXIT_USER_ERROR

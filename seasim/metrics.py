@@ -17,8 +17,13 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, settle_band: float
     y = np.asarray(y, float) / target
     finite = bool(np.all(np.isfinite(y)))
     if not finite:
-        return {"rise_time_s": float("nan"), "overshoot_pct": float("nan"), "settling_time_s": float("nan"),
-                "final_value": float("nan"), "stable": False}
+        return {
+            "rise_time_s": float("nan"),
+            "overshoot_pct": float("nan"),
+            "settling_time_s": float("nan"),
+            "final_value": float("nan"),
+            "stable": False,
+        }
 
     def first(cond):
         idx = np.flatnonzero(cond)
@@ -33,10 +38,15 @@ def step_metrics(t: np.ndarray, y: np.ndarray, target: float, settle_band: float
         settling = float("nan")
     else:
         settling = float(t[outside[-1] + 1] - t[0])
-    tail = y[len(y) * 3 // 4:]
+    tail = y[len(y) * 3 // 4 :]
     stable = bool(np.abs(tail).max() < 10 and np.ptp(tail) < 1.0)
-    return {"rise_time_s": rise, "overshoot_pct": overshoot, "settling_time_s": settling,
-            "final_value": float(y[-1] * target), "stable": stable}
+    return {
+        "rise_time_s": rise,
+        "overshoot_pct": overshoot,
+        "settling_time_s": settling,
+        "final_value": float(y[-1] * target),
+        "stable": stable,
+    }
 
 
 def rms(x: np.ndarray) -> float:

@@ -107,20 +107,27 @@ class SEAParams:
 
         Returns ``self`` so that ``SEAParams(...).validate()`` can be chained.
         """
-        positive = ("m_m", "k_s", "b_m", "f_max", "lead_m", "nut_mass", "ee_mass",
-                    "spring_travel", "nut_travel")
+        positive = ("m_m", "k_s", "b_m", "f_max", "lead_m", "nut_mass", "ee_mass", "spring_travel", "nut_travel")
         for name in dataclasses.fields(self):
             value = getattr(self, name.name)
-            check(isinstance(value, (int, float)) and not isinstance(value, bool)
-                  and math.isfinite(value), f"SEAParams.{name.name}", value, "a finite number")
+            check(
+                isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value),
+                f"SEAParams.{name.name}",
+                value,
+                "a finite number",
+            )
         for name in positive:
             value = getattr(self, name)
             check(value > 0, f"SEAParams.{name}", value, "a number > 0")
         for name in ("load_mass", "env_stiffness", "env_damping"):
             value = getattr(self, name)
             check(value >= 0, f"SEAParams.{name}", value, "a number >= 0")
-        check(self.nut_mass < self.m_m, "SEAParams.nut_mass", self.nut_mass,
-              f"a number below m_m = {self.m_m} kg (the rotor must carry the rest of the reflected mass)")
+        check(
+            self.nut_mass < self.m_m,
+            "SEAParams.nut_mass",
+            self.nut_mass,
+            f"a number below m_m = {self.m_m} kg (the rotor must carry the rest of the reflected mass)",
+        )
         check(self.lead_m < 0.1, "SEAParams.lead_m", self.lead_m, "a ball-screw lead below 0.1 m/rev")
         return self
 
@@ -133,8 +140,7 @@ class SEAParams:
 
         The nut mass keeps its share of m_m so that the rotor inertia stays positive.
         """
-        return self.replace(m_m=self.m_m * m, b_m=self.b_m * b, k_s=self.k_s * k,
-                            nut_mass=self.nut_mass * m)
+        return self.replace(m_m=self.m_m * m, b_m=self.b_m * b, k_s=self.k_s * k, nut_mass=self.nut_mass * m)
 
     def to_dict(self) -> dict:
         """Plain dict of the fields (for JSON files and reports)."""

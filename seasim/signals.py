@@ -19,8 +19,15 @@ import numpy as np
 
 from .errors import check
 
-__all__ = ["GaussianSine", "PAPER_DISTURBANCE", "gaussian_sine", "trapezoid", "PAPER_FORCE_TRAPEZOID",
-           "multisine", "harmonic_grid"]
+__all__ = [
+    "GaussianSine",
+    "PAPER_DISTURBANCE",
+    "gaussian_sine",
+    "trapezoid",
+    "PAPER_FORCE_TRAPEZOID",
+    "multisine",
+    "harmonic_grid",
+]
 
 
 @dataclass(frozen=True)
@@ -71,15 +78,15 @@ def trapezoid(t: np.ndarray, corners) -> np.ndarray:
     return np.interp(np.asarray(t, float), ct, cv)
 
 
-PAPER_FORCE_TRAPEZOID = ((0.0, 0.0), (1.0, 10.0), (4.0, 10.0), (6.0, -10.0), (9.0, -10.0), (10.0, 0.0),
-                         (12.0, 0.0))
+PAPER_FORCE_TRAPEZOID = ((0.0, 0.0), (1.0, 10.0), (4.0, 10.0), (6.0, -10.0), (9.0, -10.0), (10.0, 0.0), (12.0, 0.0))
 """Force reference, (s, N): 0 -> 10 N in 1 s, 3 s at 10 N, -> -10 N in 2 s, 3 s at -10 N, -> 0 in 1 s."""
 
 
 def harmonic_grid(n: int, w0: float, w_min: float, w_max: float) -> np.ndarray:
     """``n`` distinct, roughly log-spaced integer multiples of ``w0`` in [w_min, w_max], rad/s."""
-    check(n >= 2 and 0 < w_min < w_max and w0 > 0, "frequency grid", (n, w0, w_min, w_max),
-          "n >= 2 and 0 < w_min < w_max")
+    check(
+        n >= 2 and 0 < w_min < w_max and w0 > 0, "frequency grid", (n, w0, w_min, w_max), "n >= 2 and 0 < w_min < w_max"
+    )
     extra = 0
     while True:
         k = np.unique(np.round(np.geomspace(w_min, w_max, n + extra) / w0).astype(int))

@@ -106,7 +106,9 @@ def _arrow(field: str, path):
         import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError:
-        raise SeasimError(field, str(path), "a .npz or .csv name (Parquet needs pyarrow: pip install pyarrow)") from None
+        raise SeasimError(
+            field, str(path), "a .npz or .csv name (Parquet needs pyarrow: pip install pyarrow)"
+        ) from None
     return pa, pq
 
 

@@ -16,8 +16,14 @@ def run_cli(*args, cwd=None, env=None, timeout=300):
     """Run ``python -m seasim.cli ARGS`` in a subprocess; returns CompletedProcess (text)."""
     e = dict(os.environ)
     e.update(env or {})
-    return subprocess.run([sys.executable, "-m", "seasim.cli", *map(str, args)], capture_output=True,
-                          text=True, cwd=cwd or ROOT, env=e, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "seasim.cli", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd or ROOT,
+        env=e,
+        timeout=timeout,
+    )
 
 
 @pytest.fixture

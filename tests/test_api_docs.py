@@ -15,7 +15,8 @@ def test_api_doc_blocks_run(tmp_path):
     script = tmp_path / "api_doc.py"
     script.write_text("\n".join(blocks))
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    proc = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True,
-                          timeout=300, env=env)
+    proc = subprocess.run(
+        [sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, timeout=300, env=env
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert (tmp_path / "out" / "api_rig" / "my_plot.pdf").read_bytes()[:4] == b"%PDF"

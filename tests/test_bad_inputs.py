@@ -25,7 +25,7 @@ FILES = {
     "malformed.urdf": "<robot name='r'><link name='a'>",
     "not_robot.urdf": "<sdf/>",
     "dangling.urdf": URDF_OK_HEAD + '<joint name="j" type="revolute"><parent link="a"/><child link="zz"/>'
-                     '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
+    '<axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>',
     "bad_type.urdf": URDF_OK_HEAD + '<joint name="j" type="wobbly"><parent link="a"/><child link="b"/></joint></robot>',
 }
 
@@ -97,7 +97,7 @@ def files(tmp_path_factory):
 def _call(argv):
     try:
         return cli.main(argv)
-    except SystemExit as exc:            # argparse usage errors
+    except SystemExit as exc:  # argparse usage errors
         return exc.code
 
 
@@ -118,7 +118,7 @@ def test_bad_input_ends_in_one_line_and_exit_2(argv, expected, files, capsys, tm
     msg = lines[-1] if not lines[-1].endswith(":") else err
     for part in expected:
         assert part in msg, (part, err)
-    if not any(x in err for x in ("invalid choice", "invalid int", "required")):   # ours, not argparse's
+    if not any(x in err for x in ("invalid choice", "invalid int", "required")):  # ours, not argparse's
         assert len(lines) == 1 and "is invalid: allowed" in msg, err
 
 

@@ -17,12 +17,11 @@ import time
 from pathlib import Path
 
 import pytest
+from bad_inputs_sweep_specs import OK_SPEC, SPEC_FIELDS, SPECS
+from conftest import ROOT
 
 from seasim import cli
 from seasim.atomic import TEMP_TAG
-
-from conftest import ROOT
-from bad_inputs_sweep_specs import OK_SPEC, SPEC_FIELDS, SPECS
 
 # (argv, words the line must contain, exit code); {d}: the folder of SPECS and special files
 SWEEP_ROWS = [(["sweep", "{d}/" + name], [SPEC_FIELDS[name]], 2) for name in SPECS]
@@ -138,7 +137,7 @@ OUTPUT_ROWS = [
     (["run", "--bogus"], ["unrecognized arguments", "--bogus"], 2),
 ]
 
-CONTROLLER_FILES = {       # name -> change to a valid controller file (a dict -> dict function), or raw bytes
+CONTROLLER_FILES = {  # name -> change to a valid controller file (a dict -> dict function), or raw bytes
     "not_json.json": b"{ not json",
     "binary.json": bytes(range(256)),
     "empty.json": b"",
@@ -153,7 +152,7 @@ CONTROLLER_FILES = {       # name -> change to a valid controller file (a dict -
     "missing_params.json": lambda d: d.pop("params"),
     "A_string.json": lambda d: d["runtime"].__setitem__("A", "eye"),
     "A_wrong_shape.json": lambda d: d["runtime"].__setitem__("A", [[1.0]]),
-    "n_huge.json": lambda d: d["runtime"].__setitem__("n", 10 ** 9),
+    "n_huge.json": lambda d: d["runtime"].__setitem__("n", 10**9),
     "n_negative.json": lambda d: d["runtime"].__setitem__("n", -1),
     "n_bool.json": lambda d: d["runtime"].__setitem__("n", True),
     "runtime_list.json": lambda d: d.__setitem__("runtime", [1, 2]),
@@ -166,8 +165,9 @@ CONTROLLER_FILES = {       # name -> change to a valid controller file (a dict -
     "version_bad.json": lambda d: d.__setitem__("version", 99),
     "format_bad.json": lambda d: d.__setitem__("format", "matlab"),
     "params_str.json": lambda d: d.__setitem__("params", "paper"),
-    "destabilising.json": lambda d: [row.__setitem__(i, -50 * v) for row in d["runtime"]["D"]
-                                     for i, v in enumerate(row)],
+    "destabilising.json": lambda d: [
+        row.__setitem__(i, -50 * v) for row in d["runtime"]["D"] for i, v in enumerate(row)
+    ],
 }
 
 
@@ -258,13 +258,13 @@ def _check(d: Path, before: dict, rc, err: str, words, code, seconds):
     for w in words:
         assert w in lines[0], (w, lines[0])
     after = _snapshot(d)
-    for path, (mode, size, mtime) in before.items():       # nothing replaced, nothing changed
+    for path, (mode, size, mtime) in before.items():  # nothing replaced, nothing changed
         assert path in after and after[path][0] == mode, path
         if not path.endswith("rows.jsonl"):
             assert after[path] == (mode, size, mtime), path
     new = [p for p in after if p not in before]
     assert not [p for p in new if TEMP_TAG in p], new
-    assert all(os.path.isdir(d / p) for p in new), new     # folders may be made, no file under a final name
+    assert all(os.path.isdir(d / p) for p in new), new  # folders may be made, no file under a final name
     assert (d / "real.txt").read_text() == "keep"
     assert seconds < 30
 
@@ -272,7 +272,7 @@ def _check(d: Path, before: dict, rc, err: str, words, code, seconds):
 def _call(argv):
     try:
         return cli.main(argv)
-    except SystemExit as exc:                               # argparse usage errors
+    except SystemExit as exc:  # argparse usage errors
         return exc.code
 
 
@@ -341,12 +341,19 @@ SUBPROCESS_ROWS = [
 
 def test_file_too_large_is_one_line_naming_the_path(battery, tmp_path):
     out = tmp_path / "big.json"
-    res = subprocess.run(f"ulimit -f 1; exec {sys.executable} -m seasim.cli design force --out {out}", shell=True,
-                         capture_output=True, text=True, cwd=tmp_path, timeout=120,
-                         env={**os.environ, "PYTHONPATH": str(ROOT)})
+    res = subprocess.run(
+        f"ulimit -f 1; exec {sys.executable} -m seasim.cli design force --out {out}",
+        shell=True,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
     lines = _stderr_lines(res.stderr)
-    assert res.returncode == 2 and len(lines) == 1 and "big.json" in lines[0] and "File too large" in lines[0], \
+    assert res.returncode == 2 and len(lines) == 1 and "big.json" in lines[0] and "File too large" in lines[0], (
         res.stderr
+    )
     assert not out.exists() and not list(tmp_path.glob(f".big.json{TEMP_TAG}*"))
 
 
@@ -355,7 +362,13 @@ def test_bad_input_end_to_end(argv, words, battery, tmp_path):
     argv = [a.replace("{d}", str(battery)) for a in argv]
     before = _snapshot(battery)
     t = time.monotonic()
-    res = subprocess.run([sys.executable, "-m", "seasim.cli", *argv], capture_output=True, text=True, cwd=tmp_path,
-                         timeout=60, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    res = subprocess.run(
+        [sys.executable, "-m", "seasim.cli", *argv],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=60,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
     _check(battery, before, res.returncode, res.stderr, words, 2, time.monotonic() - t)
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()

@@ -5,14 +5,14 @@ No timing assertions: the speed targets are checked by ``seasim bench`` on a qui
 
 import json
 
-import seasim  # noqa: F401  (first: it picks MUJOCO_GL before mujoco is imported)
 import mujoco
 import numpy as np
 import pytest
 
-from seasim.rig.model import RigOptions, load_rig
-from seasim.perf import KEYS, TARGETS
+import seasim  # noqa: F401  (first: it picks MUJOCO_GL before mujoco is imported)
 from seasim.controllers.pid import PIDController, pid_runtime_ss
+from seasim.perf import KEYS, TARGETS
+from seasim.rig.model import RigOptions, load_rig
 from seasim.runtime import ControlLoop, LinearController, SEAChannels, simulate
 
 
@@ -25,10 +25,18 @@ def test_bench_json_quick_prints_every_key(cli):
         value = report[key]
         # a figure, or null with a note saying why
         assert (isinstance(value, float) and np.isfinite(value) and value > 0) or (
-            value is None and any(key.split("_")[0] in note for note in report["notes"])), (key, value)
-    for key in ("bench_step_us", "bench_step_ctrl_us", "bench_overhead_ratio", "ctrl_update_us_1",
-                "sweep_runs_per_s_1", "sweep_runs_per_s_2", "sweep_efficiency_2"):
-        assert report[key] is not None, key          # these need nothing seasim lacks
+            value is None and any(key.split("_")[0] in note for note in report["notes"])
+        ), (key, value)
+    for key in (
+        "bench_step_us",
+        "bench_step_ctrl_us",
+        "bench_overhead_ratio",
+        "ctrl_update_us_1",
+        "sweep_runs_per_s_1",
+        "sweep_runs_per_s_2",
+        "sweep_efficiency_2",
+    ):
+        assert report[key] is not None, key  # these need nothing seasim lacks
     assert set(report["targets"]) == set(TARGETS)
     assert report["quick"] is True
     # the bench measured the H-infinity law, not a stand-in
@@ -65,12 +73,20 @@ def _always_on(m, controller, n_steps, rate, refs, delay=1, n_log=None, forward=
     """The reference semantics: the callback installed for every mj_step, one step at a time."""
     d = mujoco.MjData(m)
     sps = round(1 / (rate * m.opt.timestep))
-    loop = ControlLoop(m, d, controller, SEAChannels.from_model(m), rate, refs, delay_samples=delay,
-                       n_log=n_steps // sps if n_log is None else n_log)
+    loop = ControlLoop(
+        m,
+        d,
+        controller,
+        SEAChannels.from_model(m),
+        rate,
+        refs,
+        delay_samples=delay,
+        n_log=n_steps // sps if n_log is None else n_log,
+    )
     with loop:
         for _ in range(n_steps):
             if forward:
-                mujoco.mj_forward(m, d)          # a renderer: never advances the controller
+                mujoco.mj_forward(m, d)  # a renderer: never advances the controller
             mujoco.mj_step(m, d)
     return loop, d
 
@@ -80,7 +96,7 @@ def _always_on(m, controller, n_steps, rate, refs, delay=1, n_log=None, forward=
 def test_decimated_stepping_equals_the_callback_on_every_step(integrator, delay):
     m = load_rig(opts=RigOptions(integrator=integrator))
     rate, n = 2000.0, 600
-    ref = {"F_ref": np.concatenate([np.zeros(20), np.full(100, 300.0)])}     # saturates the motor
+    ref = {"F_ref": np.concatenate([np.zeros(20), np.full(100, 300.0)])}  # saturates the motor
     a = simulate(m, PIDController(1, 1 / rate, 2600.0), n * m.opt.timestep, rate, ref, delay_samples=delay)
     loop, _ = _always_on(m, PIDController(1, 1 / rate, 2600.0), n, rate, ref, delay)
     b = loop.trace()
@@ -95,17 +111,22 @@ def test_fused_controllers_equal_the_generic_path(integrator):
     m = load_rig(opts=RigOptions(integrator=integrator))
     rate = 2000.0
     ref = {"F_ref": np.concatenate([np.zeros(10), np.full(300, 300.0), np.full(300, -20.0)])}
-    pairs = [(PIDController(1, 1 / rate, 2600.0), GenericPID(1, 1 / rate, 2600.0)),
-             (LinearController(pid_runtime_ss(dt=1 / rate), ("F_ref", "F_l")),
-              GenericLinear(pid_runtime_ss(dt=1 / rate), ("F_ref", "F_l")))]
+    pairs = [
+        (PIDController(1, 1 / rate, 2600.0), GenericPID(1, 1 / rate, 2600.0)),
+        (
+            LinearController(pid_runtime_ss(dt=1 / rate), ("F_ref", "F_l")),
+            GenericLinear(pid_runtime_ss(dt=1 / rate), ("F_ref", "F_l")),
+        ),
+    ]
     for fused, generic in pairs:
         assert fused.linear_core() is not None and generic.linear_core() is None
         a = simulate(m, fused, 0.3, rate, ref, log_states=True)
         b = simulate(m, generic, 0.3, rate, ref, log_states=True)
         assert a.columns.keys() == b.columns.keys()
         for name in a.columns:
-            np.testing.assert_allclose(a[name], b[name], rtol=1e-9, atol=1e-9 * max(1.0, np.abs(b[name]).max()),
-                                       err_msg=name)
+            np.testing.assert_allclose(
+                a[name], b[name], rtol=1e-9, atol=1e-9 * max(1.0, np.abs(b[name]).max()), err_msg=name
+            )
         # the controller object holds the loop's final state
         np.testing.assert_allclose(fused.x, generic.x, rtol=1e-9, atol=1e-6)
 
@@ -136,7 +157,7 @@ def test_renderer_forward_calls_and_other_data_never_advance_the_loop():
             loop.step(50)
             for _ in range(2):
                 mujoco.mj_forward(m, d)
-            mujoco.mj_step(m, other, 3)           # another simulation in the same process
+            mujoco.mj_step(m, other, 3)  # another simulation in the same process
     # the forward calls at t = 0.1 s are the first callback at sample 200 (the committed state),
     # which the next mj_step would otherwise have run: one more update, the same 200 before it
     assert plain.updates == 200 and loop.updates == 201
@@ -157,6 +178,7 @@ def test_six_sea_loop_updates_every_sea_in_one_step():
     fused = simulate(m, PIDController(ch.n, 1 / rate, ch.f_max), 0.05, rate, refs, channels=ch)
     generic = simulate(m, GenericPID(ch.n, 1 / rate, ch.f_max), 0.05, rate, refs, channels=ch)
     for name in generic.columns:
-        np.testing.assert_allclose(fused[name], generic[name], rtol=1e-9,
-                                   atol=1e-9 * max(1.0, np.abs(generic[name]).max()), err_msg=name)
+        np.testing.assert_allclose(
+            fused[name], generic[name], rtol=1e-9, atol=1e-9 * max(1.0, np.abs(generic[name]).max()), err_msg=name
+        )
     assert len({round(fused[f"{s}/F_ref_N"][-1], 6) for s in ch.names}) == ch.n

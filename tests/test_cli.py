@@ -21,11 +21,16 @@ def test_unknown_scenario_exits_2_with_the_list(cli):
     assert len(r.stderr.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("args, field", [(["run", "pid_step", "--step", "0"], "--step"),
-                                         (["run", "pid_step", "--rate", "3000"], "rate_hz"),
-                                         (["run", "pid_step", "--integrator", "leapfrog"], "integrator"),
-                                         (["run", "pid_step", "--bogus"], "unrecognized"),
-                                         (["validate", "--timestep", "1"], "timestep")])
+@pytest.mark.parametrize(
+    "args, field",
+    [
+        (["run", "pid_step", "--step", "0"], "--step"),
+        (["run", "pid_step", "--rate", "3000"], "rate_hz"),
+        (["run", "pid_step", "--integrator", "leapfrog"], "integrator"),
+        (["run", "pid_step", "--bogus"], "unrecognized"),
+        (["validate", "--timestep", "1"], "timestep"),
+    ],
+)
 def test_bad_options_exit_2(cli, tmp_path, args, field):
     r = cli(*args, "--out", tmp_path) if args[0] == "run" else cli(*args)
     assert r.returncode == 2, r.stderr
@@ -39,7 +44,7 @@ def test_pid_step_writes_trace_plot_and_agrees_with_lti(cli, tmp_path):
     assert tr.complete and "sea/F_l_N" in tr.columns and "t_s" in tr.columns
     assert (tmp_path / "pid_step.png").stat().st_size > 10_000
     metrics = json.loads((tmp_path / "metrics.json").read_text())
-    assert metrics["agreement_rms_pct_of_step"] <= 2.0          # acceptance: <= 2 % of the step
+    assert metrics["agreement_rms_pct_of_step"] <= 2.0  # acceptance: <= 2 % of the step
     assert np.isfinite(metrics["rise_time_s"])
 
 
@@ -49,8 +54,20 @@ def test_scenario_script_runs(tmp_path):
 
     from conftest import ROOT
 
-    r = subprocess.run([sys.executable, str(ROOT / "scenarios" / "pid_step.py"), "--out", str(tmp_path),
-                        "--duration", "0.2", "--trace-format", "csv"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "scenarios" / "pid_step.py"),
+            "--out",
+            str(tmp_path),
+            "--duration",
+            "0.2",
+            "--trace-format",
+            "csv",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert load_trace(tmp_path / "pid_step.csv").complete
 
@@ -59,8 +76,15 @@ def test_validate_json_keys(cli):
     r = cli("validate", "--json")
     assert r.returncode == 0, r.stderr
     report = json.loads(r.stdout)
-    for key in ("frf_max_err_db", "frf_max_err_deg", "m_identified_kg", "b_identified_Ns_per_m",
-                "k_identified_N_per_m", "timestep_s", "integrator"):
+    for key in (
+        "frf_max_err_db",
+        "frf_max_err_deg",
+        "m_identified_kg",
+        "b_identified_Ns_per_m",
+        "k_identified_N_per_m",
+        "timestep_s",
+        "integrator",
+    ):
         assert key in report
     assert report["passed"] and len(report["frequencies_rad_s"]) >= 20
     assert report["frequencies_rad_s"][0] == 1.0 and report["frequencies_rad_s"][-1] == 1000.0

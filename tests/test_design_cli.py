@@ -6,8 +6,18 @@ import pytest
 
 from seasim.cli import main
 
-KEYS = ("gamma", "order", "order_reduced", "rate_hz", "hinf_norm_S", "hinf_norm_KS", "weights_met",
-        "bandwidth_rad_s", "gain_margin_db", "phase_margin_deg")
+KEYS = (
+    "gamma",
+    "order",
+    "order_reduced",
+    "rate_hz",
+    "hinf_norm_S",
+    "hinf_norm_KS",
+    "weights_met",
+    "bandwidth_rad_s",
+    "gain_margin_db",
+    "phase_margin_deg",
+)
 
 
 @pytest.mark.parametrize("kind,weights", [("force", "paper"), ("impedance", "tuned")])
@@ -36,8 +46,8 @@ def test_force_report_numbers_paper_weights(capsys):
     assert r["weights_met"] is True and r["corners_all_stable"] is True
     c = r["paper_claims"]
     assert c["weights_met_figure7"]["holds"]
-    assert not c["higher_bandwidth_than_pid"]["holds"]          # 69 vs 155 rad/s
-    assert not c["better_disturbance_rejection"]["holds"]       # 1.46 N vs 0.098 N
+    assert not c["higher_bandwidth_than_pid"]["holds"]  # 69 vs 155 rad/s
+    assert not c["better_disturbance_rejection"]["holds"]  # 1.46 N vs 0.098 N
     assert not c["faster_step_under_uncertainty"]["holds"]
     assert r["implementation"]["min_rate_hz"] == 2500 and r["implementation"]["min_order"] == 3
 

@@ -42,10 +42,15 @@ def _write(tmp_path, data):
     return p
 
 
-@pytest.mark.parametrize("change,field", [
-    ({"version": 99}, "version"), ({"format": "other"}, "format"), ({"kind": "position"}, "kind"),
-    ({"rate_hz": -1}, "rate_hz"),
-])
+@pytest.mark.parametrize(
+    "change,field",
+    [
+        ({"version": 99}, "version"),
+        ({"format": "other"}, "format"),
+        ({"kind": "position"}, "kind"),
+        ({"rate_hz": -1}, "rate_hz"),
+    ],
+)
 def test_bad_files_raise_our_error(design, tmp_path, change, field):
     data = design_to_dict(design)
     data.update(change)

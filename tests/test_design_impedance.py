@@ -10,8 +10,16 @@ import pytest
 
 from seasim.design.analysis import is_stable
 from seasim.design.impedance import (
-    PAPER_IMPEDANCE, TUNED_IMPEDANCE, ImpedanceSpec, free_load_plant, impedance_analysis,
-    impedance_augmented_plant, impedance_closed_loop, impedance_controller, impedance_tf)
+    PAPER_IMPEDANCE,
+    TUNED_IMPEDANCE,
+    ImpedanceSpec,
+    free_load_plant,
+    impedance_analysis,
+    impedance_augmented_plant,
+    impedance_closed_loop,
+    impedance_controller,
+    impedance_tf,
+)
 from seasim.design.implement import impedance_sampled_passes
 from seasim.design.pipeline import design_impedance
 from seasim.design.synthesis import synthesize
@@ -32,7 +40,7 @@ def paper():
 
 def test_free_load_has_a_rigid_body_pole():
     p = np.sort(np.abs(free_load_plant(PAPER_SEA).poles()))
-    assert p[0] < 1e-9 and p[1] > 100.0   # s = 0, then the load resonance (123 rad/s for 5.3 kg)
+    assert p[0] < 1e-9 and p[1] > 100.0  # s = 0, then the load resonance (123 rad/s for 5.3 kg)
 
 
 def test_rigid_body_pole_breaks_hinfsyn_without_the_disturbance_channel():
@@ -50,12 +58,14 @@ def test_rigid_body_pole_breaks_hinfsyn_without_the_disturbance_channel():
 def test_paper_sign_puts_a_rhp_zero_in_the_impedance_plant():
     """x_ref + Z F_l with F_l the spring force on the load: G_imp has the zero of m_L s^2 - B_v s - (K_v - k_e),
     (B_v + sqrt(B_v^2 + 4 m_L (K_v - k_e)))/(2 m_L) = 235.9 rad/s for m_L = 5.3 kg, k_e = 1000 N/m."""
+
     def zeros(spec):
         P = impedance_augmented_plant(PAPER_SEA, PAPER_WEIGHTS, spec)
         g = control.minreal(control.ss(P.A, P.B[:, 2:3], P.C[2:3, :], P.D[2:3, 2:3]), verbose=False)
         return g.zeros()  # of the minimal u -> e map (the weights' states are not in it)
+
     ml, bv, kv, ke = 5.3, 1000.0, 60000.0, 1000.0
-    expected = (bv + math.sqrt(bv ** 2 + 4 * ml * (kv - ke))) / (2 * ml)
+    expected = (bv + math.sqrt(bv**2 + 4 * ml * (kv - ke))) / (2 * ml)
     rhp = [z for z in zeros(PAPER_IMPEDANCE) if z.real > 0]
     # rel 1e-4: zeros of a realisation with modes from 1e-3 to 1e7 rad/s are accurate to ~1e-5
     assert len(rhp) == 1 and rhp[0].real == pytest.approx(expected, rel=1e-4) and abs(rhp[0].imag) < 1e-6
@@ -89,15 +99,17 @@ def test_tuned_follows_Z_within_3_dB_up_to_30_rad_s(tuned):
 def test_paper_weights_do_not_render_Z(paper):
     """Table 1 (in mm) asks for ~2 rad/s of bandwidth: |K(0)| is far below the ~3.4 K_v needed, so X_l/F_l
     is off by more than 3 dB already at 0.1 rad/s (measured +10.7 dB)."""
-    a = impedance_analysis(PAPER_SEA, impedance_controller(paper.k_full, paper.spec), paper.spec, PAPER_WEIGHTS,
-                           robustness=False)
+    a = impedance_analysis(
+        PAPER_SEA, impedance_controller(paper.k_full, paper.spec), paper.spec, PAPER_WEIGHTS, robustness=False
+    )
     assert a["stable"] and a["weights_met"]
     assert a["z_fit_rad_s"] == 0.0
 
 
 def test_sampled_impedance_loop_within_tolerance(tuned):
-    ref = impedance_analysis(PAPER_SEA, impedance_controller(tuned.k_full, tuned.spec), tuned.spec, None,
-                             robustness=False)
+    ref = impedance_analysis(
+        PAPER_SEA, impedance_controller(tuned.k_full, tuned.spec), tuned.spec, None, robustness=False
+    )
     got = impedance_analysis(PAPER_SEA, tuned.runtime, tuned.spec, None, tuned.dt, 1, robustness=False)
     assert impedance_sampled_passes(ref, got)
     assert got["z_fit_rad_s"] == pytest.approx(ref["z_fit_rad_s"], rel=0.05)
@@ -134,8 +146,10 @@ def test_order_4_loses_the_margin_at_the_load_resonance(tuned):
     still pass, but the peak sensitivity at the load resonance (123 rad/s) jumps from 1.45 to ~12
     (gain margin 0.8 dB): only the ||S||inf criterion catches it."""
     from seasim.design.implement import discretize, reduce_controller
-    ref = impedance_analysis(PAPER_SEA, impedance_controller(tuned.k_full, tuned.spec), tuned.spec, None,
-                             robustness=False)
+
+    ref = impedance_analysis(
+        PAPER_SEA, impedance_controller(tuned.k_full, tuned.spec), tuned.spec, None, robustness=False
+    )
     assert tuned.order_reduced == 5
     k4 = impedance_controller(discretize(reduce_controller(tuned.k_full, 4), tuned.dt), tuned.spec, tuned.dt)
     got = impedance_analysis(PAPER_SEA, k4, tuned.spec, None, tuned.dt, 1, robustness=False)

@@ -5,10 +5,16 @@ import control
 import numpy as np
 import pytest
 
-from seasim.design.analysis import bandwidth, corners, is_stable, loop_functions, sampled_loop, lti_step_metrics
+from seasim.design.analysis import bandwidth, corners, is_stable, loop_functions, lti_step_metrics, sampled_loop
 from seasim.design.controller import runtime_ss
 from seasim.design.implement import (
-    TOLERANCE, check_rate, discretize, implementation_check, implementation_table, reduce_controller)
+    TOLERANCE,
+    check_rate,
+    discretize,
+    implementation_check,
+    implementation_table,
+    reduce_controller,
+)
 from seasim.design.pipeline import design_force
 from seasim.design.plant import force_tf
 from seasim.errors import SeasimError
@@ -76,8 +82,9 @@ def test_minimum_rate_and_order_of_the_paper_design():
     """Table 1 weights: order 3 at 2.5 kHz is the cheapest implementation that keeps the result
     (2 kHz: bandwidth +5.8 %); order <= 2 is never enough (bandwidth +9 % at 10 kHz)."""
     d = design_force(PAPER_SEA, "paper", 10000, analyse=False)
-    tab = implementation_table(G, d.k_full, _reference(d.k_full), rates=(2000, 2500, 10000), orders=[2, 3],
-                               corner_plants=CORNERS)
+    tab = implementation_table(
+        G, d.k_full, _reference(d.k_full), rates=(2000, 2500, 10000), orders=[2, 3], corner_plants=CORNERS
+    )
     assert tab["min_order_at_rate"] == {2000: None, 2500: 3, 10000: 3}
     assert tab["min_rate_hz"] == 2500 and tab["min_order"] == 3
 

@@ -30,7 +30,7 @@ def test_eq7_matrices_as_printed(w):
     we, wu = control.ss(w.we()), control.ss(w.wu())
     a_we, b_we, c_we, d_we = we.A[0, 0], we.B[0, 0], we.C[0, 0], we.D[0, 0]
     a_wu, b_wu, c_wu, d_wu = wu.A[0, 0], wu.B[0, 0], wu.C[0, 0], wu.D[0, 0]
-    k, m, b = p.k_s / p.m_m, p.m_m, p.b_m / p.m_m
+    k, _m, b = p.k_s / p.m_m, p.m_m, p.b_m / p.m_m
     A = [[0, 1, 0, 0], [-k, -b, 0, 0], [0, 0, a_wu, 0], [b_we, 0, 0, a_we]]
     B1 = [[0, 0], [w.w_d * k, 0], [0, 0], [0, b_we]]
     B2 = [[0], [k], [b_wu], [0]]
@@ -40,8 +40,9 @@ def test_eq7_matrices_as_printed(w):
     assert np.allclose(P.A, A, rtol=1e-14, atol=0)
     assert np.allclose(P.B, np.hstack([B1, B2]), rtol=1e-14, atol=0)
     assert np.allclose(P.C, np.vstack([C1, C2]), rtol=1e-14, atol=0)
-    assert np.allclose(P.D, np.block([[np.array(D11), np.array(D12)], [np.array(D21), np.array(D22)]]),
-                       rtol=1e-14, atol=0)
+    assert np.allclose(
+        P.D, np.block([[np.array(D11), np.array(D12)], [np.array(D21), np.array(D22)]]), rtol=1e-14, atol=0
+    )
 
 
 def test_eq7_measures_F_l_plus_w2_and_augw_measures_r_minus_y():

@@ -109,6 +109,7 @@ def test_bisection_matches_hinfsyn_and_is_the_fallback(monkeypatch, paper_eq7):
 
     def broken(*args, **kw):
         raise ArithmeticError("sb10ad gamma search failed")
+
     monkeypatch.setattr(synthesis.control, "hinfsyn", broken)
     fb = synthesize(plant)
     assert fb.method == "bisection" and fb.gamma == pytest.approx(paper_eq7.gamma, rel=2e-3)

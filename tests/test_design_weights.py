@@ -37,10 +37,22 @@ def test_paper_weight_asks_for_about_2_rad_s():
     assert 1.5 < crossing < 2.0
 
 
-@pytest.mark.parametrize("field,value", [
-    ("eps", 0.0), ("eps", 1.0), ("eps", -0.1), ("eps1", 1.5), ("wb", 0.0), ("wbc", -1.0),
-    ("ms_db", math.nan), ("mu_db", math.inf), ("w_d", -1.0), ("ms_db", 500.0), ("name", ""),
-])
+@pytest.mark.parametrize(
+    "field,value",
+    [
+        ("eps", 0.0),
+        ("eps", 1.0),
+        ("eps", -0.1),
+        ("eps1", 1.5),
+        ("wb", 0.0),
+        ("wbc", -1.0),
+        ("ms_db", math.nan),
+        ("mu_db", math.inf),
+        ("w_d", -1.0),
+        ("ms_db", 500.0),
+        ("name", ""),
+    ],
+)
 def test_bad_weights_raise_naming_the_field(field, value):
     with pytest.raises(SeasimError) as err:
         Weights(**{field: value}).validate()

@@ -8,10 +8,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from seasim.errors import SimulationDiverged
-from seasim.rig.model import load_rig
-from seasim.params import PAPER_SEA
 from seasim.controllers.pid import PIDController
+from seasim.errors import SimulationDiverged
+from seasim.params import PAPER_SEA
+from seasim.rig.model import load_rig
 from seasim.runtime import SEAChannels, simulate
 from seasim.runtime.divergence import _sea_of_joint
 
@@ -34,7 +34,7 @@ class NaNAfter(PIDController):
 
 @pytest.fixture(autouse=True)
 def _cwd(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)     # MuJoCo writes MUJOCO_LOG.TXT into the working folder
+    monkeypatch.chdir(tmp_path)  # MuJoCo writes MUJOCO_LOG.TXT into the working folder
 
 
 def test_diagnosis_names_time_sea_quantity_and_last_good_state():
@@ -82,8 +82,14 @@ def _nan_run_force(law, p, F_ref, w=None, **kw):
     """``run_force`` stand-in: the real bench with a controller that breaks at 0.1 s."""
     ctrl = NaNAfter(1, 1 / law.rate_hz, 2600.0)
     ctrl.k_bad = int(0.1 * law.rate_hz)
-    return simulate(load_rig(p), ctrl, len(F_ref) / law.rate_hz, law.rate_hz, {"F_ref": F_ref},
-                    meta={"scenario": "force_disturbance"})
+    return simulate(
+        load_rig(p),
+        ctrl,
+        len(F_ref) / law.rate_hz,
+        law.rate_hz,
+        {"F_ref": F_ref},
+        meta={"scenario": "force_disturbance"},
+    )
 
 
 def test_scenario_keeps_the_partial_trace_and_exits_3(tmp_path, monkeypatch, capsys):
@@ -98,7 +104,7 @@ def test_scenario_keeps_the_partial_trace_and_exits_3(tmp_path, monkeypatch, cap
     rc = main("force_disturbance", ["--out", str(out), "--duration", "0.5"])
     err = capsys.readouterr().err
     assert rc == 3 and "diverged" in err and "SEA sea" in err and "Traceback" not in err
-    assert json.loads((out / "metrics.json").read_text()) == {"earlier": True}       # earlier output intact
+    assert json.loads((out / "metrics.json").read_text()) == {"earlier": True}  # earlier output intact
     tr = load_trace(out / "force_disturbance_incomplete.npz")
     assert not tr.complete and 0.1 <= tr.t[-1] < 0.2
     info = json.loads((out / "incomplete.json").read_text())

@@ -9,8 +9,17 @@ import numpy as np
 import pytest
 
 from seasim.controllers.drive import DriveController
-from seasim.drive import (DRIVE_PRESETS, GAIT_DRIVE, PAPER_DRIVE, DriveParams, ThermalParams, dumps_sea_file,
-                          load_sea_file, resolve_sea, write_sea_file)
+from seasim.drive import (
+    DRIVE_PRESETS,
+    GAIT_DRIVE,
+    PAPER_DRIVE,
+    DriveParams,
+    ThermalParams,
+    dumps_sea_file,
+    load_sea_file,
+    resolve_sea,
+    write_sea_file,
+)
 from seasim.errors import SeasimError
 from seasim.params import GAIT_SEA, PAPER_SEA
 
@@ -50,8 +59,8 @@ def test_paper_drive_realises_the_paper_sea_on_real_parts():
     """RE 40 48 V on a 3 mm screw behind an EPOS 70/10 at 25.85 V: the paper's m_m, b_m, F_max, V_max."""
     diff = PAPER_DRIVE.consistency(PAPER_SEA)
     assert all(abs(v) < 1e-3 for v in diff.values()), diff
-    assert PAPER_DRIVE.mode == "voltage"                       # the paper's numbers imply the voltage mode
-    assert 0.97 < PAPER_DRIVE.b_electrical / PAPER_SEA.b_m < 0.98   # b_m is mostly back-EMF
+    assert PAPER_DRIVE.mode == "voltage"  # the paper's numbers imply the voltage mode
+    assert 0.97 < PAPER_DRIVE.b_electrical / PAPER_SEA.b_m < 0.98  # b_m is mostly back-EMF
     assert PAPER_DRIVE.stall_force_N / PAPER_DRIVE.force_per_amp_N_per_A < PAPER_DRIVE.peak_current_A
     assert all(abs(v) < 1e-3 for v in GAIT_DRIVE.consistency(GAIT_SEA).values())
 
@@ -61,12 +70,12 @@ def test_voltage_mode_reproduces_eq3_force_speed_line_exactly():
     p, d = PAPER_SEA, PAPER_DRIVE
     v = np.array([0.0, 0.05, 0.1, 0.15, p.v_max])
     out, dc = _drive(d, p, p.f_max, v)
-    net = out - p.b_m * v                                      # the rotor damping of the MJCF is b_m
-    assert np.array_equal(out, np.full(len(v), p.f_max))       # no current limit acts going forward
+    net = out - p.b_m * v  # the rotor damping of the MJCF is b_m
+    assert np.array_equal(out, np.full(len(v), p.f_max))  # no current limit acts going forward
     np.testing.assert_allclose(net, p.f_max - p.b_m * v, rtol=0, atol=1e-9)
     assert abs(net[-1]) < 1e-9
     slope = -np.polyfit(v, net, 1)[0]
-    assert slope == pytest.approx(p.f_max / p.v_max, rel=1e-12)   # eq. 3: b_m = F_max / V_max
+    assert slope == pytest.approx(p.f_max / p.v_max, rel=1e-12)  # eq. 3: b_m = F_max / V_max
     # back-driven at -0.1 m/s the current would be (F_max + b_el 0.1) / (N/A) > 25 A: the drive holds 25 A
     out, dc = _drive(d, p, p.f_max, [-0.1])
     assert dc.log_i[0, 0] == pytest.approx(d.peak_current_A, rel=1e-12)
@@ -82,8 +91,8 @@ def test_current_mode_reaches_the_same_corners():
     assert v0 == pytest.approx(PAPER_SEA.v_max, rel=1e-4) and d.peak_force_N == pytest.approx(PAPER_SEA.f_max, rel=1e-4)
     out, _ = _drive(d, p, 1e6, [0.0, v0])
     net = out - p.b_m * np.array([0.0, v0])
-    assert net[0] == pytest.approx(PAPER_SEA.f_max, rel=1e-4)      # the voltage-limited stall force
-    assert abs(net[1]) < 1e-9 * PAPER_SEA.f_max                     # the voltage limit at V_max
+    assert net[0] == pytest.approx(PAPER_SEA.f_max, rel=1e-4)  # the voltage-limited stall force
+    assert abs(net[1]) < 1e-9 * PAPER_SEA.f_max  # the voltage limit at V_max
     # between the corners the voltage limit is the same line as the voltage mode's
     out, _ = _drive(d, p, 1e6, [0.1])
     assert out[0] - p.b_m * 0.1 == pytest.approx(PAPER_SEA.f_max - PAPER_SEA.b_m * 0.1, rel=1e-3)
@@ -103,11 +112,11 @@ def test_winding_lag_is_the_exact_first_order_response_of_the_winding():
         seen.append(out[0])
     i_ss = 500.0 / d.force_per_amp_N_per_A
     k = np.arange(30)
-    np.testing.assert_allclose(dc.log_i[:30, 0], i_ss * (1 - b * a ** k), rtol=1e-12)
+    np.testing.assert_allclose(dc.log_i[:30, 0], i_ss * (1 - b * a**k), rtol=1e-12)
     np.testing.assert_allclose(seen, d.force_per_amp_N_per_A * dc.log_i[:30, 0], rtol=1e-12)
-    assert seen[0] < 0.25 * 500.0 and abs(seen[-1] - 500.0) < 1e-4 * 500.0 and dc.log_lim[:30].sum() == 0   # ~10 tau
+    assert seen[0] < 0.25 * 500.0 and abs(seen[-1] - 500.0) < 1e-4 * 500.0 and dc.log_lim[:30].sum() == 0  # ~10 tau
     out, _ = _drive(PAPER_DRIVE, PAPER_SEA, 500.0, [0.0])
-    assert out[0] == 500.0                                               # the default: eq. 3, no lag
+    assert out[0] == 500.0  # the default: eq. 3, no lag
 
 
 def test_the_bench_with_the_winding_lag_follows_the_lti_loop_with_the_winding():
@@ -123,8 +132,9 @@ def test_the_bench_with_the_winding_lag_follows_the_lti_loop_with_the_winding():
     from seasim.runtime import simulate
 
     p, d, rate = PAPER_SEA, PAPER_DRIVE.replace(winding_lag=True), 2000.0
-    np.testing.assert_allclose(winding_force_tf(p, d.replace(inductance_H=0.0)).den[0][0] / p.k_s,
-                               force_tf(p).den[0][0], rtol=1e-12)           # L = 0: eq. 5
+    np.testing.assert_allclose(
+        winding_force_tf(p, d.replace(inductance_H=0.0)).den[0][0] / p.k_s, force_tf(p).den[0][0], rtol=1e-12
+    )  # L = 0: eq. 5
     law = force_law("pid", None, rate, p)
     n = int(0.15 * rate)
     F = np.r_[np.zeros(10), np.full(n - 10, 10.0)]
@@ -132,7 +142,7 @@ def test_the_bench_with_the_winding_lag_follows_the_lti_loop_with_the_winding():
     y = simulate(load_rig(p), dc, n / rate, rate, {"F_ref": F})["sea/F_l_N"]
     rms = {}
     for name, plant in (("with", winding_force_tf(p, d)), ("without", force_tf(p))):
-        pred = predict(sampled_force_loop(p, law.ss, 1, plant=control.ss(plant)), F)["F_l_N"][:len(y)]
+        pred = predict(sampled_force_loop(p, law.ss, 1, plant=control.ss(plant)), F)["F_l_N"][: len(y)]
         rms[name] = 100 * np.sqrt(np.mean((y - pred) ** 2)) / 10.0
     assert rms["with"] < 0.1 and rms["without"] > 4 * rms["with"], rms
 
@@ -158,17 +168,17 @@ def test_current_mode_flags_only_commands_a_limit_narrows():
 def test_unpowered_terminal_conditions():
     p, v = PAPER_SEA, np.array([0.05, -0.05])
     out, dc = _drive(PAPER_DRIVE, p, 999.0, v, powered=False)
-    assert np.array_equal(out, np.zeros(2))                    # shorted: u = 0, the plant brakes with b_el
+    assert np.array_equal(out, np.zeros(2))  # shorted: u = 0, the plant brakes with b_el
     np.testing.assert_allclose(dc.log_i[0], -PAPER_DRIVE.b_electrical * v / PAPER_DRIVE.force_per_amp_N_per_A)
     out, dc = _drive(PAPER_DRIVE.replace(terminal="open"), p, 999.0, v, powered=False)
-    np.testing.assert_allclose(out, PAPER_DRIVE.b_electrical * v)   # cancels the electrical damping: no current
+    np.testing.assert_allclose(out, PAPER_DRIVE.b_electrical * v)  # cancels the electrical damping: no current
     assert np.allclose(dc.log_i[0], 0.0)
     slow = PAPER_DRIVE.replace(terminal="disabled")
     out, _ = _drive(slow, p, 999.0, v, powered=False)
-    np.testing.assert_allclose(out, PAPER_DRIVE.b_electrical * v)   # below the supply: open
+    np.testing.assert_allclose(out, PAPER_DRIVE.b_electrical * v)  # below the supply: open
     fast = 1.5 * PAPER_DRIVE.supply_voltage_V / (PAPER_DRIVE.torque_constant_Nm_per_A / PAPER_DRIVE.screw_ratio)
     out, dc = _drive(slow, p, 999.0, [fast], powered=False)
-    assert dc.log_i[0, 0] < 0                                  # the diodes conduct into the supply: braking
+    assert dc.log_i[0, 0] < 0  # the diodes conduct into the supply: braking
 
 
 def test_thermal_model_reaches_its_steady_state():
@@ -183,8 +193,8 @@ def test_thermal_model_reaches_its_steady_state():
     # steady state: rise = r_tot R(T) i^2 with R(T) = R25 (1 + alpha rise)
     expect = r_tot * d.resistance_ohm * 4.0 / (1 - r_tot * d.resistance_ohm * 4.0 * 0.00393)
     assert rise == pytest.approx(expect, rel=2e-3)
-    assert d.thermal_current_A == pytest.approx(3.4, abs=0.1)         # near the data sheet's 3.17 A nominal
-    assert d.continuous_limit_A == 3.17                                # the data sheet's, the smaller
+    assert d.thermal_current_A == pytest.approx(3.4, abs=0.1)  # near the data sheet's 3.17 A nominal
+    assert d.continuous_limit_A == 3.17  # the data sheet's, the smaller
     assert d.replace(motor_nominal_current_A=0.0).continuous_limit_A == d.thermal_current_A
 
 
@@ -204,8 +214,16 @@ def test_sea_file_round_trip_and_bad_content(tmp_path):
         resolve_sea("no_such_preset")
 
 
-@pytest.mark.parametrize("field,value", [("mode", "pwm"), ("terminal", "floating"), ("resistance_ohm", 0.0),
-                                         ("screw_efficiency", 1.2), ("continuous_current_A", 30.0)])
+@pytest.mark.parametrize(
+    "field,value",
+    [
+        ("mode", "pwm"),
+        ("terminal", "floating"),
+        ("resistance_ohm", 0.0),
+        ("screw_efficiency", 1.2),
+        ("continuous_current_A", 30.0),
+    ],
+)
 def test_validate_names_the_bad_field(field, value):
     with pytest.raises(SeasimError, match=f"drive.{field}"):
         DriveParams(**{field: value}).validate()
@@ -220,25 +238,24 @@ def test_drive_in_the_loop_is_bit_identical_until_a_limit_acts(tmp_path):
 
     res = {}
     for flag in ("--drive", "--no-drive"):
-        o = parse_options("exo_gait", ["--out", str(tmp_path / flag), "--cycles", "0.0125", "--rtf-s", "0",
-                                                flag])
+        o = parse_options("exo_gait", ["--out", str(tmp_path / flag), "--cycles", "0.0125", "--rtf-s", "0", flag])
         r = run_scenario("exo_gait", o)
         res[flag] = np.load(tmp_path / flag / "exo_gait.npz")
         if flag == "--drive":
             m = r.metrics
             from seasim.scenarios import headline_misses
 
-            assert headline_misses("exo_gait", m) == []        # the drive's figures are among the first printed
+            assert headline_misses("exo_gait", m) == []  # the drive's figures are among the first printed
     on, off = res["--drive"], res["--no-drive"]
     names = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
     limited = np.any([on[f"{n}/drive_limited"] > 0 for n in names], axis=0)
-    assert limited.any()                                  # the knees reach 25 A within 0.02 s
+    assert limited.any()  # the knees reach 25 A within 0.02 s
     k0 = int(np.flatnonzero(limited)[0])
     assert k0 > 50
     for n in names:
         assert np.array_equal(on[f"{n}/F_m_cmd_N"][:k0], off[f"{n}/F_m_cmd_N"][:k0]), n
-        for col in ("F_m_N", "F_l_N", "x_m_m", "v_m_m_per_s", "q_rad"):     # applied one sample later
-            assert np.array_equal(on[f"{n}/{col}"][:k0 + 1], off[f"{n}/{col}"][:k0 + 1]), (n, col)
+        for col in ("F_m_N", "F_l_N", "x_m_m", "v_m_m_per_s", "q_rad"):  # applied one sample later
+            assert np.array_equal(on[f"{n}/{col}"][: k0 + 1], off[f"{n}/{col}"][: k0 + 1]), (n, col)
     assert not all(np.array_equal(on[f"{n}/F_m_N"], off[f"{n}/F_m_N"]) for n in names)
     # the current the commands draw: without the drive the knees go past the EPOS's 25 A, with it not
     fpa, b_el = PAPER_DRIVE.force_per_amp_N_per_A, PAPER_DRIVE.b_electrical

@@ -48,8 +48,9 @@ def _law(kind, law):
 
 
 def _step(kind, law, drive, condition):
-    dc = DriveController(_law(kind, law), [drive], [PAPER_SEA], 1 / RATE, ["sea"], n_log=len(F_REF),
-                         condition=condition)
+    dc = DriveController(
+        _law(kind, law), [drive], [PAPER_SEA], 1 / RATE, ["sea"], n_log=len(F_REF), condition=condition
+    )
     tr = simulate(load_rig(), dc, len(F_REF) / RATE, RATE, {"F_ref": F_REF}, native="off", log_states=True)
     tr.columns.update(dc.columns(len(tr)))
     return tr
@@ -60,7 +61,7 @@ def _after_release(tr):
     lim = np.flatnonzero(tr["sea/drive_limited"])
     F_l = tr["sea/F_l_N"]
     out = np.flatnonzero(np.abs(F_l - STEP_N) > 0.05 * STEP_N)
-    return float(F_l[lim.max() + 1:].max()), float(tr.t[out.max() + 1])
+    return float(F_l[lim.max() + 1 :].max()), float(tr.t[out.max() + 1])
 
 
 @pytest.mark.parametrize("kind", ["hinf", "pid"])
@@ -72,7 +73,7 @@ def test_conditioning_on_the_drive_removes_the_windup(kind, hinf_law):
     # conditioned on +-F_max: 12.6 % (H-inf) / 14.6 % (PID) overshoot once the drive lets go; on the drive: 3.0 / 6.8 %
     assert peak_plain > 1.10 * STEP_N
     assert peak_cond - STEP_N < 0.5 * (peak_plain - STEP_N)
-    if kind == "hinf":                         # and it settles (5 %) 47 ms sooner
+    if kind == "hinf":  # and it settles (5 %) 47 ms sooner
         assert settle_cond < settle_plain - 0.03
 
 
@@ -80,7 +81,7 @@ def test_conditioning_on_the_drive_removes_the_windup(kind, hinf_law):
 def test_no_drive_limit_no_change(kind, hinf_law):
     a, b = _step(kind, hinf_law, AMPLE, False), _step(kind, hinf_law, AMPLE, True)
     assert not a["sea/drive_limited"].any()
-    assert a["sea/F_m_cmd_N"].max() >= PAPER_SEA.f_max         # the law still meets its own limit
+    assert a["sea/F_m_cmd_N"].max() >= PAPER_SEA.f_max  # the law still meets its own limit
     for name in a.columns:
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
 
@@ -89,12 +90,12 @@ def test_the_laws_are_found_through_the_wrappers(hinf_law):
     m, exo = load_exo()
     d = mujoco.MjData(m)
     ch = SEAChannels.from_model(m, names=exo.names, prefixes=exo.prefixes)
-    inner, _ = force_loops(exo, "hinf", "tuned", RATE, True)     # one Hanus law per distinct SEA
+    inner, _ = force_loops(exo, "hinf", "tuned", RATE, True)  # one Hanus law per distinct SEA
     ctrl = ExoController(m, d, exo, inner, 200.0, 5.0, np.zeros((1, 6)), f_max=ch.f_max)
     cond = DriveConditioning(ctrl, 6)
     assert cond.covered.all() and sorted(np.concatenate([s for _, _, s, _ in cond.laws]).tolist()) == list(range(6))
     np.testing.assert_array_equal(cond.a, ch.f_max)
-    lin = LinearController(hinf_law.ss, ("F_ref", "F_l"), 1)   # no anti-windup of its own: left alone
+    lin = LinearController(hinf_law.ss, ("F_ref", "F_l"), 1)  # no anti-windup of its own: left alone
     assert conditioned_laws(lin, [0]) == []
     assert DriveController(lin, [LOW], [PAPER_SEA], 1 / RATE, condition=True).cond is None
     assert DriveController(PIDController(1, 1 / RATE, PAPER_SEA.f_max), [LOW], [PAPER_SEA], 1 / RATE).cond is None
@@ -113,11 +114,13 @@ def test_native_exo_conditioning_and_state_log():
         n = 60
         t = np.arange(n) / 10000.0
         inner, _ = force_loops(exo, "hinf", "tuned", 10000.0, True)
-        ctrl = ExoController(m, d, exo, inner, 200.0, 5.0, q0[None] + 0.3 * np.sin(2 * np.pi * 3 * t)[:, None],
-                             f_max=ch.f_max, n_log=n)
+        ctrl = ExoController(
+            m, d, exo, inner, 200.0, 5.0, q0[None] + 0.3 * np.sin(2 * np.pi * 3 * t)[:, None], f_max=ch.f_max, n_log=n
+        )
         tight = dataclasses.replace(PAPER_DRIVE, peak_current_A=8.0, continuous_current_A=4.0)
-        dc = DriveController(ctrl, [tight] * 6, [mt.params for mt in exo.mounts], 1e-4, ch.names, n_log=n,
-                             condition=True)
+        dc = DriveController(
+            ctrl, [tight] * 6, [mt.params for mt in exo.mounts], 1e-4, ch.names, n_log=n, condition=True
+        )
         tr = simulate(m, dc, n * 1e-4, 10000.0, {}, channels=ch, data=d, native=native, log_states=True)
         tr.columns.update(dc.columns(len(tr)))
         runs.append(tr)
@@ -137,8 +140,15 @@ def test_native_rig_pid_conditioning_and_state_log():
     unconditioned run."""
     runs = {}
     for native, condition in (("off", True), ("on", True), ("off", False)):
-        dc = DriveController(PIDController(1, 1 / RATE, PAPER_SEA.f_max), [LOW], [PAPER_SEA], 1 / RATE, ["sea"],
-                             n_log=len(F_REF), condition=condition)
+        dc = DriveController(
+            PIDController(1, 1 / RATE, PAPER_SEA.f_max),
+            [LOW],
+            [PAPER_SEA],
+            1 / RATE,
+            ["sea"],
+            n_log=len(F_REF),
+            condition=condition,
+        )
         tr = simulate(load_rig(), dc, 0.1, RATE, {"F_ref": F_REF}, native=native, log_states=True)
         tr.columns.update(dc.columns(len(tr)))
         runs[native, condition] = tr
@@ -147,4 +157,4 @@ def test_native_rig_pid_conditioning_and_state_log():
     for name in a.columns:
         scale = np.nanmax(np.abs(a[name]))
         assert np.nanmax(np.abs(a[name] - b[name])) <= 1e-12 * scale if scale > 0 else np.array_equal(a[name], b[name])
-    assert np.abs(a["sea/ctrl_x0"] - plain["sea/ctrl_x0"]).max() > 1.0      # the integrator was conditioned
+    assert np.abs(a["sea/ctrl_x0"] - plain["sea/ctrl_x0"]).max() > 1.0  # the integrator was conditioned

@@ -3,11 +3,10 @@
 import csv
 
 import pytest
+from conftest import ROOT
 
 from seasim.sweep.spec import load_spec
 from seasim.sweep.studies import STUDIES
-
-from conftest import ROOT
 
 SWEEPS = sorted((ROOT / "examples" / "sweeps").glob("*.toml"))
 

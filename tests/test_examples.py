@@ -2,10 +2,8 @@
 
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
-
 from conftest import ROOT
 
 QUICK = {
@@ -25,8 +23,13 @@ def test_every_example_has_a_reduced_form():
 @pytest.mark.parametrize("name", EXAMPLES)
 def test_example_runs(name, tmp_path):
     args = QUICK[name] + (["--out", str(tmp_path / "out")] if name != "own_sea_validate.py" else [])
-    proc = subprocess.run([sys.executable, str(ROOT / "examples" / name), *args], cwd=tmp_path,
-                          capture_output=True, text=True, timeout=300)
+    proc = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / name), *args],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert proc.returncode == 0, proc.stderr[-3000:]
     assert proc.stdout.strip()
     if name == "rig_design_run_plot.py":

@@ -6,11 +6,11 @@ import xml.etree.ElementTree as ET
 
 import mujoco
 import pytest
+from test_exo_model import ARM
 
 from seasim.exo.builder import build, compile_model
 from seasim.exo.mount import auto_mounts
 from seasim.exo.urdf import load_urdf
-from test_exo_model import ARM
 
 EVIL = 'x"/><include file="/etc/passwd"/><geom name="y'
 
@@ -20,8 +20,9 @@ MESH_VISUAL = '<visual><geometry><mesh filename="package://arm2/meshes/upper.stl
 def _arm(evil: str) -> str:
     """The two-link arm of test_exo_model with a box visual named ``evil`` (already XML-escaped)."""
     assert MESH_VISUAL in ARM
-    return ARM.format(m=1.5).replace(MESH_VISUAL, f'<visual name="{evil}"><geometry><box size="0.3 0.04 0.04"/>'
-                                                  '</geometry></visual>')
+    return ARM.format(m=1.5).replace(
+        MESH_VISUAL, f'<visual name="{evil}"><geometry><box size="0.3 0.04 0.04"/></geometry></visual>'
+    )
 
 
 def _escaped(text: str) -> str:
@@ -35,9 +36,9 @@ def test_crafted_urdf_name_cannot_inject_mjcf(tmp_path, where):
     kin = load_urdf(urdf)
     exo = build(kin, auto_mounts(kin, ["elbow"]))
     root = ET.fromstring(exo.xml)
-    assert root.findall(".//include") == []                    # no element was injected
+    assert root.findall(".//include") == []  # no element was injected
     names = [g.get("name") for g in root.iter("geom")]
-    assert EVIL in names                                        # the name survives, as a name
+    assert EVIL in names  # the name survives, as a name
     assert "y" not in names
     m = compile_model(exo)
     assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, EVIL) >= 0

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
 from seasim.exo import load_exo
@@ -22,7 +21,7 @@ def test_static_torque_is_r_times_force_within_1pct():
     m, exo = load_exo(person=False)
     for q in (0.2, 1.0, 1.8):
         c = static_torque(m, exo, "knee_l", q, F_m=500.0, settle_s=1.0)
-        assert abs(c.F_l_N - 500.0) < 5.0            # settled: springs carry the motor force
+        assert abs(c.F_l_N - 500.0) < 5.0  # settled: springs carry the motor force
         assert c.rel_err < 0.01, c
     c = static_torque(m, exo, "hip_r", 0.5, F_m=-300.0, settle_s=1.0)
     assert c.rel_err < 0.01, c

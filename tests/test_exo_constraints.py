@@ -49,7 +49,7 @@ def test_equality_rows_have_full_rank(exo):
     assert zero == []
     s = np.linalg.svd(J, compute_uv=False)
     assert np.linalg.matrix_rank(J) == J.shape[0]
-    assert s.min() > 0.1 * s.max()          # well conditioned (measured: 0.27 against 2.0)
+    assert s.min() > 0.1 * s.max()  # well conditioned (measured: 0.27 against 2.0)
 
 
 def test_ee_force_is_the_spring_force_along_the_sea_and_nothing_out_of_plane(exo):
@@ -67,17 +67,17 @@ def test_ee_force_is_the_spring_force_along_the_sea_and_nothing_out_of_plane(exo
         mujoco.mj_step(m, d)
         if k % 10:
             continue
-        mujoco.mj_forward(m, d)           # sensors of the current state
+        mujoco.mj_forward(m, d)  # sensors of the current state
         for i, n in enumerate(names):
-            f = d.sensor(n + "_ee_force").data          # site frame: x along the SEA, y along the joint axis
+            f = d.sensor(n + "_ee_force").data  # site frame: x along the SEA, y along the joint axis
             spring = -k_s[i] * d.sensor(n + "_spring_pos").data[0]
             # the force the nut side (through the spring) exerts on the end-effector: F_l = -K_s q_s
             worst_axial = max(worst_axial, abs(f[0] - spring))
             worst_lateral = max(worst_lateral, abs(f[1]))
             peak_spring = max(peak_spring, abs(spring))
-    assert peak_spring > 100.0                   # the springs carry load
-    assert worst_axial < 1e-6 * peak_spring      # measured ~1e-11 N
-    assert worst_lateral < 1e-6                  # before the rod eye: up to 1.4e6 N
+    assert peak_spring > 100.0  # the springs carry load
+    assert worst_axial < 1e-6 * peak_spring  # measured ~1e-11 N
+    assert worst_lateral < 1e-6  # before the rod eye: up to 1.4e6 N
 
 
 def test_spring_end_stop_is_hard_and_carries_what_the_spring_cannot():
@@ -103,7 +103,7 @@ def test_spring_end_stop_is_hard_and_carries_what_the_spring_cannot():
         mujoco.mj_forward(m, d)
         q_s = d.sensor("knee_l_spring_pos").data[0]
         rows = np.flatnonzero((d.efc_type == mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT) & (d.efc_id == spring))
-        assert abs(q_s) - p.spring_travel < 1e-6                      # on the stop, not past it
+        assert abs(q_s) - p.spring_travel < 1e-6  # on the stop, not past it
         assert abs(q_s) > p.spring_travel - 1e-6
         assert d.efc_force[rows].sum() == pytest.approx(p.f_max - p.k_s * p.spring_travel, rel=1e-3)
         # the force sensor reads what the chain transmits: spring + stop = the motor force

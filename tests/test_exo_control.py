@@ -117,7 +117,7 @@ class Passthrough:
 
 def _peak_bytes(c, n):
     out = np.zeros(6)
-    c.update(c.v, out)          # warm up
+    c.update(c.v, out)  # warm up
     tracemalloc.start()
     try:
         base = tracemalloc.get_traced_memory()[0]
@@ -139,7 +139,7 @@ def test_update_does_not_allocate(bare):
     cur, peak = _peak_bytes(c, 2000)
     assert cur < 100 and peak < 300, (cur, peak)
 
-    class Temporary(ExoController):      # the check can fail: one 6-float temporary per update
+    class Temporary(ExoController):  # the check can fail: one 6-float temporary per update
         def update(self, v, out):
             super().update(v, out)
             self.spare = self.q - 1.0
@@ -147,8 +147,17 @@ def test_update_does_not_allocate(bare):
     cur, peak = _peak_bytes(Temporary(m, d, exo, Passthrough(6), 400, 10, q_ref, n_log=0), 2000)
     assert peak >= 300, peak
     # with the paper's PID inside (its saturation test builds a 6-float list) nothing accumulates
-    c = ExoController(m, d, exo, force_law("pid").runtime(6, 2600.0), 400, 10, q_ref, n_log=10,
-                      log_sensors=[exo.prefixes[0] + "spring_pos"])
+    c = ExoController(
+        m,
+        d,
+        exo,
+        force_law("pid").runtime(6, 2600.0),
+        400,
+        10,
+        q_ref,
+        n_log=10,
+        log_sensors=[exo.prefixes[0] + "spring_pos"],
+    )
     cur, peak = _peak_bytes(c, 2000)
     assert cur < 1024 and peak < 1024, (cur, peak)
 
@@ -167,15 +176,15 @@ def test_rendered_joint_stiffness_holds_an_external_torque():
     dq = d.joint("knee_l").qpos[0] - q0[1]
     assert dq == pytest.approx(10.0 / 250.0, rel=0.1)
     others = [abs(d.joint(nm).qpos[0] - q0[i]) for i, nm in enumerate(exo.names) if nm != "knee_l"]
-    assert max(others) < 0.01 * abs(dq) * 50      # the other joints stay put (< 0.5 x the knee's)
+    assert max(others) < 0.01 * abs(dq) * 50  # the other joints stay put (< 0.5 x the knee's)
     assert not any(w.number for w in d.warning)
 
 
 def test_gravity_torque_signs(bare):
     m, exo = bare
     tau = gravity_torque(m, exo, np.array([[0.5, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0]]))
-    assert tau[0, 0] > 5.0                  # a flexed hip needs a flexing torque to hold the leg up
-    assert abs(tau[1, 0]) < 1.0             # hanging straight: nothing to hold at the hip
+    assert tau[0, 0] > 5.0  # a flexed hip needs a flexing torque to hold the leg up
+    assert abs(tau[1, 0]) < 1.0  # hanging straight: nothing to hold at the hip
 
 
 def test_cpg_legs_half_a_cycle_apart_and_velocity_consistent():
@@ -183,15 +192,15 @@ def test_cpg_legs_half_a_cycle_apart_and_velocity_consistent():
     n = int(3 * T * rate)
     q, qd = gait_reference(n, rate, CPG(T), ramp_s=0.0)
     shift = int(T * rate / 2)
-    np.testing.assert_allclose(q[shift:, 3:], q[:-shift, :3], atol=1e-6)      # right = left, half a cycle later
-    np.testing.assert_allclose(q[int(T * rate):, :], q[:-int(T * rate), :], atol=1e-6)   # periodic
+    np.testing.assert_allclose(q[shift:, 3:], q[:-shift, :3], atol=1e-6)  # right = left, half a cycle later
+    np.testing.assert_allclose(q[int(T * rate) :, :], q[: -int(T * rate), :], atol=1e-6)  # periodic
     np.testing.assert_allclose(np.gradient(q, 1 / rate, axis=0)[1:-1], qd[1:-1], atol=2e-3 * np.abs(qd).max())
     deg = np.degrees(q)
-    assert 20 < deg[:, 0].max() < 40 and -15 < deg[:, 0].min() < 0          # hip
-    assert 45 < deg[:, 1].max() < 65 and deg[:, 1].min() > 0                  # knee, never hyperextended
-    assert -25 < deg[:, 2].min() < -10 and deg[:, 2].max() < 25               # ankle
+    assert 20 < deg[:, 0].max() < 40 and -15 < deg[:, 0].min() < 0  # hip
+    assert 45 < deg[:, 1].max() < 65 and deg[:, 1].min() > 0  # knee, never hyperextended
+    assert -25 < deg[:, 2].min() < -10 and deg[:, 2].max() < 25  # ankle
     q2, qd2 = gait_reference(n, rate, CPG(T), ramp_s=0.5)
-    np.testing.assert_allclose(qd2[0], 0.0, atol=1e-12)                       # starts at rest
+    np.testing.assert_allclose(qd2[0], 0.0, atol=1e-12)  # starts at rest
     with pytest.raises(SeasimError, match="--period"):
         CPG(0.1).validate()
 

@@ -19,7 +19,7 @@ def test_zero_disturbance_gives_no_deviation_against_the_baseline(tmp_path):
         assert m["deviation_vs_baseline_deg"][ch] < 1e-6, m["deviation_vs_baseline_deg"]
         assert m[ch]["mujoco_warnings"] == []
         assert m["force_error_vs_baseline_peak_N"]["hinf"][ch] < 1e-9
-    assert "pid" not in m["force_error_peak_N"]                  # --no-compare: the one inner loop only
+    assert "pid" not in m["force_error_peak_N"]  # --no-compare: the one inner loop only
     # the baseline itself creeps (soles under tangential load): reported on its own, not as deviation
     assert m["baseline_drift_deg"] > 0
 

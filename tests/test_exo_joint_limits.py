@@ -32,7 +32,7 @@ def _run(q0, qd0, tau, push=0.0, seconds=1.0, s0=0.0):
 
 
 def test_a_constant_torque_on_the_stop_is_the_stop_torque():
-    met, d = _run(0.0, 0.0, -5.0, push=3.0, s0=0.01)   # both resting on a stop
+    met, d = _run(0.0, 0.0, -5.0, push=3.0, s0=0.01)  # both resting on a stop
     assert met["joint_limit_peak_torque_Nm"]["elbow"] == pytest.approx(5.0, rel=1e-3)
     assert met["joint_limit_time_pct"]["elbow"] > 99.0
     assert met["joint_limit_end"]["elbow"] == "lower"
@@ -52,7 +52,7 @@ def test_no_stop_reached_gives_zero():
 
 
 def test_an_impact_is_a_peak_for_part_of_the_time():
-    met, d = _run(0.5, -3.0, 0.0, seconds=0.5)       # swings into the lower stop and bounces off
+    met, d = _run(0.5, -3.0, 0.0, seconds=0.5)  # swings into the lower stop and bounces off
     assert met["joint_limit_end"]["elbow"] == "lower"
     assert met["joint_limit_peak_torque_Nm"]["elbow"] > 1.0
     assert 0.0 < met["joint_limit_time_pct"]["elbow"] < 50.0

@@ -47,7 +47,7 @@ def test_conditioned_loop_is_the_design_below_the_limits_and_does_not_wind_up():
     rng = np.random.default_rng(1)
     plain, cond = LinearController(ss, ("F_ref", "F_l"), 3), ConditionedForceLoop(ss, 3, 2600.0)
     u1, u2 = np.zeros(3), np.zeros(3)
-    for _ in range(500):                      # small errors: never saturates -> the same law
+    for _ in range(500):  # small errors: never saturates -> the same law
         v = rng.normal(0, 1.0, (3, 2))
         plain.update(v, u1)
         cond.update(v, u2)
@@ -88,11 +88,11 @@ def test_one_design_per_distinct_sea():
         v = rng.normal(0, 5.0, (4, 2))
         ctrl.update(v, out)
         for i, m in enumerate(exo.mounts):
-            if i in (0, 1):                    # one reference controller per design: SEAs 0 and 1
-                ref[m.params].update(v[i:i + 1], one)
+            if i in (0, 1):  # one reference controller per design: SEAs 0 and 1
+                ref[m.params].update(v[i : i + 1], one)
                 assert out[i] == pytest.approx(one[0], rel=1e-12, abs=1e-9)
     cur, peak = _peak_bytes(lambda: ctrl.update(v, out), 20000)
-    assert cur < 1024 and peak < 1024, (cur, peak)        # nothing accumulates over 20000 updates
+    assert cur < 1024 and peak < 1024, (cur, peak)  # nothing accumulates over 20000 updates
     # the shipped exo: six equal SEAs -> one design, one vectorised controller
     m, shipped = load_exo(person=False)
     c6, labels6 = force_loops(shipped, "hinf", "tuned", RATE)
@@ -111,7 +111,7 @@ def test_actuator_reference_is_the_chain_extension_sensor(bare):
     law = SimpleNamespace(spec=SimpleNamespace(z_sign=-1, k_v=60000.0))
     q = np.array([[0.3] * 6])
     shift = actuator_reference(exo, q, np.full((1, 6), 6.0), [law] * 6) - actuator_reference(exo, q)
-    np.testing.assert_allclose(shift, 6.0 / exo.arms.r(q) / 60000.0)      # x_ref -= sigma F_ff / K_v
+    np.testing.assert_allclose(shift, 6.0 / exo.arms.r(q) / 60000.0)  # x_ref -= sigma F_ff / K_v
 
 
 class Recorder3:
@@ -143,7 +143,7 @@ def test_sea_impedance_mode_feeds_x_ref_x_l_f_l(bare):
     assert c.inputs == ("F_l", "x_l") and c.v.shape == (6, 2)
     v = np.column_stack([np.arange(6.0), -np.arange(6.0) * 1e-3])
     out = np.zeros(6)
-    for k in range(3):                        # the last row of x_ref is held after the end
+    for k in range(3):  # the last row of x_ref is held after the end
         c.update(v, out)
         np.testing.assert_allclose(inner.seen, np.column_stack([x_ref[min(k, 1)], v[:, 1], v[:, 0]]))
     with pytest.raises(SeasimError, match="inner controller inputs"):

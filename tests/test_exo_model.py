@@ -35,13 +35,19 @@ def _warnings(d):
 
 
 def _all_named(m):
-    kinds = {"body": (m.nbody, mujoco.mjtObj.mjOBJ_BODY), "joint": (m.njnt, mujoco.mjtObj.mjOBJ_JOINT),
-             "geom": (m.ngeom, mujoco.mjtObj.mjOBJ_GEOM), "site": (m.nsite, mujoco.mjtObj.mjOBJ_SITE),
-             "sensor": (m.nsensor, mujoco.mjtObj.mjOBJ_SENSOR), "actuator": (m.nu, mujoco.mjtObj.mjOBJ_ACTUATOR),
-             "equality": (m.neq, mujoco.mjtObj.mjOBJ_EQUALITY), "tendon": (m.ntendon, mujoco.mjtObj.mjOBJ_TENDON)}
+    kinds = {
+        "body": (m.nbody, mujoco.mjtObj.mjOBJ_BODY),
+        "joint": (m.njnt, mujoco.mjtObj.mjOBJ_JOINT),
+        "geom": (m.ngeom, mujoco.mjtObj.mjOBJ_GEOM),
+        "site": (m.nsite, mujoco.mjtObj.mjOBJ_SITE),
+        "sensor": (m.nsensor, mujoco.mjtObj.mjOBJ_SENSOR),
+        "actuator": (m.nu, mujoco.mjtObj.mjOBJ_ACTUATOR),
+        "equality": (m.neq, mujoco.mjtObj.mjOBJ_EQUALITY),
+        "tendon": (m.ntendon, mujoco.mjtObj.mjOBJ_TENDON),
+    }
     unnamed = []
     for kind, (n, obj) in kinds.items():
-        for i in range(1 if kind == "body" else 0, n):     # body 0 is the world
+        for i in range(1 if kind == "body" else 0, n):  # body 0 is the world
             if not mujoco.mj_id2name(m, obj, i):
                 unnamed.append((kind, i))
     return unnamed
@@ -62,8 +68,18 @@ def test_shipped_exo_builds_steps_and_names_everything(exo_with_person):
     assert np.all(np.isfinite(d.qpos))
     # every SEA has the names the runtime looks up
     for name in exo.names:
-        for suf in ("spring_pos", "spring_vel", "nut_pos", "nut_vel", "motor_pos", "motor_vel", "ee_pos",
-                    "ee_vel", "joint_pos", "joint_vel"):
+        for suf in (
+            "spring_pos",
+            "spring_vel",
+            "nut_pos",
+            "nut_vel",
+            "motor_pos",
+            "motor_vel",
+            "ee_pos",
+            "ee_vel",
+            "joint_pos",
+            "joint_vel",
+        ):
             assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, f"{name}_{suf}") >= 0
         for act in ("motor", "disturbance"):
             assert mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, f"{name}_{act}") >= 0
@@ -86,7 +102,7 @@ def test_moment_arm_matches_mujoco_geometry_at_three_angles(exo_with_person):
                 a = d.site(mount.prefix + "proximal_pin").xpos
                 b = d.site(mount.prefix + "distal_pin").xpos
                 lengths.append(np.linalg.norm(b - a))
-                if dq == 0.0:   # the analytic pose closes the loop: rod end on its pin
+                if dq == 0.0:  # the analytic pose closes the loop: rod end on its pin
                     assert np.linalg.norm(d.site(mount.prefix + "rod_end").xpos - b) < 1e-9
             qv = np.zeros(6)
             qv[i] = q
@@ -114,23 +130,26 @@ def test_other_urdf_layout_builds_and_steps(tmp_path):
     urdf = tmp_path / "arm.urdf"
     urdf.write_text(ARM.format(m=1.5))
     notes = []
-    res = import_urdf(urdf, ["shoulder", "elbow"], tmp_path / "out", warn=notes.append)
+    import_urdf(urdf, ["shoulder", "elbow"], tmp_path / "out", warn=notes.append)
     assert (tmp_path / "out" / "robot.xml").is_file() and (tmp_path / "out" / "scene.xml").is_file()
-    assert len(notes) == 1 and "upper.stl" in notes[0]          # unresolved mesh -> primitive, warned
+    assert len(notes) == 1 and "upper.stl" in notes[0]  # unresolved mesh -> primitive, warned
     m = mujoco.MjModel.from_xml_path(str(tmp_path / "out" / "scene.xml"))
     assert _all_named(m) == []
     d = mujoco.MjData(m)
     d.ctrl[m.actuator("elbow_motor").id] = 100.0
     mujoco.mj_step(m, d, 3000)
     assert _warnings(d) == []
-    assert abs(d.joint("elbow").qpos[0]) > 1e-4                # the SEA moves the joint
+    assert abs(d.joint("elbow").qpos[0]) > 1e-4  # the SEA moves the joint
 
 
-@pytest.mark.parametrize("case, field", [
-    ("missing_joint", "--sea joint"),
-    ("malformed", "urdf"),
-    ("zero_mass", "urdf link 'upper' mass"),
-])
+@pytest.mark.parametrize(
+    "case, field",
+    [
+        ("missing_joint", "--sea joint"),
+        ("malformed", "urdf"),
+        ("zero_mass", "urdf link 'upper' mass"),
+    ],
+)
 def test_bad_urdf_names_the_element_and_writes_nothing(tmp_path, case, field):
     urdf = tmp_path / "arm.urdf"
     joints = ["shoulder", "elbow"]

@@ -12,7 +12,9 @@ SHORT = ["--cycles", "0.4", "--rate", "2000"]
 
 def _run(tmp_path, *args):
     out = tmp_path / "_".join(a.strip("-") for a in args) if args else tmp_path / "default"
-    return run_scenario("exo_transparency", parse_options("exo_transparency", ["--out", str(out), *SHORT, *args])).metrics
+    return run_scenario(
+        "exo_transparency", parse_options("exo_transparency", ["--out", str(out), *SHORT, *args])
+    ).metrics
 
 
 def test_both_modes_see_the_same_human_motion_and_the_terminal_matters(tmp_path):

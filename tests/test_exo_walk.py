@@ -9,7 +9,15 @@ import pytest
 from seasim.errors import SeasimError
 from seasim.exo.anthropometry import DEFAULT_PERSON
 from seasim.exo.builder import pose_qpos
-from seasim.exo.walking import BWSParams, GaitParams, GroundRecorder, plan_walk, step_schedule, walking_exo, walking_model
+from seasim.exo.walking import (
+    BWSParams,
+    GaitParams,
+    GroundRecorder,
+    plan_walk,
+    step_schedule,
+    walking_exo,
+    walking_model,
+)
 from seasim.exo.walking.hat import HAT_WINTER_2009, hat_remainder
 from seasim.exo.walking.ik import leg_geometry, leg_ik
 from seasim.exo.walking.plan import SEA_ORDER, _PoseTable
@@ -69,7 +77,7 @@ def test_only_the_soles_touch_the_floor_when_standing(walker, plan):
     d.qpos[:] = plan.qpos[0]
     mujoco.mj_forward(model, d)
     mujoco.mj_step(model, d, 50)
-    touching = {model.geom(g).name for c in d.contact[:d.ncon] for g in (c.geom1, c.geom2)}
+    touching = {model.geom(g).name for c in d.contact[: d.ncon] for g in (c.geom1, c.geom2)}
     assert touching == {"floor", "foot_l_sole", "foot_r_sole"}
 
 
@@ -93,7 +101,7 @@ def test_ik_puts_the_ankle_on_target_with_the_foot_level(walker):
             j = model.joint(f"ankle_{side}").id
             assert d.xanchor[j][[0, 2]] == pytest.approx([ax, az], abs=1e-9)
             R = d.xmat[model.body(f"foot_{side}").id].reshape(3, 3)
-            assert abs(R[2, 0]) < 1e-9                      # sole level
+            assert abs(R[2, 0]) < 1e-9  # sole level
 
 
 def test_ik_refuses_targets_out_of_reach(walker):
@@ -106,8 +114,12 @@ def test_pose_table_equals_pose_qpos(walker):
     model, exo, _ = walker
     table = _PoseTable(model, exo)
     rng = np.random.default_rng(1)
-    q = np.column_stack([rng.uniform(model.jnt_range[model.joint(n).id][0], model.jnt_range[model.joint(n).id][1], 7)
-                         for n in SEA_ORDER])
+    q = np.column_stack(
+        [
+            rng.uniform(model.jnt_range[model.joint(n).id][0], model.jnt_range[model.joint(n).id][1], 7)
+            for n in SEA_ORDER
+        ]
+    )
     exact = np.array([pose_qpos(model, exo, dict(zip(SEA_ORDER, row))) for row in q])
     assert np.abs(table(q) - exact).max() < 1e-7
 
@@ -117,7 +129,7 @@ def test_step_schedule_alternates_and_progresses():
     assert [s.leg for s in sw] == [0, 1, 0, 1, 0]
     assert all(s.t1 - s.t0 == pytest.approx(0.4 * 1.6, abs=2e-3) for s in sw)
     assert [s.x1 for s in sw] == pytest.approx([0.2, 0.4, 0.6, 0.8, 0.8])
-    assert all(b.t0 > a.t1 for a, b in zip(sw, sw[1:]))        # double support between the swings
+    assert all(b.t0 > a.t1 for a, b in zip(sw, sw[1:]))  # double support between the swings
 
 
 def test_planned_zmp_stays_in_support_and_a_naive_pelvis_does_not(walker, plan):
@@ -146,7 +158,7 @@ def test_a_knee_on_the_floor_is_a_fall(walker, plan):
     model, exo, walk = walker
     d = mujoco.MjData(model)
     d.qpos[:] = plan.qpos[0]
-    d.qpos[walk.pelvis_qadr[1]] = -0.55               # the legs sink into the floor
+    d.qpos[walk.pelvis_qadr[1]] = -0.55  # the legs sink into the floor
     mujoco.mj_forward(model, d)
     rec = GroundRecorder(model, d, walk, 0.01, 1000.0)
     rec(model, d)

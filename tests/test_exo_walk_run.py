@@ -41,8 +41,8 @@ def test_the_ground_carries_what_the_bws_does_not(short):
     """Baseline: the same walk without BWS; the mean GRF rises by the supported 30 % of the weight."""
     base = walk(WalkSetup(gait=SHORT, rate_hz=2000.0, inner="pid", bws=BWSParams(0.0)))
     w = short.walk.weight
-    fz = short.ground.fz[:short.ground.n].sum(axis=1).mean()
-    fz0 = base.ground.fz[:base.ground.n].sum(axis=1).mean()
+    fz = short.ground.fz[: short.ground.n].sum(axis=1).mean()
+    fz0 = base.ground.fz[: base.ground.n].sum(axis=1).mean()
     assert short.metrics["bws_fraction"] == pytest.approx(0.3)
     assert base.metrics["bws_fraction"] == 0.0
     assert (fz0 - fz) / w == pytest.approx(0.3, abs=0.01)
@@ -50,8 +50,9 @@ def test_the_ground_carries_what_the_bws_does_not(short):
 
 def test_tuned_contact_stops_the_creep_that_default_contact_shows(short):
     """Baseline: MuJoCo's default contact (pyramidal, impratio 1, solref 0.02 s, no noslip) on the same walk."""
-    loose = ContactParams(cone="pyramidal", impratio=1.0, noslip_iterations=0, timeconst=0.02,
-                          solimp=(0.9, 0.95, 0.001, 0.5, 2.0))
+    loose = ContactParams(
+        cone="pyramidal", impratio=1.0, noslip_iterations=0, timeconst=0.02, solimp=(0.9, 0.95, 0.001, 0.5, 2.0)
+    )
     base = walk(WalkSetup(gait=SHORT, rate_hz=2000.0, inner="pid", contact=loose))
     assert base.metrics["max_stance_slip_mm"] > 2 * short.metrics["max_stance_slip_mm"]
 
@@ -118,13 +119,41 @@ def test_exo_walk_cli_writes_metrics_video_and_grf_arrows(tmp_path, cli):
     from pathlib import Path
 
     out = tmp_path / "walk"
-    res = cli("run", "exo_walk", "--steps", "1", "--inner", "pid", "--rate", "2000", "--out", out,
-              "--video", tmp_path / "w.mp4", "--size", "320x240", "--fps", "10", "--rerun-save", tmp_path / "w.rrd",
-              timeout=600)
+    res = cli(
+        "run",
+        "exo_walk",
+        "--steps",
+        "1",
+        "--inner",
+        "pid",
+        "--rate",
+        "2000",
+        "--out",
+        out,
+        "--video",
+        tmp_path / "w.mp4",
+        "--size",
+        "320x240",
+        "--fps",
+        "10",
+        "--rerun-save",
+        tmp_path / "w.rrd",
+        timeout=600,
+    )
     assert res.returncode == 0, res.stderr
     m = json.loads((out / "metrics.json").read_text())
-    for key in ("steps_completed", "fell", "bws_fraction", "peak_vertical_grf_ratio", "max_stance_slip_mm",
-                "zmp_in_support_pct", "cop_zmp_rms_mm", "saturation_pct", "energy_residual_pct", "mujoco_warnings"):
+    for key in (
+        "steps_completed",
+        "fell",
+        "bws_fraction",
+        "peak_vertical_grf_ratio",
+        "max_stance_slip_mm",
+        "zmp_in_support_pct",
+        "cop_zmp_rms_mm",
+        "saturation_pct",
+        "energy_residual_pct",
+        "mujoco_warnings",
+    ):
         assert key in m
     assert m["steps_completed"] == 1 and m["fell"] is False and m["sea"] == "paper"
     from seasim.scenarios import headline_misses

@@ -24,23 +24,46 @@ PACKAGES = {"example-robot-data": DATA / "example-robot-data", "urdf_tutorial": 
 
 CASES = {
     "lower_limb_exo": (DATA / "exoskeleton_description/urdf/exoskeleton.urdf", dict(sea=("knee_joint", "ankle_joint"))),
-    "bolt_biped": (ERD / "bolt_description/robots/bolt.urdf",
-                   dict(sea=("FL_KFE", "FR_KFE"), ranges={"FL_KFE": (-120, 0), "FR_KFE": (-120, 0)})),
-    "solo12_quadruped": (ERD / "solo_description/robots/solo12.urdf",
-                         dict(sea=("FL_KFE",), ranges={"FL_KFE": (-150, -30)}, base="free")),
-    "double_pendulum": (ERD / "double_pendulum_description/urdf/double_pendulum_continuous.urdf",
-                        dict(sea=("joint2",), ranges={"joint2": (-60, 60)})),
-    "panda_mimic": (ERD / "panda_description/urdf/panda_collision.urdf",
-                    dict(sea=("panda_joint4",), ranges={"panda_joint4": (-150, -30)})),
-    "simple_humanoid": (ERD / "simple_humanoid_description/urdf/simple_humanoid.urdf",
-                        dict(sea=("LLEG_HIP_P", "LLEG_KNEE", "LLEG_ANKLE_P", "RLEG_HIP_P", "RLEG_KNEE", "RLEG_ANKLE_P"),
-                             ranges={"LLEG_KNEE": (0, 110), "RLEG_KNEE": (0, 110)},
-                             roles={"hip_l": "LLEG_HIP_P", "knee_l": "LLEG_KNEE", "ankle_l": "LLEG_ANKLE_P",
-                                    "hip_r": "RLEG_HIP_P", "knee_r": "RLEG_KNEE", "ankle_r": "RLEG_ANKLE_P"})),
+    "bolt_biped": (
+        ERD / "bolt_description/robots/bolt.urdf",
+        dict(sea=("FL_KFE", "FR_KFE"), ranges={"FL_KFE": (-120, 0), "FR_KFE": (-120, 0)}),
+    ),
+    "solo12_quadruped": (
+        ERD / "solo_description/robots/solo12.urdf",
+        dict(sea=("FL_KFE",), ranges={"FL_KFE": (-150, -30)}, base="free"),
+    ),
+    "double_pendulum": (
+        ERD / "double_pendulum_description/urdf/double_pendulum_continuous.urdf",
+        dict(sea=("joint2",), ranges={"joint2": (-60, 60)}),
+    ),
+    "panda_mimic": (
+        ERD / "panda_description/urdf/panda_collision.urdf",
+        dict(sea=("panda_joint4",), ranges={"panda_joint4": (-150, -30)}),
+    ),
+    "simple_humanoid": (
+        ERD / "simple_humanoid_description/urdf/simple_humanoid.urdf",
+        dict(
+            sea=("LLEG_HIP_P", "LLEG_KNEE", "LLEG_ANKLE_P", "RLEG_HIP_P", "RLEG_KNEE", "RLEG_ANKLE_P"),
+            ranges={"LLEG_KNEE": (0, 110), "RLEG_KNEE": (0, 110)},
+            roles={
+                "hip_l": "LLEG_HIP_P",
+                "knee_l": "LLEG_KNEE",
+                "ankle_l": "LLEG_ANKLE_P",
+                "hip_r": "RLEG_HIP_P",
+                "knee_r": "RLEG_KNEE",
+                "ankle_r": "RLEG_ANKLE_P",
+            },
+        ),
+    ),
     "a1_quadruped": (ERD / "a1_description/urdf/a1.urdf", dict(sea=("FR_calf_joint",))),
-    "trifinger": (ERD / "finger_edu_description/robots/finger_edu.urdf",
-                  dict(sea=("finger_middle_to_lower_joint",), ranges={"finger_middle_to_lower_joint": (-60, 60)})),
-    "r2d2": (DATA / "urdf_tutorial/urdf/07-physics.urdf", dict(sea=("head_swivel",), ranges={"head_swivel": (-45, 45)})),
+    "trifinger": (
+        ERD / "finger_edu_description/robots/finger_edu.urdf",
+        dict(sea=("finger_middle_to_lower_joint",), ranges={"finger_middle_to_lower_joint": (-60, 60)}),
+    ),
+    "r2d2": (
+        DATA / "urdf_tutorial/urdf/07-physics.urdf",
+        dict(sea=("head_swivel",), ranges={"head_swivel": (-45, 45)}),
+    ),
 }
 
 
@@ -51,7 +74,7 @@ def _urdf_mesh_geoms(urdf: Path) -> tuple:
         fn = el.get("filename", "")
         total += 1
         if fn.startswith("package://"):
-            pkg, rest = fn[len("package://"):].split("/", 1)
+            pkg, rest = fn[len("package://") :].split("/", 1)
             path = PACKAGES[pkg] / rest if pkg in PACKAGES else None
         else:
             path = Path(fn) if Path(fn).is_absolute() else urdf.parent / fn
@@ -74,7 +97,7 @@ def test_public_urdf_imports_with_its_meshes_and_steps_1s(imported, name):
     res, folder, notes = imported[name]
     total, found = _urdf_mesh_geoms(CASES[name][0])
     assert res.urdf_mesh_geoms == total
-    m = mujoco.MjModel.from_xml_path(str(folder / "scene.xml"))          # loads from the written folder
+    m = mujoco.MjModel.from_xml_path(str(folder / "scene.xml"))  # loads from the written folder
     assert res.mesh_geoms == found == int(np.sum(m.geom_type == mujoco.mjtGeom.mjGEOM_MESH))
     assert len([n for n in notes if "mesh geom" in n]) == (1 if found < total else 0)
     m.opt.enableflags = int(m.opt.enableflags) | int(mujoco.mjtEnableBit.mjENBL_ENERGY)
@@ -94,10 +117,13 @@ def test_public_urdf_imports_with_its_meshes_and_steps_1s(imported, name):
 def test_the_exoskeleton_keeps_its_loop_closures(imported):
     res, folder, notes = imported["lower_limb_exo"]
     m = res.model
-    connects = [i for i in range(m.neq) if m.eq_type[i] == mujoco.mjtEq.mjEQ_CONNECT
-                and not mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_EQUALITY, i)]
-    assert len(connects) == 2                                         # the URDF's two parallelogram closures
-    assert any("fixed_bar_link" in n for n in notes)                  # its massless fixed link was merged
+    connects = [
+        i
+        for i in range(m.neq)
+        if m.eq_type[i] == mujoco.mjtEq.mjEQ_CONNECT and not mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_EQUALITY, i)
+    ]
+    assert len(connects) == 2  # the URDF's two parallelogram closures
+    assert any("fixed_bar_link" in n for n in notes)  # its massless fixed link was merged
 
 
 def test_panda_mimic_finger_is_coupled(imported):
@@ -107,8 +133,22 @@ def test_panda_mimic_finger_is_coupled(imported):
 
 def test_exo_gait_runs_on_the_imported_humanoid(imported, tmp_path, capsys):
     _, folder, _ = imported["simple_humanoid"]
-    rc = cli_main(["run", "exo_gait", "--model", str(folder), "--cycles", "1", "--inner", "pid", "--rtf-s", "0",
-                   "--out", str(tmp_path / "gait")])
+    rc = cli_main(
+        [
+            "run",
+            "exo_gait",
+            "--model",
+            str(folder),
+            "--cycles",
+            "1",
+            "--inner",
+            "pid",
+            "--rtf-s",
+            "0",
+            "--out",
+            str(tmp_path / "gait"),
+        ]
+    )
     assert rc == 0, capsys.readouterr().err
     assert (tmp_path / "gait" / "metrics.json").is_file()
 

@@ -19,15 +19,20 @@ INERTIA = '<inertia ixx="{i}" iyy="{i}" izz="{i}" ixy="0" ixz="0" iyz="0"/>'
 
 
 def link(name, mass=1.0, inertia=0.01, body="", xyz="0 0 -0.2"):
-    inert = (f'<inertial><origin xyz="{xyz}"/><mass value="{mass}"/>{INERTIA.format(i=inertia)}</inertial>'
-             if mass is not None else "")
+    inert = (
+        f'<inertial><origin xyz="{xyz}"/><mass value="{mass}"/>{INERTIA.format(i=inertia)}</inertial>'
+        if mass is not None
+        else ""
+    )
     return f'<link name="{name}">{inert}{body}</link>'
 
 
 def joint(name, parent, child, kind="revolute", xyz="0 0 -0.4", axis="0 1 0", limit='lower="-1" upper="1"', extra=""):
     lim = f'<limit {limit} effort="100" velocity="5"/>' if limit else ""
-    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
-            f'<origin xyz="{xyz}"/><axis xyz="{axis}"/>{lim}{extra}</joint>')
+    return (
+        f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+        f'<origin xyz="{xyz}"/><axis xyz="{axis}"/>{lim}{extra}</joint>'
+    )
 
 
 def box(size="0.06 0.06 0.4", xyz="0 0 -0.2", collision=True):
@@ -43,12 +48,17 @@ def mesh(filename, scale=None, xyz="0 0 -0.2", both=True):
 
 def leg(body_upper=None, body_lower=None, extra_links="", extra_joints="", root="pelvis", knee="", name="leg"):
     """pelvis -> hip -> thigh -> knee -> shank (0.4 m links)."""
-    return (f'<robot name="{name}">' + link(root, 2.0, 0.02, box("0.2 0.2 0.1", "0 0 0"), "0 0 0")
-            + link("thigh", 2.0, 0.02, body_upper if body_upper is not None else box())
-            + link("shank", 1.5, 0.01, body_lower if body_lower is not None else box())
-            + joint("hip", root, "thigh", xyz="0 0 -0.05") + joint("knee", "thigh", "shank", limit='lower="0" upper="1.5"'
-                                                                     if not knee else knee)
-            + extra_links + extra_joints + "</robot>")
+    return (
+        f'<robot name="{name}">'
+        + link(root, 2.0, 0.02, box("0.2 0.2 0.1", "0 0 0"), "0 0 0")
+        + link("thigh", 2.0, 0.02, body_upper if body_upper is not None else box())
+        + link("shank", 1.5, 0.01, body_lower if body_lower is not None else box())
+        + joint("hip", root, "thigh", xyz="0 0 -0.05")
+        + joint("knee", "thigh", "shank", limit='lower="0" upper="1.5"' if not knee else knee)
+        + extra_links
+        + extra_joints
+        + "</robot>"
+    )
 
 
 def write(tmp_path, text, name="robot.urdf", sub=""):
@@ -81,7 +91,7 @@ def step_unpowered(model, seconds=1.0):
 def _box_file(path, extents=(0.06, 0.06, 0.4), shift=0.03):
     path.parent.mkdir(parents=True, exist_ok=True)
     m = trimesh.creation.box(extents)
-    m.apply_translation((shift, 0, 0))           # off-centre: mirroring is visible
+    m.apply_translation((shift, 0, 0))  # off-centre: mirroring is visible
     m.export(str(path))
     return path
 
@@ -90,26 +100,32 @@ def _box_file(path, extents=(0.06, 0.06, 0.4), shift=0.03):
 def test_meshes_reach_the_model_one_asset_per_file(tmp_path, ext):
     _box_file(tmp_path / "pkg" / "meshes" / f"thigh.{ext}")
     _box_file(tmp_path / "pkg" / "meshes" / f"shank.{ext}", (0.05, 0.05, 0.3))
-    urdf = write(tmp_path, leg(mesh(f"../meshes/thigh.{ext}"), mesh(f"package://pkg/meshes/shank.{ext}")),
-                 sub="pkg/urdf")
+    urdf = write(
+        tmp_path, leg(mesh(f"../meshes/thigh.{ext}"), mesh(f"package://pkg/meshes/shank.{ext}")), sub="pkg/urdf"
+    )
     res = run(tmp_path, urdf)
     assert res.urdf_mesh_geoms == 4 and res.mesh_geoms == 4 and mesh_geoms(res.model) == 4
-    assert res.model.nmesh == 2                                    # visual + collision share one asset
+    assert res.model.nmesh == 2  # visual + collision share one asset
     assert res.warnings == ()
     assert sorted(p.name for p in (tmp_path / "out" / "meshes").iterdir()) == ["shank.stl", "thigh.stl"]
 
 
 def test_mesh_scale_and_mirroring_are_honoured(tmp_path):
-    _box_file(tmp_path / "meshes" / "part.stl", (60.0, 60.0, 400.0), 30.0)     # millimetres
-    urdf = write(tmp_path, leg(mesh("meshes/part.stl", "0.001 0.001 0.001", both=False),
-                               mesh("meshes/part.stl", "-0.001 0.001 0.001", both=False)))
+    _box_file(tmp_path / "meshes" / "part.stl", (60.0, 60.0, 400.0), 30.0)  # millimetres
+    urdf = write(
+        tmp_path,
+        leg(
+            mesh("meshes/part.stl", "0.001 0.001 0.001", both=False),
+            mesh("meshes/part.stl", "-0.001 0.001 0.001", both=False),
+        ),
+    )
     res = run(tmp_path, urdf)
     m = res.model
     assert m.nmesh == 2
     ids = [int(m.geom_dataid[m.geom(g).id]) for g in ("thigh_visual0", "shank_visual0")]
-    for k, sign in zip(ids, (1, -1)):
-        v = m.mesh_vert[m.mesh_vertadr[k]:m.mesh_vertadr[k] + m.mesh_vertnum[k]]
-        assert sorted(np.ptp(v, axis=0)) == pytest.approx([0.06, 0.06, 0.4], rel=1e-5)   # 400 mm -> 0.4 m
+    for k, _sign in zip(ids, (1, -1)):
+        v = m.mesh_vert[m.mesh_vertadr[k] : m.mesh_vertadr[k] + m.mesh_vertnum[k]]
+        assert sorted(np.ptp(v, axis=0)) == pytest.approx([0.06, 0.06, 0.4], rel=1e-5)  # 400 mm -> 0.4 m
     # mirrored copy: the off-centre box sits on the other side of the geom frame
     d = mujoco.MjData(m)
     mujoco.mj_forward(m, d)
@@ -157,31 +173,43 @@ def test_package_uris_resolve_through_declared_paths(tmp_path, monkeypatch, how)
 
 
 # ------------------------------------------------------------------ confinement (issue 18, class 5)
-@pytest.mark.parametrize("filename", ["{abs}", "../../../secret/part.stl", "package://pkg/../../secret/part.stl", "package://../../../secret/part.stl",
-                                      "file://{abs}", "meshes/link.stl"])
+@pytest.mark.parametrize(
+    "filename",
+    [
+        "{abs}",
+        "../../../secret/part.stl",
+        "package://pkg/../../secret/part.stl",
+        "package://../../../secret/part.stl",
+        "file://{abs}",
+        "meshes/link.stl",
+    ],
+)
 def test_mesh_paths_leaving_the_package_are_refused(tmp_path, filename):
     secret = _box_file(tmp_path / "secret" / "part.stl")
     robot = tmp_path / "a" / "pkg" / "urdf"
     robot.mkdir(parents=True)
     (robot.parent / "package.xml").write_text("<package><name>pkg</name></package>")
     (robot / "meshes").mkdir()
-    os.symlink(secret, robot / "meshes" / "link.stl")               # a symlink out of the package
+    os.symlink(secret, robot / "meshes" / "link.stl")  # a symlink out of the package
     urdf = write(robot, leg(mesh(filename.format(abs=secret))))
     with pytest.raises(SeasimError) as exc:
         run(tmp_path, urdf)
     assert exc.value.field == "urdf mesh" and "--allow-outside-package" in str(exc.value)
     assert not (tmp_path / "out").exists()
-    res = run(tmp_path, urdf, allow_outside_package=True)           # the explicit option reads it
+    res = run(tmp_path, urdf, allow_outside_package=True)  # the explicit option reads it
     assert res.mesh_geoms == 2
 
 
 # ------------------------------------------------------------------ links, names, root
 def test_massless_frame_links_are_merged_and_keep_their_sites(tmp_path):
-    extra = (link("imu", None) + link("foot_frame", 0.0, 0.0, box("0.1 0.05 0.02", "0.02 0 0")) +
-             link("camera", 0.2, 0.0))
-    joints = (joint("imu_j", "thigh", "imu", "fixed", "0.03 0 -0.1", limit="") +
-              joint("foot_j", "shank", "foot_frame", "fixed", "0 0 -0.4", limit="") +
-              joint("cam_j", "foot_frame", "camera", "fixed", "0.05 0 0", limit=""))
+    extra = (
+        link("imu", None) + link("foot_frame", 0.0, 0.0, box("0.1 0.05 0.02", "0.02 0 0")) + link("camera", 0.2, 0.0)
+    )
+    joints = (
+        joint("imu_j", "thigh", "imu", "fixed", "0.03 0 -0.1", limit="")
+        + joint("foot_j", "shank", "foot_frame", "fixed", "0 0 -0.4", limit="")
+        + joint("cam_j", "foot_frame", "camera", "fixed", "0.05 0 0", limit="")
+    )
     urdf = write(tmp_path, leg(extra_links=extra, extra_joints=joints))
     res = run(tmp_path, urdf)
     m = res.model
@@ -192,13 +220,15 @@ def test_massless_frame_links_are_merged_and_keep_their_sites(tmp_path):
     mujoco.mj_forward(m, d)
     cam = d.site_xpos[m.site("camera_origin").id] - d.xpos[m.body("shank").id]
     np.testing.assert_allclose(cam, [0.05, 0, -0.4], atol=1e-9)
-    assert m.body_mass[m.body("shank").id] == pytest.approx(1.7)    # the camera's 0.2 kg point mass joined
+    assert m.body_mass[m.body("shank").id] == pytest.approx(1.7)  # the camera's 0.2 kg point mass joined
     assert m.geom_bodyid[m.geom("foot_frame_visual0").id] == m.body("shank").id
 
 
 def test_world_root_and_names_mujoco_accepts(tmp_path):
-    text = leg(root="base/link").replace('<robot name="leg">', '<robot name="leg"><link name="world"/>' +
-                                         joint("world_j", "world", "base/link", "fixed", "0 0 1.0", limit=""))
+    text = leg(root="base/link").replace(
+        '<robot name="leg">',
+        '<robot name="leg"><link name="world"/>' + joint("world_j", "world", "base/link", "fixed", "0 0 1.0", limit=""),
+    )
     urdf = write(tmp_path, text.replace('name="hip"', 'name="hip/pitch joint"'))
     res = run(tmp_path, urdf, base_height=0.0)
     assert res.model.body("base/link").id == 1 and res.model.joint("hip/pitch joint").id >= 0
@@ -221,7 +251,7 @@ def test_base_height_clears_the_floor_or_fails_loudly(tmp_path):
     res = run(tmp_path, urdf, base="free")
     assert res.model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
     warns, gain = step_unpowered(res.model, 1.0)
-    assert warns == [] and gain <= 1e-3                              # falls 2 cm onto the floor, no energy gain
+    assert warns == [] and gain <= 1e-3  # falls 2 cm onto the floor, no energy gain
 
 
 # ------------------------------------------------------------------ ranges, mounts, SEA parameters
@@ -230,25 +260,31 @@ def test_continuous_joints_use_their_limit_or_need_a_range(tmp_path):
     urdf = write(tmp_path, free_knee)
     with pytest.raises(SeasimError) as exc:
         run(tmp_path, urdf)
-    assert "moment arm" in exc.value.field and "--range knee=LO:HI" in str(exc.value) and "-180.0, 180.0" in str(exc.value)
+    assert (
+        "moment arm" in exc.value.field and "--range knee=LO:HI" in str(exc.value) and "-180.0, 180.0" in str(exc.value)
+    )
     res = run(tmp_path, urdf, ranges={"knee": (0.0, 85.0)})
     assert res.model.jnt_range[res.model.joint("knee").id][1] == pytest.approx(np.radians(85))
-    limited = free_knee.replace('<limit   effort', '<limit lower="0" upper="1.4" effort')
+    limited = free_knee.replace("<limit   effort", '<limit lower="0" upper="1.4" effort')
     res = run(tmp_path, write(tmp_path, limited, "lim.urdf"))
     assert res.model.jnt_range[res.model.joint("knee").id][1] == pytest.approx(1.4)
 
 
 def test_mount_geometry_scales_to_small_robots_and_can_be_given(tmp_path):
-    small = leg().replace("0 0 -0.4", "0 0 -0.12").replace('size="0.06 0.06 0.4"', 'size="0.03 0.03 0.12"') \
+    small = (
+        leg()
+        .replace("0 0 -0.4", "0 0 -0.12")
+        .replace('size="0.06 0.06 0.4"', 'size="0.03 0.03 0.12"')
         .replace('xyz="0 0 -0.2"', 'xyz="0 0 -0.06"')
+    )
     urdf = write(tmp_path, small)
-    res = run(tmp_path, urdf)
+    run(tmp_path, urdf)
     meta = json.loads((tmp_path / "out" / "seasim.json").read_text())
     A = np.array(meta["mounts"][0]["proximal"])
-    assert np.linalg.norm(A - [0, 0, -0.12]) == pytest.approx(0.096, abs=1e-9)   # 80 % of the 0.12 m thigh
+    assert np.linalg.norm(A - [0, 0, -0.12]) == pytest.approx(0.096, abs=1e-9)  # 80 % of the 0.12 m thigh
     with pytest.raises(SeasimError, match="proximal pin"):
-        run(tmp_path, urdf, mounts={"knee": (0.05, 0.4, 0.0)})          # a housing pin beyond the thigh
-    res = run(tmp_path, urdf, mounts={"knee": (0.025, 0.1, 0.02)})
+        run(tmp_path, urdf, mounts={"knee": (0.05, 0.4, 0.0)})  # a housing pin beyond the thigh
+    run(tmp_path, urdf, mounts={"knee": (0.025, 0.1, 0.02)})
     meta = json.loads((tmp_path / "out" / "seasim.json").read_text())
     assert meta["mounts"][0]["proximal"][1] == pytest.approx(0.02)
 
@@ -281,8 +317,10 @@ def test_mimic_joints_become_joint_equalities(tmp_path):
 
 
 def test_mujoco_block_passed_through_or_refused(tmp_path):
-    block = ('<mujoco><compiler meshdir="../meshes/" balanceinertia="true"/>'
-             '<contact><exclude body1="pelvis" body2="thigh"/></contact></mujoco>')
+    block = (
+        '<mujoco><compiler meshdir="../meshes/" balanceinertia="true"/>'
+        '<contact><exclude body1="pelvis" body2="thigh"/></contact></mujoco>'
+    )
     notes = []
     res = run(tmp_path, write(tmp_path, leg().replace("</robot>", block + "</robot>")), warn=notes.append)
     assert res.model.nexclude == 1 and any("compiler" in n for n in notes)
@@ -292,21 +330,27 @@ def test_mujoco_block_passed_through_or_refused(tmp_path):
 
 
 def test_unexpanded_xacro_has_a_clear_message(tmp_path):
-    text = leg().replace('size="0.06 0.06 0.4"', 'size="${w} 0.06 0.4"').replace(
-        '<robot name="leg">', '<robot name="leg" xmlns:xacro="http://www.ros.org/wiki/xacro">')
+    text = (
+        leg()
+        .replace('size="0.06 0.06 0.4"', 'size="${w} 0.06 0.4"')
+        .replace('<robot name="leg">', '<robot name="leg" xmlns:xacro="http://www.ros.org/wiki/xacro">')
+    )
     with pytest.raises(SeasimError) as exc:
         run(tmp_path, write(tmp_path, text, "leg.urdf.xacro"))
     assert "unexpanded xacro (${w})" in str(exc.value) and "--xacro" in str(exc.value)
 
 
 # ------------------------------------------------------------------ numbers and size (issue 18, 7 and 11)
-@pytest.mark.parametrize("old, new, field", [
-    ('lower="0" upper="1.5"', 'lower="0" upper="inf"', "urdf joint 'knee' <limit upper>"),
-    ('<inertia ixx="0.01"', '<inertia ixx="1e308"', "urdf link 'shank' <inertia ixx>"),
-    ('<mass value="1.5"/>', '<mass value="nan"/>', "urdf link 'shank' <mass value>"),
-    ('xyz="0 0 -0.4"', 'xyz="0 0 -1e300"', "urdf joint 'knee' <origin xyz>"),
-    ('size="0.06 0.06 0.4"', 'size="0.06 0 0.4"', "urdf link 'thigh' <box size>"),
-])
+@pytest.mark.parametrize(
+    "old, new, field",
+    [
+        ('lower="0" upper="1.5"', 'lower="0" upper="inf"', "urdf joint 'knee' <limit upper>"),
+        ('<inertia ixx="0.01"', '<inertia ixx="1e308"', "urdf link 'shank' <inertia ixx>"),
+        ('<mass value="1.5"/>', '<mass value="nan"/>', "urdf link 'shank' <mass value>"),
+        ('xyz="0 0 -0.4"', 'xyz="0 0 -1e300"', "urdf joint 'knee' <origin xyz>"),
+        ('size="0.06 0.06 0.4"', 'size="0.06 0 0.4"', "urdf link 'thigh' <box size>"),
+    ],
+)
 def test_unphysical_numbers_are_refused_naming_the_element(tmp_path, old, new, field):
     text = leg()
     assert old in text
@@ -318,26 +362,42 @@ def test_unphysical_numbers_are_refused_naming_the_element(tmp_path, old, new, f
 def test_a_thousand_links_import_and_a_too_deep_chain_is_one_line(tmp_path):
     n = 1000
     links = "".join(link(f"l{i}", 0.1, 1e-4, "", "0 0 -0.005") for i in range(n))
-    chain = "".join(joint(f"j{i}", f"l{i}", f"l{i + 1}", xyz="0 0 -0.01", limit='lower="-0.1" upper="0.1"')
-                    for i in range(n - 1))
-    kin = load_urdf(write(tmp_path, f'<robot name="chain">{links}{chain}</robot>'))   # no RecursionError
+    chain = "".join(
+        joint(f"j{i}", f"l{i}", f"l{i + 1}", xyz="0 0 -0.01", limit='lower="-0.1" upper="0.1"') for i in range(n - 1)
+    )
+    kin = load_urdf(write(tmp_path, f'<robot name="chain">{links}{chain}</robot>'))  # no RecursionError
     assert len(kin.joints) == n - 1
     with pytest.raises(SeasimError) as exc:
         run(tmp_path, tmp_path / "robot.urdf", sea=("j0",))
     assert exc.value.field == "urdf chain" and "at most 480" in str(exc.value)
     # the same thousand links as a tree of 20 branches of 50 links: imports, compiles, steps
-    tree = "".join(joint(f"j{i}", "l0" if i % 50 == 0 else f"l{i}", f"l{i + 1}", xyz="0.01 0 -0.01" if i % 50 == 0
-                         else "0 0 -0.01", limit='lower="-0.1" upper="0.1"') for i in range(n - 1))
-    res = run(tmp_path, write(tmp_path, f'<robot name="tree">{links}{tree}</robot>', "tree.urdf"), sea=("j1",),
-              mounts={"j1": (0.02, 0.1, 0.0)})
+    tree = "".join(
+        joint(
+            f"j{i}",
+            "l0" if i % 50 == 0 else f"l{i}",
+            f"l{i + 1}",
+            xyz="0.01 0 -0.01" if i % 50 == 0 else "0 0 -0.01",
+            limit='lower="-0.1" upper="0.1"',
+        )
+        for i in range(n - 1)
+    )
+    res = run(
+        tmp_path,
+        write(tmp_path, f'<robot name="tree">{links}{tree}</robot>', "tree.urdf"),
+        sea=("j1",),
+        mounts={"j1": (0.02, 0.1, 0.0)},
+    )
     assert res.model.nbody >= n
 
 
 def test_cli_refusals_are_one_line_exit_2(tmp_path, capsys):
     urdf = write(tmp_path, leg())
-    for args, field in ((["--range", "knee=a:b"], "--range knee"), (["--mount", "knee"], "--mount"),
-                        (["--base", "fixed", "--base-height", "0.3"], "--base-height"),
-                        (["--sea-params", str(tmp_path / "none.toml")], "--sea-params")):
+    for args, field in (
+        (["--range", "knee=a:b"], "--range knee"),
+        (["--mount", "knee"], "--mount"),
+        (["--base", "fixed", "--base-height", "0.3"], "--base-height"),
+        (["--sea-params", str(tmp_path / "none.toml")], "--sea-params"),
+    ):
         rc = cli_main(["import-urdf", str(urdf), "--sea", "knee", "--out", str(tmp_path / "o")] + args)
         err = capsys.readouterr().err.strip().splitlines()
         assert rc == 2 and len(err) == 1 and field in err[0], (args, err)
@@ -346,9 +406,15 @@ def test_cli_refusals_are_one_line_exit_2(tmp_path, capsys):
 
 def test_xacro_is_expanded_when_asked_and_the_package_is_there(tmp_path):
     pytest.importorskip("xacro")
-    text = leg().replace('size="0.06 0.06 0.4"', 'size="${w} 0.06 0.4"').replace(
-        '<robot name="leg">', '<robot name="leg" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:property name="w" '
-                              'value="${0.5 * 0.12}"/>')
+    text = (
+        leg()
+        .replace('size="0.06 0.06 0.4"', 'size="${w} 0.06 0.4"')
+        .replace(
+            '<robot name="leg">',
+            '<robot name="leg" xmlns:xacro="http://www.ros.org/wiki/xacro"><xacro:property name="w" '
+            'value="${0.5 * 0.12}"/>',
+        )
+    )
     urdf = write(tmp_path, text, "leg.urdf.xacro")
     res = run(tmp_path, urdf, xacro=True)
     assert res.model.geom_size[res.model.geom("thigh_visual0").id][0] == pytest.approx(0.03)
@@ -358,7 +424,7 @@ def test_xacro_is_expanded_when_asked_and_the_package_is_there(tmp_path):
 def test_a_dot_dot_package_cannot_widen_a_declared_package_path(tmp_path, monkeypatch):
     _box_file(tmp_path / "secret" / "part.stl")
     (tmp_path / "ws").mkdir()
-    monkeypatch.setenv("ROS_PACKAGE_PATH", str(tmp_path / "ws"))       # ws/.. would be tmp_path itself
+    monkeypatch.setenv("ROS_PACKAGE_PATH", str(tmp_path / "ws"))  # ws/.. would be tmp_path itself
     robot = tmp_path / "a" / "pkg" / "urdf"
     urdf = write(robot, leg(mesh("package://../secret/part.stl")))
     notes = []

@@ -6,8 +6,8 @@ import pytest
 
 from seasim import SeasimError
 from seasim.atomic import atomic_path, write_text
-from seasim.rig.model import load_rig
 from seasim.controllers.pid import PIDController
+from seasim.rig.model import load_rig
 from seasim.runtime import simulate
 from seasim.trace import Trace, load_trace
 
@@ -25,8 +25,10 @@ def test_atomic_write_keeps_the_old_file_on_failure(tmp_path):
 
 @pytest.mark.parametrize("suffix", [".npz", ".csv"])
 def test_trace_round_trip(tmp_path, suffix):
-    tr = Trace({"t_s": np.arange(5) * 0.1, "sea/F_l_N": np.array([0, 1.5, 2.25, 1e-17, -3.0])},
-               {"scenario": "x", "complete": False, "stop_reason": "interrupted"})
+    tr = Trace(
+        {"t_s": np.arange(5) * 0.1, "sea/F_l_N": np.array([0, 1.5, 2.25, 1e-17, -3.0])},
+        {"scenario": "x", "complete": False, "stop_reason": "interrupted"},
+    )
     back = load_trace(tr.save(tmp_path / f"run{suffix}"))
     assert back.meta == tr.meta and not back.complete
     for k in tr.columns:
@@ -56,9 +58,8 @@ def test_ctrl_c_keeps_the_partial_trace():
                 raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt) as info:
-        simulate(m, PIDController(1, 5e-4, 2600.0), 1.0, 2000.0, {"F_ref": np.ones(2000)},
-                 observers=[Interrupt()])
+        simulate(m, PIDController(1, 5e-4, 2600.0), 1.0, 2000.0, {"F_ref": np.ones(2000)}, observers=[Interrupt()])
     tr = info.value.trace
     assert not tr.complete and tr.meta["stop_reason"] == "interrupted"
-    assert len(tr) == 300          # 0.15 s at 2 kHz: the observer fired at 0, 0.05, 0.10, 0.15 s
+    assert len(tr) == 300  # 0.15 s at 2 kHz: the observer fired at 0, 0.05, 0.10, 0.15 s
     assert mujoco.get_mjcb_control() is None

@@ -10,8 +10,6 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import pytest
-
 PACKAGE = Path(__file__).resolve().parents[1] / "seasim"
 
 ROOT_MODULES = ("__init__", "errors", "params", "signals", "metrics", "trace", "atomic")
@@ -20,12 +18,12 @@ ROOT_MODULES = ("__init__", "errors", "params", "signals", "metrics", "trace", "
 LAYERS = {
     # level: folders (or root modules) of that layer; an import may go to the same or a lower level
     0: ROOT_MODULES,
-    1: ("viz", "drive"),            # figures, video, recordings; the motor drive as data (both: vocabulary only)
-    2: ("runtime", "native"),       # the control loop (native: its compiled callback)
+    1: ("viz", "drive"),  # figures, video, recordings; the motor drive as data (both: vocabulary only)
+    2: ("runtime", "native"),  # the control loop (native: its compiled callback)
     3: ("controllers",),
     4: ("design",),
-    5: ("rig", "exo"),              # the twins: the paper's test rig and the exoskeleton
-    6: ("sweep", "sizing"),         # sizing: the SEA against a gait, by inverse dynamics of the exo
+    5: ("rig", "exo"),  # the twins: the paper's test rig and the exoskeleton
+    6: ("sweep", "sizing"),  # sizing: the SEA against a gait, by inverse dynamics of the exo
     7: ("scenarios",),
     8: ("reproduce",),
     9: ("perf",),
@@ -70,7 +68,7 @@ def _imports(name: str, path: Path) -> set[str]:
         else:
             continue
         for t in targets:
-            while t and t not in MODULES:           # "seasim.design.pipeline.design_force" -> its module
+            while t and t not in MODULES:  # "seasim.design.pipeline.design_force" -> its module
                 t = t.rpartition(".")[0]
             if t and t != name:
                 found.add(t)
@@ -84,7 +82,6 @@ def _unit(name: str) -> str:
     """The layer unit of a module: its top folder under ``seasim``, or the root module's name."""
     parts = name.split(".")
     return parts[1] if len(parts) > 1 else "__init__"
-
 
 
 def _upward() -> list[tuple[str, str]]:
@@ -103,10 +100,8 @@ def test_every_folder_has_a_layer():
 
 
 def test_no_import_runs_up_a_layer():
-    bad = [f"{a} (layer {LEVEL[_unit(a)]}) imports {b} (layer {LEVEL[_unit(b)]})"
-           for a, b in _upward()]
+    bad = [f"{a} (layer {LEVEL[_unit(a)]}) imports {b} (layer {LEVEL[_unit(b)]})" for a, b in _upward()]
     assert not bad, "imports against the layer order:\n" + "\n".join(bad)
-
 
 
 def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
@@ -144,7 +139,8 @@ def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 def test_no_import_cycle():
     cycles = _cycles(GRAPH)
     assert not cycles, "import cycles (module-level or function-level imports):\n" + "\n".join(
-        " <-> ".join(c) for c in cycles)
+        " <-> ".join(c) for c in cycles
+    )
 
 
 def test_the_checks_can_fail(tmp_path):
@@ -154,18 +150,23 @@ def test_the_checks_can_fail(tmp_path):
     f.write_text("def f():\n    from ..design import pipeline\n    from ..scenarios.pid_step import run\n")
     found = _imports("seasim.runtime.probe", f)
     assert {"seasim.design.pipeline", "seasim.scenarios.pid_step"} <= found
-    assert all(LEVEL[_unit(m)] > LEVEL["runtime"] for m in found)             # both would be upward
+    assert all(LEVEL[_unit(m)] > LEVEL["runtime"] for m in found)  # both would be upward
     assert LEVEL["runtime"] < LEVEL["design"] < LEVEL["scenarios"] < LEVEL["reproduce"]
 
 
 def test_root_stays_small():
     root = sorted(p.stem for p in PACKAGE.glob("*.py"))
-    assert len(root) <= MAX_ROOT_MODULES, f"{len(root)} modules at the root of seasim/ (at most {MAX_ROOT_MODULES}): {root}"
+    assert len(root) <= MAX_ROOT_MODULES, (
+        f"{len(root)} modules at the root of seasim/ (at most {MAX_ROOT_MODULES}): {root}"
+    )
 
 
 def _long() -> dict[str, int]:
-    return {str(p.relative_to(PACKAGE.parent)): n for p in MODULES.values()
-            if (n := len(p.read_text().splitlines())) > MAX_LINES}
+    return {
+        str(p.relative_to(PACKAGE.parent)): n
+        for p in MODULES.values()
+        if (n := len(p.read_text().splitlines())) > MAX_LINES
+    }
 
 
 def test_no_module_over_the_line_limit():
@@ -173,12 +174,17 @@ def test_no_module_over_the_line_limit():
     assert not long, f"modules over {MAX_LINES} lines: {long}"
 
 
-
 def test_no_getattr_on_options():
     calls = []
-    for name, path in MODULES.items():
+    for _name, path in MODULES.items():
         for node in ast.walk(ast.parse(path.read_text(), str(path))):
-            if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name) and node.func.id == "getattr"
-                    and node.args and isinstance(node.args[0], ast.Name) and node.args[0].id == "options"):
+            if (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Name)
+                and node.func.id == "getattr"
+                and node.args
+                and isinstance(node.args[0], ast.Name)
+                and node.args[0].id == "options"
+            ):
                 calls.append(f"{path.relative_to(PACKAGE.parent)}:{node.lineno}")
     assert not calls, f"getattr(options, ...) calls: {calls}"

@@ -10,7 +10,6 @@ import json
 
 import mujoco
 import pytest
-
 from model_cases import CASES, REFERENCE, fingerprint
 
 REF = json.loads(REFERENCE.read_text())

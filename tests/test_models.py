@@ -1,13 +1,10 @@
 """Every model loads, steps 1 s without MuJoCo warnings, names every element; committed = generated."""
 
-from pathlib import Path
-
 import mujoco
 import numpy as np
 import pytest
 
-from seasim.rig.model import (
-    MODELS_DIR, RigOptions, rig_xml, load_rig, scene_xml)
+from seasim.rig.model import MODELS_DIR, RigOptions, load_rig, rig_xml, scene_xml
 
 BENCH_DIR = MODELS_DIR / "sea_bench"
 
@@ -23,8 +20,18 @@ def _step_without_warnings(m, seconds=1.0, ctrl=None):
 
 
 def _unnamed(m):
-    kinds = {"body": m.nbody, "joint": m.njnt, "geom": m.ngeom, "site": m.nsite, "sensor": m.nsensor,
-             "actuator": m.nu, "equality": m.neq, "tendon": m.ntendon, "camera": m.ncam, "light": m.nlight}
+    kinds = {
+        "body": m.nbody,
+        "joint": m.njnt,
+        "geom": m.ngeom,
+        "site": m.nsite,
+        "sensor": m.nsensor,
+        "actuator": m.nu,
+        "equality": m.neq,
+        "tendon": m.ntendon,
+        "camera": m.ncam,
+        "light": m.nlight,
+    }
     missing = []
     for kind, count in kinds.items():
         for i in range(count):

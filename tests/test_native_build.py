@@ -20,10 +20,11 @@ def test_a_changed_header_in_the_same_folder_is_a_new_build(tmp_path, monkeypatc
     (inc / "v.h").write_text("#define V 1\n")
     first = build(SRC, "libv.so", include_dirs=(str(inc),))
     assert build(SRC, "libv.so", include_dirs=(str(inc),)) == first
-    (inc / "v.h").write_text("#define V 2\n")            # a new wheel behind the same venv path
+    (inc / "v.h").write_text("#define V 2\n")  # a new wheel behind the same venv path
     second = build(SRC, "libv.so", include_dirs=(str(inc),))
     assert second != first
     import ctypes
+
     assert ctypes.CDLL(str(first)).seasim_v() == 1 and ctypes.CDLL(str(second)).seasim_v() == 2
 
 

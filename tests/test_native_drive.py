@@ -23,8 +23,7 @@ pytestmark = pytest.mark.skipif(find_compiler() is None, reason="no C compiler o
 
 TOL = 1e-12
 RATE = 10000.0
-TIGHT = dataclasses.replace(PAPER_DRIVE, peak_current_A=8.0, continuous_current_A=4.0,
-                            coulomb_friction_Nm=0.02)
+TIGHT = dataclasses.replace(PAPER_DRIVE, peak_current_A=8.0, continuous_current_A=4.0, coulomb_friction_Nm=0.02)
 """The paper's drive with a low peak current (the limit acts within milliseconds) and dry friction."""
 CURRENT = dataclasses.replace(TIGHT, mode="current", current_loop_hz=2000.0)
 
@@ -63,7 +62,7 @@ def _exo_pair(drives, **kw):
     (a, ca, da), (b, cb, db) = _exo_run("off", drives, **kw), _exo_run("on", drives, **kw)
     _same(a, b)
     assert ca.k == cb.k == len(a) and ca.inner.k == cb.inner.k == len(a)
-    np.testing.assert_array_equal(cb.i, ca.i)                # the drive's current state was written back
+    np.testing.assert_array_equal(cb.i, ca.i)  # the drive's current state was written back
     np.testing.assert_allclose(db.qpos, da.qpos, rtol=TOL, atol=1e-15)
     return a
 
@@ -74,21 +73,21 @@ def _col(trace, suffix):
 
 def test_exo_voltage_mode_current_limit_and_friction():
     a = _exo_pair([TIGHT] * 6)
-    assert _col(a, "/drive_limited").mean() > 0.01                       # the current limit acted
+    assert _col(a, "/drive_limited").mean() > 0.01  # the current limit acted
     assert np.abs(_col(a, "/current_A")).max() <= TIGHT.peak_current_A + 1e-9
 
 
 def test_exo_current_mode_and_mixed_modes():
     a = _exo_pair([CURRENT] * 6)
     assert _col(a, "/drive_limited").mean() > 0.01
-    _exo_pair([TIGHT, CURRENT] * 3, duration=0.015)                      # the per-SEA path
+    _exo_pair([TIGHT, CURRENT] * 3, duration=0.015)  # the per-SEA path
 
 
 def test_exo_voltage_mode_with_the_winding_lag():
     lagged = dataclasses.replace(TIGHT, winding_lag=True)
     a = _exo_pair([lagged] * 6)
     assert _col(a, "/drive_limited").mean() > 0.01
-    _exo_pair([lagged, TIGHT, CURRENT] * 2, duration=0.015)              # mixed with the other modes
+    _exo_pair([lagged, TIGHT, CURRENT] * 2, duration=0.015)  # mixed with the other modes
 
 
 @pytest.mark.parametrize("terminal", ["shorted", "open", "disabled"])
@@ -104,8 +103,9 @@ def test_rig_pid_with_drive_and_state_log():
     runs = []
     for native in ("off", "on"):
         m = load_rig()
-        dc = DriveController(PIDController(1, 1 / 2000.0, 2600.0), [TIGHT], [PAPER_SEA], 1 / 2000.0, ["sea"],
-                             n_log=len(F))
+        dc = DriveController(
+            PIDController(1, 1 / 2000.0, 2600.0), [TIGHT], [PAPER_SEA], 1 / 2000.0, ["sea"], n_log=len(F)
+        )
         tr = simulate(m, dc, 0.15, 2000.0, {"F_ref": F}, native=native, log_states=True)
         tr.columns.update(dc.columns(len(tr)))
         runs.append((tr, dc))
@@ -124,8 +124,12 @@ def test_rig_drive_around_faulty_sensor():
     for native in ("off", "on"):
         m = load_rig()
         ch = SEAChannels.from_model(m)
-        fc = FaultyController(PIDController(1, 1 / 2000.0, 2600.0), parse_faults(
-            "adc12,delay_samples=2,dropout_start_s=0.05,dropout_duration_s=0.02"), ch.spring_stiffness, 1 / 2000.0)
+        fc = FaultyController(
+            PIDController(1, 1 / 2000.0, 2600.0),
+            parse_faults("adc12,delay_samples=2,dropout_start_s=0.05,dropout_duration_s=0.02"),
+            ch.spring_stiffness,
+            1 / 2000.0,
+        )
         dc = DriveController(fc, [CURRENT], [PAPER_SEA], 1 / 2000.0, ["sea"], n_log=len(F))
         tr = simulate(m, dc, 0.15, 2000.0, {"F_ref": F}, native=native)
         tr.columns.update(dc.columns(len(tr)))

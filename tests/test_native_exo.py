@@ -4,9 +4,9 @@ import mujoco
 import numpy as np
 import pytest
 
+from seasim.controllers.pid import PIDController
 from seasim.exo import load_exo
 from seasim.exo.control import ExoController, HumanDriver, JointDisturbance, actuator_reference
-from seasim.controllers.pid import PIDController
 from seasim.exo.loops import ConditionedForceLoop, GroupedController, force_loops, impedance_loops
 from seasim.native.build import find_compiler
 from seasim.runtime import SEAChannels, simulate
@@ -25,15 +25,20 @@ def _run(native, inner_kind="pid", anti_windup=True, mode="impedance", world=Non
     q0 = np.array([d.sensor(p + "joint_pos").data[0] for p in exo.prefixes])
     n = int(round(duration * RATE))
     t = np.arange(n) / RATE
-    q_ref = q0[None] + 0.3 * np.sin(2 * np.pi * 3 * t)[:, None]       # fast enough to saturate the motors
+    q_ref = q0[None] + 0.3 * np.sin(2 * np.pi * 3 * t)[:, None]  # fast enough to saturate the motors
     x_ref = None
     if mode == "sea_impedance":
         inner, _ = impedance_loops(exo, "tuned", RATE)
         x_ref = actuator_reference(exo, q_ref)
-    elif inner_kind == "mixed":              # two groups, interleaved SEAs: PID and Hanus H-infinity
+    elif inner_kind == "mixed":  # two groups, interleaved SEAs: PID and Hanus H-infinity
         hinf, _ = force_loops(exo, "hinf", "tuned", RATE, True)
-        inner = GroupedController([(PIDController(3, 1 / RATE, ch.f_max[[0, 2, 4]]), [0, 2, 4]),
-                                   (ConditionedForceLoop(hinf.ss, 3, ch.f_max[[1, 3, 5]]), [5, 1, 3])], 6)
+        inner = GroupedController(
+            [
+                (PIDController(3, 1 / RATE, ch.f_max[[0, 2, 4]]), [0, 2, 4]),
+                (ConditionedForceLoop(hinf.ss, 3, ch.f_max[[1, 3, 5]]), [5, 1, 3]),
+            ],
+            6,
+        )
     else:
         inner, _ = force_loops(exo, inner_kind, "tuned", RATE, anti_windup)
     w = None
@@ -44,8 +49,21 @@ def _run(native, inner_kind="pid", anti_windup=True, mode="impedance", world=Non
         if not names:
             pytest.skip("this exo model has no person")
         w = HumanDriver(m, d, names, q_ref=np.zeros((n, len(names))))
-    ctrl = ExoController(m, d, exo, inner, 200.0, 5.0, q_ref, mode=mode, f_max=ch.f_max, world=w,
-                         log_sensors=[exo.prefixes[0] + "joint_pos"], n_log=n, x_ref=x_ref)
+    ctrl = ExoController(
+        m,
+        d,
+        exo,
+        inner,
+        200.0,
+        5.0,
+        q_ref,
+        mode=mode,
+        f_max=ch.f_max,
+        world=w,
+        log_sensors=[exo.prefixes[0] + "joint_pos"],
+        n_log=n,
+        x_ref=x_ref,
+    )
     tr = simulate(m, ctrl, duration, RATE, {}, channels=ch, data=d, native=native, log_states=log_states)
     tr.columns.update(ctrl.columns(len(tr)))
     return tr, ctrl, d
@@ -59,7 +77,7 @@ def _check(**kw):
         x, y = a[name], b[name]
         scale = np.max(np.abs(x))
         assert np.max(np.abs(x - y)) <= TOL * scale if scale > 0 else np.array_equal(x, y), name
-    assert ca.k == cb.k == len(a)                    # the controller's own counter was written back
+    assert ca.k == cb.k == len(a)  # the controller's own counter was written back
     sa, sb = np.zeros((ca.n, max(ca.n_states, 1))), np.zeros((cb.n, max(cb.n_states, 1)))
     ca.state_vector(sa)
     cb.state_vector(sb)
@@ -75,7 +93,7 @@ def test_exo_pid_cascade():
 def test_exo_hinf_with_anti_windup_saturating():
     a = _check(inner_kind="hinf", anti_windup=True)
     cmd = np.array([a[c] for c in a.columns if c.endswith("/F_m_cmd_N")])
-    assert np.mean(np.abs(cmd) >= 2600.0 - 1e-9) > 0.01            # the conditioned law ran saturated
+    assert np.mean(np.abs(cmd) >= 2600.0 - 1e-9) > 0.01  # the conditioned law ran saturated
 
 
 def test_exo_hinf_without_anti_windup_and_modes():
@@ -95,7 +113,7 @@ def test_exo_grouped_inner_loops():
 
 
 def test_exo_state_log():
-    a = _check(inner_kind="mixed", duration=0.02, log_states=True)     # grouped loops, states logged
+    a = _check(inner_kind="mixed", duration=0.02, log_states=True)  # grouped loops, states logged
     assert any(c.endswith("/ctrl_x0") for c in a.columns)
     a = _check(inner_kind="pid", duration=0.02, log_states=True)
     assert np.max(np.abs(a[[c for c in a.columns if c.endswith("/ctrl_x0")][0]])) > 0
@@ -111,15 +129,16 @@ def test_exo_gait_scenario_same_trace_native_and_python(tmp_path):
 
     traces = []
     for mode in ("off", "on"):
-        options = parse_options("exo_gait", ["--out", str(tmp_path / mode), "--cycles", "0.05",
-                                                     "--rtf-s", "0", "--native", mode])
+        options = parse_options(
+            "exo_gait", ["--out", str(tmp_path / mode), "--cycles", "0.05", "--rtf-s", "0", "--native", mode]
+        )
         # the motor drive is on (the default): seasim.controllers.native_drive wraps the cascade
         (trace,) = run_scenario("exo_gait", options).traces.values()
         traces.append(trace)
     a, b = traces
     assert b.meta["native"] == "native on" and a.columns.keys() == b.columns.keys()
     lim = [a[c] for c in a.columns if c.endswith("/drive_limited")]
-    assert len(lim) == 6 and max(np.max(x) for x in lim) == 1.0       # the drive ran and its current limit acted
+    assert len(lim) == 6 and max(np.max(x) for x in lim) == 1.0  # the drive ran and its current limit acted
     for name in a.columns:
         scale = np.max(np.abs(a[name]))
         assert np.max(np.abs(a[name] - b[name])) <= TOL * scale if scale > 0 else np.array_equal(a[name], b[name]), name

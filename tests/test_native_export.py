@@ -11,7 +11,6 @@ from seasim.commands.export_c import TOLERANCE, claw_from_design, python_command
 from seasim.design.ctrlfile import load_controller, save_controller
 from seasim.design.pipeline import design_force, design_impedance
 from seasim.native.build import STRICT_FLAGS, build, find_compiler
-from seasim.native.codegen import generate
 from seasim.native.export import compare, run_test_program
 from seasim.params import PAPER_SEA
 
@@ -39,12 +38,15 @@ def test_export_compiles_strictly_and_matches_python(ctrl_file, tmp_path, capsys
         assert needle in text
     # the written files alone, compiled by hand with the strict flags, replay the written trace
     exe = tmp_path / "drive_test"
-    subprocess.run(["cc", *STRICT_FLAGS, str(out / "drive.c"), str(out / "drive_test.c"), "-o", str(exe)],
-                   check=True, capture_output=True)
+    subprocess.run(
+        ["cc", *STRICT_FLAGS, str(out / "drive.c"), str(out / "drive_test.c"), "-o", str(exe)],
+        check=True,
+        capture_output=True,
+    )
     res = subprocess.run([str(exe), str(out / "drive_ref.csv")], capture_output=True, text=True, check=True)
     got = np.array([float(line.split(",")[0]) for line in res.stdout.splitlines()])
     rows = np.loadtxt(out / "drive_ref.csv", delimiter=",", comments="#")
-    assert len(got) == len(rows) and np.max(np.abs(got)) == pytest.approx(PAPER_SEA.f_max)   # the clip ran
+    assert len(got) == len(rows) and np.max(np.abs(got)) == pytest.approx(PAPER_SEA.f_max)  # the clip ran
     assert compare(got, rows[:, -1])["max_rel_diff"] <= TOLERANCE
 
 
@@ -53,7 +55,7 @@ def test_float32_deviation_is_reported_and_small(ctrl_file, tmp_path, capsys):
     assert main(["export-c", str(ctrl_file), "--out", str(tmp_path), "--float32", "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     dev = report["float32_vs_python_float64"]
-    assert 0 < dev["max_rel_diff"] < 1e-4          # float32 differs, but by float32 rounding only
+    assert 0 < dev["max_rel_diff"] < 1e-4  # float32 differs, but by float32 rounding only
     assert "float " in (tmp_path / f"{report['prefix']}.h").read_text()
 
 

@@ -42,14 +42,20 @@ def pair(make_model, make_ctrl, refs, duration, rate, **kw):
 def test_rig_force_hinf(integrator):
     law = force_law("hinf", "paper", 2000.0)
     F = np.r_[np.zeros(10), np.full(390, 50.0)]
-    a, b = pair(lambda: load_rig(opts=RigOptions(integrator=integrator)), lambda m: law.runtime(1), {"F_ref": F},
-                0.2, 2000.0, disturbance=20 * np.sin(np.arange(400) / 30.0))
+    a, b = pair(
+        lambda: load_rig(opts=RigOptions(integrator=integrator)),
+        lambda m: law.runtime(1),
+        {"F_ref": F},
+        0.2,
+        2000.0,
+        disturbance=20 * np.sin(np.arange(400) / 30.0),
+    )
     assert a.meta["updates"] == b.meta["updates"] == 400
     assert max_rel_diff(a, b) <= TOL
 
 
 def test_rig_pid_saturating_with_anti_windup():
-    F = np.r_[np.zeros(10), np.full(300, 4000.0), np.full(290, 50.0)]    # far beyond F_max: the anti-windup runs
+    F = np.r_[np.zeros(10), np.full(300, 4000.0), np.full(290, 50.0)]  # far beyond F_max: the anti-windup runs
     a, b = pair(load_rig, lambda m: PIDController(1, 1 / 2000.0, 2600.0), {"F_ref": F}, 0.3, 2000.0)
     assert np.max(np.abs(a["sea/F_m_cmd_N"])) > 2600.0
     assert max_rel_diff(a, b) <= TOL
@@ -67,14 +73,22 @@ def test_control_at_every_step_and_past_the_log():
     runs = []
     for native in ("off", "on"):
         d = mujoco.MjData(m)
-        loop = ControlLoop(m, d, PIDController(1, 1e-4, 2600.0), SEAChannels.from_model(m), 10000.0,
-                           {"F_ref": np.full(50, 10.0)}, n_log=50, native=native)
+        loop = ControlLoop(
+            m,
+            d,
+            PIDController(1, 1e-4, 2600.0),
+            SEAChannels.from_model(m),
+            10000.0,
+            {"F_ref": np.full(50, 10.0)},
+            n_log=50,
+            native=native,
+        )
         with loop:
-            loop.step(120)                      # 70 samples run past the 50 logged ones
+            loop.step(120)  # 70 samples run past the 50 logged ones
         runs.append((loop.trace(), loop.updates, loop.ctrl.x.copy(), d.qpos.copy()))
     (a, ua, xa, qa), (b, ub, xb, qb) = runs
     assert ua == ub == 120 and max_rel_diff(a, b) <= TOL
-    np.testing.assert_array_equal(xa, xb)       # the state after the log was written back
+    np.testing.assert_array_equal(xa, xb)  # the state after the log was written back
     np.testing.assert_array_equal(qa, qb)
 
 
@@ -84,12 +98,20 @@ def test_mj_forward_never_advances_the_native_controller(integrator):
     traces = []
     for native, forward in (("off", False), ("on", True)):
         d = mujoco.MjData(m)
-        loop = ControlLoop(m, d, PIDController(1, 5e-4, 2600.0), SEAChannels.from_model(m), 2000.0,
-                           {"F_ref": np.full(100, 10.0)}, n_log=100, native=native)
+        loop = ControlLoop(
+            m,
+            d,
+            PIDController(1, 5e-4, 2600.0),
+            SEAChannels.from_model(m),
+            2000.0,
+            {"F_ref": np.full(100, 10.0)},
+            n_log=100,
+            native=native,
+        )
         with loop:
             for _ in range(500):
                 if forward:
-                    mujoco.mj_forward(m, d)      # a renderer between steps
+                    mujoco.mj_forward(m, d)  # a renderer between steps
                     mujoco.mj_forward(m, d)
                 mujoco.mj_step(m, d)
         assert loop.updates == 100
@@ -100,8 +122,9 @@ def test_mj_forward_never_advances_the_native_controller(integrator):
 
 def test_uncovered_controller_falls_back_with_a_note(capsys):
     m = load_rig()
-    ctrl = FaultyController(PIDController(1, 5e-4, 2600.0), SensorFaults(noise_std_m=1e-6),
-                           SEAChannels.from_model(m).spring_stiffness, 5e-4)
+    ctrl = FaultyController(
+        PIDController(1, 5e-4, 2600.0), SensorFaults(noise_std_m=1e-6), SEAChannels.from_model(m).spring_stiffness, 5e-4
+    )
     tr = simulate(m, ctrl, 0.02, 2000.0, {"F_ref": np.full(40, 10.0)}, native="auto")
     assert "Python path" in tr.meta["native"]
 
@@ -138,11 +161,19 @@ def test_library_is_cached_by_content(tmp_path, monkeypatch):
     assert build({"f.c": "int f(void) { return 1; }\n"}, "libf.so") == a and a.stat().st_mtime_ns == mtime
     b = build({"f.c": "int f(void) { return 2; }\n"}, "libf.so")
     assert b != a and b.parent.parent == a.parent.parent == tmp_path / "native"
-    assert not [p for p in a.parent.iterdir() if p.name.startswith(".")]      # no temporary left behind
+    assert not [p for p in a.parent.iterdir() if p.name.startswith(".")]  # no temporary left behind
 
 
-@pytest.mark.parametrize("faults", ["adc8", "delay3", "dropout", "weak_motor",
-                                    "adc12,delay_samples=2,dropout_start_s=0.05,dropout_duration_s=0.02,f_max_N=300"])
+@pytest.mark.parametrize(
+    "faults",
+    [
+        "adc8",
+        "delay3",
+        "dropout",
+        "weak_motor",
+        "adc12,delay_samples=2,dropout_start_s=0.05,dropout_duration_s=0.02,f_max_N=300",
+    ],
+)
 @pytest.mark.parametrize("kind", ["pid", "hinf"])
 def test_rig_faults_in_c(faults, kind):
     from seasim.controllers.faults import parse_faults

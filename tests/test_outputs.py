@@ -30,8 +30,9 @@ def test_csv_traces_are_plain_for_pandas(tmp_path):
 
 
 def test_every_csv_table_is_plain_for_pandas(tmp_path):
-    res = scenarios.run("step_uncertainty", StepUncertaintyOptions(samples=2, duration=0.2, trace_format="csv"),
-                        out=tmp_path)
+    res = scenarios.run(
+        "step_uncertainty", StepUncertaintyOptions(samples=2, duration=0.2, trace_format="csv"), out=tmp_path
+    )
     for path in tmp_path.glob("*.csv"):
         frame = pd.read_csv(path)
         assert len(frame) > 0 and not any(str(c).startswith("#") for c in frame.columns), path.name
@@ -60,7 +61,7 @@ def test_parquet_trace_round_trip(tmp_path):
 def test_figure_format(tmp_path, fmt, magic):
     res = scenarios.run("pid_step", PidStepOptions(duration=0.1, figure_format=fmt), out=tmp_path)
     assert [p.suffix for p in res.figures] == [f".{fmt}"]
-    assert res.figures[0].read_bytes()[:len(magic)] == magic
+    assert res.figures[0].read_bytes()[: len(magic)] == magic
 
 
 def test_headline_prints_nested_metrics():
@@ -70,10 +71,18 @@ def test_headline_prints_nested_metrics():
 
 
 def test_headline_shows_the_chosen_metrics_in_their_order():
-    m = {"weights": "paper", "hinf": {"rise_time_s": 0.03, "overshoot_pct": 1.0},
-         "pid": {"rise_time_s": 0.01, "overshoot_pct": 19.0}, "curve": [1, 2]}
+    m = {
+        "weights": "paper",
+        "hinf": {"rise_time_s": 0.03, "overshoot_pct": 1.0},
+        "pid": {"rise_time_s": 0.01, "overshoot_pct": 19.0},
+        "curve": [1, 2],
+    }
     assert scenarios.headline(m, ("*.overshoot_pct", "hinf.rise_time_s", "nothing.*")) == [
-        "hinf.overshoot_pct: 1", "pid.overshoot_pct: 19", "hinf.rise_time_s: 0.03", "... 2 more in metrics.json"]
+        "hinf.overshoot_pct: 1",
+        "pid.overshoot_pct: 19",
+        "hinf.rise_time_s: 0.03",
+        "... 2 more in metrics.json",
+    ]
 
 
 @pytest.mark.parametrize("name", list(scenarios.SCENARIOS))
@@ -82,10 +91,14 @@ def test_every_scenario_chooses_its_headline(name):
     assert keys and len(keys) == len(set(keys)) and len(keys) <= scenarios.HEADLINE_LINES
 
 
-SHORT_RIG = {"pid_step": ["--duration", "0.1"],
-             "step_uncertainty": ["--duration", "0.1", "--samples", "2", "--workers", "1"],
-             "closed_loop_bode": ["--frequencies", "15", "--settle", "0.2"], "force_disturbance": ["--duration", "3"],
-             "impedance_trapezoid": ["--duration", "1"], "impedance_zero_ref": ["--duration", "1"]}
+SHORT_RIG = {
+    "pid_step": ["--duration", "0.1"],
+    "step_uncertainty": ["--duration", "0.1", "--samples", "2", "--workers", "1"],
+    "closed_loop_bode": ["--frequencies", "15", "--settle", "0.2"],
+    "force_disturbance": ["--duration", "3"],
+    "impedance_trapezoid": ["--duration", "1"],
+    "impedance_zero_ref": ["--duration", "1"],
+}
 
 
 @pytest.mark.parametrize("name", list(SHORT_RIG))
@@ -96,7 +109,7 @@ def test_the_headline_a_rig_scenario_prints_is_in_its_metrics(name, tmp_path, ca
     assert scenarios.headline_misses(name, metrics) == []
     printed = capsys.readouterr().out.splitlines()[1:]
     expected = scenarios.headline(metrics, scenarios.get(name).headline)
-    assert printed[:len(expected)] == ["  " + line for line in expected]
+    assert printed[: len(expected)] == ["  " + line for line in expected]
 
 
 class _Tty(io.StringIO):
@@ -122,10 +135,10 @@ def test_unstable_lti_prediction_is_said_not_overflowed():
     from seasim.design.laws import impedance_law
     from seasim.rig.impedance_run import impedance_metrics, run_impedance
 
-    law = impedance_law("pid", "paper", 2000.0)          # its sampled LTI loop has spectral radius 1.05
+    law = impedance_law("pid", "paper", 2000.0)  # its sampled LTI loop has spectral radius 1.05
     n = 2000
     with warnings.catch_warnings():
-        warnings.simplefilter("error")                   # no overflow warning may reach the user
+        warnings.simplefilter("error")  # no overflow warning may reach the user
         tr = run_impedance(law, np.zeros(n), 50.0 * np.ones(n))
         m = impedance_metrics(tr)
     assert "unstable" in tr.meta["lti_prediction"] and np.isnan(m["agreement_pct"])
@@ -140,8 +153,11 @@ def test_rerun_rate_decimates_the_signals(tmp_path):
     sizes = {}
     for rate in (250.0, 100000.0):
         path = tmp_path / f"r{int(rate)}.rrd"
-        scenarios.run("pid_step", PidStepOptions(duration=0.5, rerun_save=path, rerun_rate=rate, fps=5),
-                      out=tmp_path / str(int(rate)))
+        scenarios.run(
+            "pid_step",
+            PidStepOptions(duration=0.5, rerun_save=path, rerun_rate=rate, fps=5),
+            out=tmp_path / str(int(rate)),
+        )
         verify_recording(path)
         sizes[rate] = path.stat().st_size
     assert sizes[250.0] < 0.5 * sizes[100000.0], sizes
@@ -177,9 +193,9 @@ def test_ground_arrows_carry_the_weight_of_a_resting_foot():
     for _ in range(400):
         mujoco.mj_step(m, d)
     rec(m, d, object())
-    (origins, forces), = rec.arrows().values()
+    ((origins, forces),) = rec.arrows().values()
     assert list(rec.arrows()) == ["/world/grf/foot_x"]
-    assert np.allclose(forces[-1], [0, 0, 2 * 9.81], atol=0.05)      # the floor carries the foot's weight
+    assert np.allclose(forces[-1], [0, 0, 2 * 9.81], atol=0.05)  # the floor carries the foot's weight
     assert abs(origins[-1][0] - 0.3) < 1e-3 and abs(origins[-1][2]) < 1e-3
     assert rec.peak_N() == pytest.approx(2 * 9.81, abs=0.05)
 
@@ -189,12 +205,15 @@ def test_magnified_deflection_and_force_arrow_make_the_bench_move(tmp_path):
     change, traces = {}, {}
     for magnify, arrows in ((1.0, False), (300.0, True)):
         path = tmp_path / f"m{int(magnify)}.mp4"
-        res = scenarios.run("pid_step", PidStepOptions(duration=0.3, video=path, size="320x240", fps=10,
-                                                       magnify=magnify, force_arrows=arrows), out=tmp_path / str(magnify))
+        res = scenarios.run(
+            "pid_step",
+            PidStepOptions(duration=0.3, video=path, size="320x240", fps=10, magnify=magnify, force_arrows=arrows),
+            out=tmp_path / str(magnify),
+        )
         frames = iio.imread(path)
         change[magnify] = np.abs(frames[-1].astype(int) - frames[0]).mean()
         traces[magnify] = res.traces["pid_step"]["sea/F_l_N"]
-    assert change[300.0] > 5 * change[1.0], change           # 0.13 mm of spring deflection, drawn 300 x
+    assert change[300.0] > 5 * change[1.0], change  # 0.13 mm of spring deflection, drawn 300 x
     np.testing.assert_array_equal(traces[1.0], traces[300.0])  # drawing never touches the simulation
 
 

@@ -3,10 +3,10 @@ seasim compare MEASURED.csv --scenario NAME."""
 
 import dataclasses
 import json
-import re
 
 import numpy as np
 import pytest
+from conftest import ROOT
 
 from seasim.design.ctrlfile import save_controller
 from seasim.design.laws import force_law
@@ -23,8 +23,6 @@ from seasim.scenarios.impedance_zero_ref import ImpedanceZeroRefOptions
 from seasim.scenarios.pid_step import PidStepOptions
 from seasim.scenarios.step_uncertainty import StepUncertaintyOptions
 
-from conftest import ROOT
-
 EXAMPLE = ROOT / "examples" / "sea" / "paper.toml"
 
 
@@ -36,18 +34,21 @@ def test_example_file_is_the_paper_sea_with_every_field_and_its_unit():
             if f.name == "thermal":
                 continue
             i = next(k for k, ln in enumerate(lines) if ln.startswith(f"{f.name} = "))
-            assert lines[i - 1].startswith("# "), f.name          # its meaning and unit on the line above
+            assert lines[i - 1].startswith("# "), f.name  # its meaning and unit on the line above
 
 
-@pytest.mark.parametrize("text,match", [
-    ("[sea]\nk_s = -5.0\n", r"paper.toml: sea: SEAParams.k_s"),
-    ("[sea]\nspring = 3.0\n", r"sea.spring.*SEAParams field"),
-    ('[sea]\nk_s = "stiff"\n', r"sea.k_s.*a number"),
-    ("[drive]\nsupply_V = 3.0\n", r"drive.supply_V"),
-    ("[drive]\nwinding_lag = 1\n", r"drive.winding_lag = 1 .*true or false"),
-    ("[motor]\nx = 1\n", r"\[motor\]"),
-    ("[sea\n", r"valid TOML"),
-])
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("[sea]\nk_s = -5.0\n", r"paper.toml: sea: SEAParams.k_s"),
+        ("[sea]\nspring = 3.0\n", r"sea.spring.*SEAParams field"),
+        ('[sea]\nk_s = "stiff"\n', r"sea.k_s.*a number"),
+        ("[drive]\nsupply_V = 3.0\n", r"drive.supply_V"),
+        ("[drive]\nwinding_lag = 1\n", r"drive.winding_lag = 1 .*true or false"),
+        ("[motor]\nx = 1\n", r"\[motor\]"),
+        ("[sea\n", r"valid TOML"),
+    ],
+)
 def test_bad_sea_files_are_one_line_errors(tmp_path, text, match):
     f = tmp_path / "paper.toml"
     f.write_text(text)
@@ -68,7 +69,7 @@ def test_one_loader_for_every_spelling(tmp_path):
     assert joints["hip"] == sea and joints["knee"] == sea.replace(f_max=1200.0)
     with pytest.raises(SeasimError, match="--sea"):
         ExoGaitOptions(sea="gait", sea_params=f).validate()
-    assert StepUncertaintyOptions(sea_params=f).validate().sea_setup()[1] == sea     # reproduce's step stage
+    assert StepUncertaintyOptions(sea_params=f).validate().sea_setup()[1] == sea  # reproduce's step stage
 
 
 def test_validate_and_design_take_sea_params(cli, tmp_path):
@@ -133,16 +134,17 @@ def test_compare_reports_the_error_of_a_measured_trace(cli, tmp_path):
 
     sim = run("pid_step", PidStepOptions(duration=0.2), out=tmp_path / "sim").traces["pid_step"]
     m = _measured(tmp_path / "m.csv", sim, noise=0.1)
-    r = cli("compare", m, "--scenario", "pid_step", "--duration", "0.2", "--out", tmp_path / "c",
-            "--figure-format", "svg")
+    r = cli(
+        "compare", m, "--scenario", "pid_step", "--duration", "0.2", "--out", tmp_path / "c", "--figure-format", "svg"
+    )
     assert r.returncode == 0, r.stderr
     rep = json.loads((tmp_path / "c" / "compare.json").read_text())["signals"]["F_l_N"]
-    assert rep["simulated_column"] == "sea/F_l_N" and 0.08 < rep["rms_error"] < 0.12     # the 0.1 N noise
+    assert rep["simulated_column"] == "sea/F_l_N" and 0.08 < rep["rms_error"] < 0.12  # the 0.1 N noise
     assert (tmp_path / "c" / "compare.svg").read_text().lstrip().startswith("<?xml")
     from seasim.commands.compare import compare_traces, read_measured
 
     off = compare_traces(read_measured(_measured(tmp_path / "g.csv", sim, gain=1.1)), sim)["F_l_N"]
-    assert off["rms_error"] > 5 * rep["rms_error"]          # a 10 % gain error is seen
+    assert off["rms_error"] > 5 * rep["rms_error"]  # a 10 % gain error is seen
     bad = tmp_path / "bad.csv"
     bad.write_text("time,F_l_N\n0,1\n1,2\n")
     r = cli("compare", bad, "--scenario", "pid_step")

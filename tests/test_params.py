@@ -18,9 +18,20 @@ def test_paper_values():
     assert p.f_max / p.v_max == pytest.approx(p.b_m, rel=1e-12)
 
 
-@pytest.mark.parametrize("field, value", [("k_s", -1.0), ("m_m", 0.0), ("lead_m", 0.0), ("f_max", 0.0),
-                                          ("f_max", -5.0), ("b_m", float("nan")), ("nut_mass", 80.0),
-                                          ("load_mass", -1.0), ("spring_travel", 0.0)])
+@pytest.mark.parametrize(
+    "field, value",
+    [
+        ("k_s", -1.0),
+        ("m_m", 0.0),
+        ("lead_m", 0.0),
+        ("f_max", 0.0),
+        ("f_max", -5.0),
+        ("b_m", float("nan")),
+        ("nut_mass", 80.0),
+        ("load_mass", -1.0),
+        ("spring_travel", 0.0),
+    ],
+)
 def test_bad_parameters_name_the_field(field, value):
     with pytest.raises(SeasimError) as info:
         dataclasses.replace(PAPER_SEA, **{field: value}).validate()
@@ -47,7 +58,7 @@ def test_compiled_model_holds_the_parameters(p):
     assert m.dof_damping[motor.dofadr[0]] / c**2 == pytest.approx(p.b_m, rel=1e-12)
     assert m.dof_damping[nut.dofadr[0]] == 0.0
     assert m.jnt_stiffness[spring.id] == p.k_s
-    assert m.eq("screw").data[1] == c                      # polycoef: x_m = c theta
+    assert m.eq("screw").data[1] == c  # polycoef: x_m = c theta
     assert m.actuator("motor").gear[0] == c
     assert tuple(m.actuator("motor").ctrlrange) == (-p.f_max, p.f_max)
     assert tuple(m.jnt_range[spring.id]) == (-p.spring_travel, p.spring_travel)

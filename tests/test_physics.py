@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from seasim import PAPER_SEA
-from seasim.rig.model import RigOptions, load_rig
 from seasim.design.plant import force_frf as eq5
+from seasim.rig.model import RigOptions, load_rig
 from seasim.rig.validate import measure_frf
 
 # Acceptance limits of the bench issue (default timestep 1e-4 s, implicitfast): <= 0.5 dB and <= 3 deg up

@@ -11,6 +11,7 @@ import time
 
 import numpy as np
 import pytest
+from conftest import ROOT
 
 from seasim import cli
 from seasim.design.synthesis import InfeasibleDesign
@@ -18,8 +19,6 @@ from seasim.errors import SeasimError, SimulationDiverged, short_repr
 from seasim.runtime import ControllerError
 from seasim.sweep import run_many
 from seasim.trace import Trace
-
-from conftest import ROOT
 
 
 def _raise_user_error(i):
@@ -31,21 +30,25 @@ def _raise_user_error(i):
 def _raise_diverged(i):
     if i == 2:
         trace = Trace({"t_s": np.arange(3.0)}, {"complete": False})
-        raise SimulationDiverged("qpos[0] = nan", 0.25, trace, sea="sea", quantity="qpos[0]",
-                                 last_state=np.zeros(4), last_good_time=0.2)
+        raise SimulationDiverged(
+            "qpos[0] = nan", 0.25, trace, sea="sea", quantity="qpos[0]", last_state=np.zeros(4), last_good_time=0.2
+        )
     return i
 
 
-@pytest.mark.parametrize("exc", [
-    SeasimError("--rate", 3000, "a rate"),
-    SimulationDiverged("boom", 1.5, None, sea="knee", quantity="qacc", last_good_time=1.0),
-    ControllerError(0.5, ZeroDivisionError("x")),
-    InfeasibleDesign("weights", "paper", float("inf"), 10.0),
-])
+@pytest.mark.parametrize(
+    "exc",
+    [
+        SeasimError("--rate", 3000, "a rate"),
+        SimulationDiverged("boom", 1.5, None, sea="knee", quantity="qacc", last_good_time=1.0),
+        ControllerError(0.5, ZeroDivisionError("x")),
+        InfeasibleDesign("weights", "paper", float("inf"), 10.0),
+    ],
+)
 def test_exceptions_pickle_round_trip(exc):
     back = pickle.loads(pickle.dumps(exc))
     assert type(back) is type(exc) and str(back) == str(exc)
-    assert {k: v for k, v in vars(back).items()} .keys() == vars(exc).keys()
+    assert {k: v for k, v in vars(back).items()}.keys() == vars(exc).keys()
 
 
 def test_long_values_are_cut_in_messages():
@@ -74,7 +77,7 @@ def test_a_worker_deaf_to_sigterm_is_killed_not_waited_for():
     t = time.monotonic()
     with pytest.raises(SeasimError):
         run_many(_deaf_or_failing, range(2), workers=2, progress=False)
-    assert time.monotonic() - t < 20          # the 5 s grace, then SIGKILL (without it: the 60 s sleep)
+    assert time.monotonic() - t < 20  # the 5 s grace, then SIGKILL (without it: the 60 s sleep)
 
 
 def test_divergence_in_a_two_worker_pool_exits_3():
@@ -91,9 +94,26 @@ def test_user_error_in_a_two_worker_pool_exits_2(capsys):
 
 def test_step_uncertainty_bad_rate_with_workers_exits_2_quickly():
     t = time.monotonic()
-    res = subprocess.run([sys.executable, "-m", "seasim.cli", "run", "step_uncertainty", "--rate", "3000",
-                          "--samples", "4", "--out", "unused"], capture_output=True, text=True, cwd=ROOT,
-                         timeout=60, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    res = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "seasim.cli",
+            "run",
+            "step_uncertainty",
+            "--rate",
+            "3000",
+            "--samples",
+            "4",
+            "--out",
+            "unused",
+        ],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=60,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
     assert res.returncode == 2, res.stderr
     assert "Traceback" not in res.stderr and time.monotonic() - t < 30
 
@@ -107,8 +127,14 @@ def body():
     time.sleep(5)
 raise SystemExit(cli.guarded(body))
 """
-    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=60,
-                         env={**os.environ, "PYTHONPATH": str(ROOT)})
+    res = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=60,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
     assert res.returncode == cli.EXIT_TERMINATED and res.stderr.strip() == "seasim: terminated (SIGTERM)"
 
 
@@ -119,8 +145,15 @@ def test_sigterm_handler_is_restored():
 
 
 def test_broken_pipe_on_stdout_is_one_line():
-    res = subprocess.run(f"{sys.executable} -m seasim.cli list | true", shell=True, capture_output=True,
-                         text=True, cwd=ROOT, timeout=60, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    res = subprocess.run(
+        f"{sys.executable} -m seasim.cli list | true",
+        shell=True,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        timeout=60,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+    )
     assert "Traceback" not in res.stderr and res.stderr.count("\n") <= 1
 
 
@@ -128,8 +161,15 @@ def test_full_stdout_is_one_line_exit_2():
     if not os.path.exists("/dev/full"):
         pytest.skip("no /dev/full")
     with open("/dev/full", "w") as full:
-        res = subprocess.run([sys.executable, "-m", "seasim.cli", "list"], stdout=full, stderr=subprocess.PIPE,
-                             text=True, cwd=ROOT, timeout=60, env={**os.environ, "PYTHONPATH": str(ROOT)})
+        res = subprocess.run(
+            [sys.executable, "-m", "seasim.cli", "list"],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+            cwd=ROOT,
+            timeout=60,
+            env={**os.environ, "PYTHONPATH": str(ROOT)},
+        )
     assert res.returncode == 2 and res.stderr.strip().startswith("seasim: error: standard output"), res.stderr
     assert res.stderr.count("\n") == 1
 
@@ -141,9 +181,10 @@ def test_every_command_module_is_registered():
 
 
 def test_diverged_run_writes_mujoco_log_into_its_folder_and_exits_3(tmp_path, monkeypatch, capsys):
+    from test_divergence import _nan_run_force
+
     import seasim.scenarios.force_disturbance as fd
     from seasim.scenarios import main
-    from test_divergence import _nan_run_force
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr(fd, "run_force", _nan_run_force)
@@ -182,8 +223,13 @@ def test_temporary_video_of_a_killed_run_is_cleaned_by_the_next_run(tmp_path):
     video = tmp_path / "v.mp4"
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     args = [sys.executable, "-m", "seasim.cli", "run", "pid_step", "--size", "64x48", "--video", str(video)]
-    proc = subprocess.Popen([*args, "--duration", "30", "--out", str(tmp_path / "a")], cwd=tmp_path, env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [*args, "--duration", "30", "--out", str(tmp_path / "a")],
+        cwd=tmp_path,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     try:
         deadline = time.monotonic() + 60
         while not list(tmp_path.glob(".v.mp4*")) and time.monotonic() < deadline:
@@ -193,8 +239,14 @@ def test_temporary_video_of_a_killed_run_is_cleaned_by_the_next_run(tmp_path):
         proc.kill()
         proc.wait()
     assert not video.exists() and list(tmp_path.glob(".v.mp4*"))
-    res = subprocess.run([*args, "--duration", "0.1", "--out", str(tmp_path / "b")], cwd=tmp_path, env=env,
-                         capture_output=True, text=True, timeout=120)
+    res = subprocess.run(
+        [*args, "--duration", "0.1", "--out", str(tmp_path / "b")],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert res.returncode == 0, res.stderr
     assert video.exists() and not list(tmp_path.glob(".v.mp4*"))
 
@@ -204,21 +256,26 @@ def test_signal_to_a_pooled_sweep_is_one_line_and_keeps_the_rows(tmp_path, sig, 
     spec = tmp_path / "s.toml"
     spec.write_text('scenario = "step"\nsamples = 200\n[options]\nduration_s = 0.2\n')
     out = tmp_path / "r.csv"
-    proc = subprocess.Popen([sys.executable, "-m", "seasim.cli", "sweep", str(spec), "--out", str(out), "--workers",
-                             "2", "--no-progress"], stderr=subprocess.PIPE, text=True, cwd=tmp_path,
-                            env={**os.environ, "PYTHONPATH": str(ROOT)}, start_new_session=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "seasim.cli", "sweep", str(spec), "--out", str(out), "--workers", "2", "--no-progress"],
+        stderr=subprocess.PIPE,
+        text=True,
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        start_new_session=True,
+    )
     journal = tmp_path / "r.csv.rows.jsonl"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and (not journal.exists() or journal.read_text().count("\n") < 3):
         time.sleep(0.1)
-    os.killpg(proc.pid, sig)                  # as a terminal (SIGINT) or a batch scheduler (SIGTERM) would
+    os.killpg(proc.pid, sig)  # as a terminal (SIGINT) or a batch scheduler (SIGTERM) would
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code and err.strip().count("\n") == 0 and "Traceback" not in err, err
     assert "rerun the same command" in err and not out.exists() and journal.read_text().count("\n") >= 3
 
 
 def test_an_impossible_allocation_is_one_line_exit_2(capsys):
-    assert cli.guarded(lambda: np.empty((10 ** 7, 10 ** 7))) == 2
+    assert cli.guarded(lambda: np.empty((10**7, 10**7))) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("seasim: error: memory") and "Traceback" not in err
 

@@ -61,6 +61,7 @@ def test_special_targets_are_refused_and_kept(tmp_path, kind):
 def test_failed_verification_leaves_no_file(tmp_path):
     def bad(tmp):
         raise SeasimError("--out", "x", "complete")
+
     with pytest.raises(SeasimError):
         with atomic.atomic_path(tmp_path / "a.bin", verify=bad) as tmp:
             tmp.write_bytes(b"123")
@@ -70,6 +71,7 @@ def test_failed_verification_leaves_no_file(tmp_path):
 def test_disk_full_during_fsync_is_our_error_naming_the_final_path(tmp_path, monkeypatch):
     def full(path, directory=False):
         raise OSError(errno.ENOSPC, "No space left on device")
+
     monkeypatch.setattr(atomic, "fsync_path", full)
     with pytest.raises(SeasimError, match=r"a\.json.*No space left"):
         atomic.write_json(tmp_path / "a.json", {"x": 1})
@@ -78,7 +80,7 @@ def test_disk_full_during_fsync_is_our_error_naming_the_final_path(tmp_path, mon
 
 def test_stale_temporary_of_a_killed_process_is_cleaned(tmp_path):
     proc = subprocess.Popen(["true"])
-    proc.wait()                                   # a pid that no longer runs
+    proc.wait()  # a pid that no longer runs
     stale = tmp_path / f".v.mp4{atomic.TEMP_TAG}{proc.pid}-abc.mp4"
     live = tmp_path / f".v.mp4{atomic.TEMP_TAG}{os.getpid()}-abc.mp4"
     stale.write_bytes(b"x")
@@ -98,9 +100,21 @@ def test_full_disk_json_write_exits_2_no_file(tiny_disk, capsys):
 
 @pytest.mark.parametrize("option, name", [("--video", "v.mp4"), ("--rerun-save", "r.rrd")])
 def test_full_disk_video_and_rerun_exit_2_no_file(tiny_disk, tmp_path, capsys, option, name):
-    (tiny_disk / "filler").write_bytes(b"x" * 13_000)      # every page of the disk
-    rc = cli.main(["run", "pid_step", "--duration", "0.1", "--size", "64x48", "--out", str(tmp_path / "o"),
-                   option, str(tiny_disk / name)])
+    (tiny_disk / "filler").write_bytes(b"x" * 13_000)  # every page of the disk
+    rc = cli.main(
+        [
+            "run",
+            "pid_step",
+            "--duration",
+            "0.1",
+            "--size",
+            "64x48",
+            "--out",
+            str(tmp_path / "o"),
+            option,
+            str(tiny_disk / name),
+        ]
+    )
     err = capsys.readouterr().err.strip().split("\n")[-1]
     assert rc == 2 and option in err and "Traceback" not in err, err
     assert sorted(p.name for p in tiny_disk.iterdir()) == ["filler"]
@@ -111,9 +125,22 @@ def test_unreadable_video_is_refused_before_its_name(tmp_path, capsys, monkeypat
 
     def broken(path):
         raise RuntimeError("moov atom not found")
+
     monkeypatch.setattr(imageio_ffmpeg, "count_frames_and_secs", broken)
-    rc = cli.main(["run", "pid_step", "--duration", "0.1", "--size", "64x48", "--out", str(tmp_path / "o"),
-                   "--video", str(tmp_path / "v.mp4")])
+    rc = cli.main(
+        [
+            "run",
+            "pid_step",
+            "--duration",
+            "0.1",
+            "--size",
+            "64x48",
+            "--out",
+            str(tmp_path / "o"),
+            "--video",
+            str(tmp_path / "v.mp4"),
+        ]
+    )
     err = capsys.readouterr().err.strip().split("\n")
     assert rc == 2 and "--video" in err[-1] and "read back" in err[-1]
     assert not (tmp_path / "v.mp4").exists() and not list(tmp_path.glob(".v.mp4*"))
@@ -131,11 +158,13 @@ def test_truncated_rerun_recording_is_refused(tmp_path):
 def test_mujoco_log_goes_to_the_run_folder(tmp_path, monkeypatch):
     import mujoco
     import numpy as np
+
     from seasim.runtime.mjlog import log_into
 
     monkeypatch.chdir(tmp_path)
-    m = mujoco.MjModel.from_xml_string('<mujoco><worldbody><body><joint type="slide"/><geom size="1"/>'
-                                       '</body></worldbody></mujoco>')
+    m = mujoco.MjModel.from_xml_string(
+        '<mujoco><worldbody><body><joint type="slide"/><geom size="1"/></body></worldbody></mujoco>'
+    )
     d = mujoco.MjData(m)
     d.qvel[:] = np.nan
     (tmp_path / "run").mkdir()
@@ -148,11 +177,16 @@ def test_mujoco_log_goes_to_the_run_folder(tmp_path, monkeypatch):
 def test_read_only_folder_is_one_line_naming_the_path(tmp_path, capsys):
     d = tmp_path / "ro"
     d.mkdir()
-    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "ro,size=16k", "tmpfs", str(d)],
-                                           capture_output=True).returncode != 0:
+    if (
+        os.geteuid() != 0
+        or subprocess.run(
+            ["mount", "-t", "tmpfs", "-o", "ro,size=16k", "tmpfs", str(d)], capture_output=True
+        ).returncode
+        != 0
+    ):
         pytest.skip("mounting a read-only tmpfs needs root")
     try:
-        rc = cli.main(["design", "force", "--order", "2", "--out", str(d / "c.json")])    # refused before designing
+        rc = cli.main(["design", "force", "--order", "2", "--out", str(d / "c.json")])  # refused before designing
         err = capsys.readouterr().err.strip().split("\n")
         assert rc == 2 and len(err) == 1 and "--out" in err[0] and "c.json" in err[0] and "writable" in err[0], err
         assert cli.guarded(lambda: atomic.write_json(d / "m.json", {})) == 2

@@ -7,13 +7,12 @@ import sys
 import imageio_ffmpeg
 import numpy as np
 import pytest
+from conftest import ROOT
 
 from seasim.errors import SeasimError
-from seasim.viz.render import FrameClock, parse_size
 from seasim.scenarios import main
 from seasim.trace import load_trace
-
-from conftest import ROOT
+from seasim.viz.render import FrameClock, parse_size
 
 
 def _frames(path):
@@ -25,31 +24,38 @@ def _frames(path):
 
 def test_bench_video_has_duration_times_fps_frames_that_show_motion(tmp_path):
     video = tmp_path / "bench.mp4"
-    rc = main("pid_step", ["--duration", "1", "--out", str(tmp_path), "--video", str(video),
-                           "--size", "320x240", "--fps", "30"])
+    rc = main(
+        "pid_step",
+        ["--duration", "1", "--out", str(tmp_path), "--video", str(video), "--size", "320x240", "--fps", "30"],
+    )
     assert rc == 0
     meta, frames = _frames(video)
     assert meta["codec"] == "h264"
     assert meta["size"] == (320, 240)
     assert len(frames) == 30 == imageio_ffmpeg.count_frames_and_secs(str(video))[0]
-    assert min(float(f.std()) for f in frames) > 10          # not blank
+    assert min(float(f.std()) for f in frames) > 10  # not blank
     first, last = frames[0].astype(int), frames[-1].astype(int)
     # the motor's mark turns with the screw: a few hundred pixels change, codec noise is far weaker
     assert (np.abs(first - last) > 30).sum() > 50
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]   # no temporary left
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no temporary left
 
 
 def test_overlay_is_a_panel_below_the_scene_with_the_signals(tmp_path):
     plain, text = tmp_path / "plain.mp4", tmp_path / "text.mp4"
     for path, extra in ((plain, []), (text, ["--overlay"])):
-        assert main("pid_step", ["--duration", "0.1", "--out", str(tmp_path), "--video", str(path),
-                                 "--size", "320x240", *extra]) == 0
+        assert (
+            main(
+                "pid_step",
+                ["--duration", "0.1", "--out", str(tmp_path), "--video", str(path), "--size", "320x240", *extra],
+            )
+            == 0
+        )
     a, b = _frames(plain)[1][-1].astype(int), _frames(text)[1][-1].astype(int)
     assert len(_frames(text)[1]) == 3
-    strip = b[-40:]                                          # the panel: dark, with bright text
+    strip = b[-40:]  # the panel: dark, with bright text
     assert np.median(strip) < 40 and (strip > 200).sum() > 100
-    assert np.median(a[-40:]) > 40                           # without it the scene reaches the bottom
-    assert float(b[:150].std()) > 10                         # the scene above the panel is drawn
+    assert np.median(a[-40:]) > 40  # without it the scene reaches the bottom
+    assert float(b[:150].std()) > 10  # the scene above the panel is drawn
 
 
 def _inside(pos, forward, up, fovy_deg, aspect, centres, radius):
@@ -118,12 +124,12 @@ def test_sky_fills_only_the_empty_background():
             frames[sky] = r.render(d).astype(int)
         finally:
             r.close()
-    black = frames[False].max(axis=2) <= 2                   # (MSAA leaves 1-2 on some background pixels)
-    assert black[:10].mean() > 0.5                           # MuJoCo's background above the horizon: black
+    black = frames[False].max(axis=2) <= 2  # (MSAA leaves 1-2 on some background pixels)
+    assert black[:10].mean() > 0.5  # MuJoCo's background above the horizon: black
     changed = np.abs(frames[True] - frames[False]).max(axis=2) > 0
     assert np.array_equal(changed, black & changed) and changed[black].mean() > 0.95
     assert np.abs(frames[True][0, 0] - 255 * SKY_TOP).max() <= 3
-    ball = frames[False][25:40, 75:85]                       # the transparent sphere is kept, not painted over
+    ball = frames[False][25:40, 75:85]  # the transparent sphere is kept, not painted over
     drawn = ball.max(axis=2) > 50
     assert drawn.sum() > 20 and np.array_equal(frames[True][25:40, 75:85][drawn], ball[drawn])
 
@@ -132,12 +138,29 @@ def test_sky_fills_only_the_empty_background():
 def test_traces_identical_with_and_without_video_and_rerun(tmp_path, integrator):
     base = ["--duration", "0.2", "--integrator", integrator, "--log-states"]
     assert main("pid_step", [*base, "--out", str(tmp_path / "plain")]) == 0
-    assert main("pid_step", [*base, "--out", str(tmp_path / "video"), "--video", str(tmp_path / "v.mp4"),
-                             "--size", "160x120", "--fps", "50", "--rerun-save", str(tmp_path / "r.rrd")]) == 0
+    assert (
+        main(
+            "pid_step",
+            [
+                *base,
+                "--out",
+                str(tmp_path / "video"),
+                "--video",
+                str(tmp_path / "v.mp4"),
+                "--size",
+                "160x120",
+                "--fps",
+                "50",
+                "--rerun-save",
+                str(tmp_path / "r.rrd"),
+            ],
+        )
+        == 0
+    )
     a, b = load_trace(tmp_path / "plain" / "pid_step.npz"), load_trace(tmp_path / "video" / "pid_step.npz")
     assert a.columns.keys() == b.columns.keys() and "sea/ctrl_x0" in a.columns
     for name in a.columns:
-        assert np.array_equal(a[name], b[name]), name               # bit-identical
+        assert np.array_equal(a[name], b[name]), name  # bit-identical
     assert len(_frames(tmp_path / "v.mp4")[1]) == 10
 
 
@@ -155,13 +178,16 @@ def test_bad_size_names_the_option(text):
         parse_size(text)
 
 
-@pytest.mark.parametrize("args, words", [
-    (["--size", "641x480"], ["--size", "even"]),
-    (["--fps", "0"], ["--fps", "(0, 1000]"]),
-    (["--camera", "nope"], ["--camera", "side", "top", "free"]),
-    (["--video", "{tmp}/x.avi"], ["--video", ".mp4"]),
-    (["--video", "{tmp}/file/x.mp4"], ["--video", "writable"]),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["--size", "641x480"], ["--size", "even"]),
+        (["--fps", "0"], ["--fps", "(0, 1000]"]),
+        (["--camera", "nope"], ["--camera", "side", "top", "free"]),
+        (["--video", "{tmp}/x.avi"], ["--video", ".mp4"]),
+        (["--video", "{tmp}/file/x.mp4"], ["--video", "writable"]),
+    ],
+)
 def test_bad_video_options_exit_2_naming_the_option(tmp_path, capsys, args, words):
     (tmp_path / "file").write_text("not a folder")
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
@@ -177,8 +203,9 @@ def test_bad_video_options_exit_2_naming_the_option(tmp_path, capsys, args, word
 def test_no_gl_gives_one_line_with_the_install_hint_and_exit_2(tmp_path):
     env = dict(os.environ, MUJOCO_GL="no-such-platform")
     cmd = [sys.executable, "-m", "seasim.cli", "run", "pid_step", "--duration", "0.05", "--out", str(tmp_path)]
-    r = subprocess.run([*cmd, "--video", str(tmp_path / "v.mp4")], capture_output=True, text=True, env=env,
-                       cwd=ROOT, timeout=120)
+    r = subprocess.run(
+        [*cmd, "--video", str(tmp_path / "v.mp4")], capture_output=True, text=True, env=env, cwd=ROOT, timeout=120
+    )
     assert r.returncode == 2, r.stderr
     err = r.stderr.strip()
     assert len(err.splitlines()) == 1 and "Traceback" not in err, err

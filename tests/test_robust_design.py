@@ -7,12 +7,11 @@ import numpy as np
 import pytest
 
 from seasim.cli import main
+from seasim.controllers.pid import PAPER_PID, pid_runtime_ss
 from seasim.design import design_force, design_impedance
 from seasim.design.impedance import impedance_analysis
-from seasim.design.robust.synthesis import (ROBUST_FORCE_GAINS, TwoDofGains, force_2dof_runtime,
-                                            force_targets_cost)
+from seasim.design.robust.synthesis import ROBUST_FORCE_GAINS, TwoDofGains, force_2dof_runtime, force_targets_cost
 from seasim.design.robust.targets import force_loop_targets
-from seasim.controllers.pid import PAPER_PID, pid_runtime_ss
 from seasim.params import PAPER_SEA
 
 
@@ -22,7 +21,7 @@ def test_robust_force_law_tracks_and_beats_the_pid_where_the_search_says():
     h = force_loop_targets(d.runtime, PAPER_SEA)
     q = force_loop_targets(pid_runtime_ss(PAPER_PID, 1e-4), PAPER_SEA)
     assert h is not None and q is not None
-    k_slow = np.squeeze(control.ss(d.runtime)(np.exp(1j * 1e-3 * d.dt)))   # integral action on both paths
+    k_slow = np.squeeze(control.ss(d.runtime)(np.exp(1j * 1e-3 * d.dt)))  # integral action on both paths
     assert abs(k_slow[0]) > 1e5 and abs(k_slow[1]) > 1e5 and abs(k_slow[0] + k_slow[1]) < 1e-3 * abs(k_slow[0])
     assert h["bandwidth_rad_s"] > q["bandwidth_rad_s"] and h["rise_time_s"] < q["rise_time_s"]
     assert h["disturbance_gain_at_2rad_s"] < q["disturbance_gain_at_2rad_s"]

@@ -50,10 +50,10 @@ def test_rank_one_real_mu_matches_youngs_formula():
     blocks = [("real", 1)] * 3
     up = mixed_upper_curve(n, blocks)
     cx = mixed_upper_curve(n, blocks, use_g=False)
-    assert exact == pytest.approx([1.32885, 0.21883, 3.89636], rel=1e-4)   # this seed's analytic values
-    assert np.all(up >= np.array(exact) * (1 - 1e-9))                      # an upper bound ...
-    assert up == pytest.approx(exact, rel=2e-3)                             # ... and tight
-    assert np.all(cx > 1.3 * up)                                            # complex mu is far larger here
+    assert exact == pytest.approx([1.32885, 0.21883, 3.89636], rel=1e-4)  # this seed's analytic values
+    assert np.all(up >= np.array(exact) * (1 - 1e-9))  # an upper bound ...
+    assert up == pytest.approx(exact, rel=2e-3)  # ... and tight
+    assert np.all(cx > 1.3 * up)  # complex mu is far larger here
 
 
 def test_real_mu_of_an_imaginary_scalar_is_zero():
@@ -70,12 +70,13 @@ def test_skogestad_postlethwaite_p325_with_dkpy_and_our_lmi():
     shipped with dkpy 0.1.9 (``example_skogestad2006_p325``; its docstring: peak mu = 5.77 for
     blocks 1x1, 1x1, 2x2 complex). dkpy's LMI and our D-only LMI agree at the peak."""
     import dkpy
+
     ex = dkpy.example_skogestad2006_p325()
     n_sys = ex["P"].lft(ex["K"])
     omega = np.logspace(-3, 3, 31)
     blocks = [("complex", 1), ("complex", 1), ("complex", 2)]
     ours = mixed_upper_curve(n_sys(1j * omega), blocks)
     i = int(np.argmax(ours))
-    theirs = complex_upper(n_sys(1j * omega[i:i + 1]), blocks)
+    theirs = complex_upper(n_sys(1j * omega[i : i + 1]), blocks)
     assert ours[i] == pytest.approx(5.7726, rel=1e-3)
     assert theirs[0] == pytest.approx(5.7726, rel=1e-3)

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 
 from seasim import PAPER_SEA, SeasimError
+from seasim.controllers.pid import PIDController, pid_runtime_ss
 from seasim.design.prediction import predict, sampled_force_loop
 from seasim.rig.model import RigOptions, load_rig
-from seasim.controllers.pid import PIDController, pid_runtime_ss
-from seasim.runtime import ControlLoop, ControllerError, LinearController, SEAChannels, simulate
+from seasim.runtime import ControllerError, ControlLoop, LinearController, SEAChannels, simulate
 
 
 @pytest.mark.parametrize("integrator", ["Euler", "implicitfast", "RK4"])
@@ -28,12 +28,19 @@ def test_mj_forward_does_not_advance_the_controller(integrator):
     results = []
     for extra_forward in (False, True):
         d = mujoco.MjData(m)
-        loop = ControlLoop(m, d, PIDController(1, 1 / rate, 2600.0), SEAChannels.from_model(m), rate,
-                           {"F_ref": np.full(400, 10.0)}, n_log=400)
+        loop = ControlLoop(
+            m,
+            d,
+            PIDController(1, 1 / rate, 2600.0),
+            SEAChannels.from_model(m),
+            rate,
+            {"F_ref": np.full(400, 10.0)},
+            n_log=400,
+        )
         with loop:
-            for step in range(2000):
+            for _step in range(2000):
                 if extra_forward:
-                    for _ in range(3):       # a renderer calls mj_forward, maybe several times
+                    for _ in range(3):  # a renderer calls mj_forward, maybe several times
                         mujoco.mj_forward(m, d)
                 mujoco.mj_step(m, d)
         assert loop.updates == 400
@@ -54,8 +61,8 @@ def test_rk4_samples_the_committed_state():
     ctrl = PIDController(1, 1 / rate, 2600.0)
     u_hold = np.zeros(1)
     out = np.zeros(1)
-    for k in range(50):
-        mujoco.mj_forward(m, d)             # sensors of the current (committed) state
+    for _k in range(50):
+        mujoco.mj_forward(m, d)  # sensors of the current (committed) state
         F_l = -PAPER_SEA.k_s * d.sensor("spring_pos").data[0]
         seen.append(F_l)
         ctrl.update(np.array([[10.0, F_l]]), out)
@@ -85,8 +92,17 @@ def test_exception_reaches_caller_with_time_and_uninstalls():
 
 def test_identical_inputs_give_bit_identical_traces():
     m = load_rig()
-    runs = [simulate(m, PIDController(1, 5e-4, 2600.0), 0.3, 2000.0, {"F_ref": np.full(600, 10.0)},
-                     disturbance=5 * np.sin(np.arange(600) / 50.0)) for _ in range(2)]
+    runs = [
+        simulate(
+            m,
+            PIDController(1, 5e-4, 2600.0),
+            0.3,
+            2000.0,
+            {"F_ref": np.full(600, 10.0)},
+            disturbance=5 * np.sin(np.arange(600) / 50.0),
+        )
+        for _ in range(2)
+    ]
     assert runs[0].columns.keys() == runs[1].columns.keys()
     for name in runs[0].columns:
         assert runs[0][name].tobytes() == runs[1][name].tobytes()
@@ -177,15 +193,16 @@ def test_replay_of_applied_commands_is_the_same_motion_and_detects_another():
     state0 = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     rate = 2000.0
-    tr = simulate(model, PIDController(1, 1 / rate, ch.f_max), 0.05, rate, {"F_ref": np.full(100, 400.0)},
-                  channels=ch, data=data)
-    assert np.max(np.abs(tr["sea/F_m_cmd_N"])) > ch.f_max[0]         # saturated: the replay must clip alike
+    tr = simulate(
+        model, PIDController(1, 1 / rate, ch.f_max), 0.05, rate, {"F_ref": np.full(100, 400.0)}, channels=ch, data=data
+    )
+    assert np.max(np.abs(tr["sea/F_m_cmd_N"])) > ch.f_max[0]  # saturated: the replay must clip alike
     for native in ("off", "auto"):
         same = replay(model, state0, tr, ch, 0.05, native=native)
         assert same["max_force_deviation_N"] == 0.0 and same["max_measurement_deviation"] == 0.0
         assert same["seconds"] == pytest.approx(0.05) and same["cpu_s"] > 0 and same["real_time_factor"] > 0
     assert same["native"].startswith("native on") or "compiler" in same["native"]
-    assert replay_law(2, rate).linear_core() is not None                 # fused into the loop (and native)
+    assert replay_law(2, rate).linear_core() is not None  # fused into the loop (and native)
     tr.columns["sea/F_m_N"] = tr["sea/F_m_N"] * 1.01
     assert replay(model, state0, tr, ch, 0.05)["max_force_deviation_N"] > 1e-3
 
@@ -199,13 +216,14 @@ def test_trace_columns_are_the_logged_values_bit_for_bit():
     rate, n = 2000.0, 60
     ref = np.linspace(0.0, 900.0, n)
     w = np.sin(np.arange(n) * 0.1)
-    loop = ControlLoop(model, data, PIDController(1, 1 / rate, ch.f_max), ch, rate, {"F_ref": ref},
-                       disturbance=w, n_log=n)
+    loop = ControlLoop(
+        model, data, PIDController(1, 1 / rate, ch.f_max), ch, rate, {"F_ref": ref}, disturbance=w, n_log=n
+    )
     with loop:
         loop.step(n * loop.sps)
     tr = loop.trace()
     T, k = loop.table, n
-    window = T[:k, loop.nxz:loop.nxz + loop.ns]
+    window = T[:k, loop.nxz : loop.nxz + loop.ns]
     for j, name in enumerate(loop.meas_names):
         unit = {"F_l": "N", "x_l": "m", "v_l": "m_per_s", "x_m": "m", "v_m": "m_per_s", "omega": "rad_per_s"}[name]
         assert np.array_equal(tr[f"sea/{name}_{unit}"], window[:, loop.meas_col[j]] * loop.meas_gain[j])

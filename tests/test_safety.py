@@ -2,21 +2,20 @@
 
 from __future__ import annotations
 
-
 import control
 import mujoco
 import numpy as np
 import pytest
 
-from seasim.errors import SeasimError
-from seasim.rig.model import load_rig
-from seasim.params import PAPER_SEA
 from seasim.controllers.pid import PIDController, PIDGains
-from seasim.runtime import LinearController, SEAChannels, simulate
 from seasim.controllers.safety import REASONS, SafeController, SafetyLimits
+from seasim.errors import SeasimError
+from seasim.params import PAPER_SEA
+from seasim.rig.model import load_rig
+from seasim.runtime import LinearController, SEAChannels, simulate
 
 RATE = 2000.0
-X100 = PIDGains(kp=2160.0, ki=1e5, kd=10.0)          # the paper's PID gains times 100
+X100 = PIDGains(kp=2160.0, ki=1e5, kd=10.0)  # the paper's PID gains times 100
 
 
 def _bench(ctrl_factory, duration, safety: bool, ref=10.0):
@@ -27,8 +26,9 @@ def _bench(ctrl_factory, duration, safety: bool, ref=10.0):
     if safety:
         ctrl = safe = SafeController(ctrl, SafetyLimits.for_sea(PAPER_SEA), ch.spring_stiffness, 1 / RATE, ch.names)
     n = int(duration * RATE)
-    tr = simulate(m, ctrl, duration, RATE, {"F_ref": np.full(n, ref)}, channels=ch, max_power_W=PAPER_SEA.f_max
-                  * PAPER_SEA.v_max)
+    tr = simulate(
+        m, ctrl, duration, RATE, {"F_ref": np.full(n, ref)}, channels=ch, max_power_W=PAPER_SEA.f_max * PAPER_SEA.v_max
+    )
     if safe is not None:
         safe.annotate(tr)
     return tr, safe
@@ -64,7 +64,7 @@ def test_gain_x100_pid_trips_on_saturation_and_the_motor_goes_off():
     assert 0.01 < trip["time_s"] < 0.05
     k = trip["sample"]
     assert np.all(safe_tr["safety/tripped"][:k] == 0) and np.all(safe_tr["safety/tripped"][k:] == 1)
-    assert np.all(safe_tr["sea/F_m_N"][k + 1:] == 0.0)                 # safe torque off (after the 1-sample delay)
+    assert np.all(safe_tr["sea/F_m_N"][k + 1 :] == 0.0)  # safe torque off (after the 1-sample delay)
     # the nominal PID runs untouched by the same limits
     ok, nominal = _bench(lambda ch: PIDController(1, 1 / RATE, ch.f_max), 0.3, safety=True)
     assert nominal.trip is None and ok.meta["safety_trip"] is None and not ok["safety/tripped"].any()
@@ -72,8 +72,8 @@ def test_gain_x100_pid_trips_on_saturation_and_the_motor_goes_off():
 
 def test_unstable_loop_is_stopped_before_the_spring_bottoms_out():
     """Positive force feedback (gain 5, wrong sign): the spring runs into its end stop without safety."""
-    runaway = control.ss([], [], [], [[-5.0, 5.0]], 1 / RATE)        # F_m = -5 F_ref + 5 F_l
-    factory = lambda ch: LinearController(runaway, ("F_ref", "F_l"), 1)   # noqa: E731
+    runaway = control.ss([], [], [], [[-5.0, 5.0]], 1 / RATE)  # F_m = -5 F_ref + 5 F_l
+    factory = lambda ch: LinearController(runaway, ("F_ref", "F_l"), 1)  # noqa: E731
     raw, _ = _bench(factory, 1.5, safety=False)
     t_div = _stop_time(raw, ["sea"], PAPER_SEA.k_s, PAPER_SEA.spring_travel)
     assert t_div is not None
@@ -99,8 +99,15 @@ def exo_runs():
         data = mujoco.MjData(model)
         pose_qpos(model, exo, dict(zip(names, q_ref[0])), data)
         ch = SEAChannels.from_model(model, exo.names, exo.prefixes)
-        opt = ExoControl(inner="pid", weights="paper", rate_hz=RATE, stiffness=(40000, 40000, 20000),
-                         damping=(6000, 3000, 600), safety=safety, drive=False)   # no current limit: the x100 gains must reach the spring stop
+        opt = ExoControl(
+            inner="pid",
+            weights="paper",
+            rate_hz=RATE,
+            stiffness=(40000, 40000, 20000),
+            damping=(6000, 3000, 600),
+            safety=safety,
+            drive=False,
+        )  # no current limit: the x100 gains must reach the spring stop
         human = HumanDriver(model, data, names, relaxed=True)
         ctrl, _ = make_controller(opt, model, data, exo, ch, q_ref, qd_ref, None, world=human, n_log=n)
         tr = simulate(model, ctrl, duration, RATE, {}, channels=ch, data=data)
@@ -121,7 +128,7 @@ def test_exo_gain_x100_safe_stop_before_the_spring_stop(exo_runs):
     assert _stop_time(runs[True], names, p.k_s, p.spring_travel) is None
     k = trip["sample"]
     for s in names:
-        assert np.all(runs[True][f"{s}/F_m_N"][k + 1:] == 0.0)
+        assert np.all(runs[True][f"{s}/F_m_N"][k + 1 :] == 0.0)
 
 
 def test_exo_monitor_joint_range_and_cuff_force():
@@ -136,10 +143,10 @@ def test_exo_monitor_joint_range_and_cuff_force():
     mon = ExoMonitor(model, data, exo, SafetyLimits(cuff_force_N=1e6))
     assert mon.check() is None
     knee = exo.names.index("knee_l")
-    data.sensordata[mon.q_adr[knee]] = mon.hi[knee] + 0.01          # a reading past the end stop
+    data.sensordata[mon.q_adr[knee]] = mon.hi[knee] + 0.01  # a reading past the end stop
     assert mon.check()[:2] == ("joint range", "knee_l")
     mujoco.mj_forward(model, data)
-    data.sensordata[mon.cuff_adr[0, 0, 0]] = 0.1                    # 10 cm strap stretch: 1 kN
+    data.sensordata[mon.cuff_adr[0, 0, 0]] = 0.1  # 10 cm strap stretch: 1 kN
     reason, who, values = ExoMonitor(model, data, exo, SafetyLimits()).check()
     assert reason == "cuff interaction force" and who.startswith("cuff ") and values["cuff_force_N"] > 400
 

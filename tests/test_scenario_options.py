@@ -54,32 +54,35 @@ def test_run_help_without_a_name_lists_the_scenarios(cli):
     assert r.returncode == 0 and all(name in r.stdout for name in SCENARIOS)
 
 
-@pytest.mark.parametrize("options, flag", [
-    (lambda: PidStepOptions(step=0.0), "--step"),
-    (lambda: PidStepOptions(duration=float("nan")), "--duration"),
-    (lambda: PidStepOptions(rate=1e9), "--rate"),
-    (lambda: PidStepOptions(delay=2), "--delay"),
-    (lambda: PidStepOptions(integrator="leapfrog"), "--integrator"),
-    (lambda: PidStepOptions(trace_format="hdf5"), "--trace-format"),
-    (lambda: PidStepOptions(fps=-1.0), "--fps"),
-    (lambda: PidStepOptions(size="100"), "--size"),
-    (lambda: ForceDisturbanceOptions(weights="fancy"), "--weights"),
-    (lambda: ForceDisturbanceOptions(faults="gremlins"), "--faults"),
-    (lambda: ForceDisturbanceOptions(duration=61.0), "--duration"),
-    (lambda: ImpedanceZeroRefOptions(disturbance_at="roof"), "--disturbance-at"),
-    (lambda: ClosedLoopBodeOptions(frequencies=2), "--frequencies"),
-    (lambda: ClosedLoopBodeOptions(settle=1e6), "--settle"),
-    (lambda: StepUncertaintyOptions(samples=-1), "--samples"),
-    (lambda: StepUncertaintyOptions(workers=0), "--workers"),
-    (lambda: ExoGaitOptions(inner="lqr"), "--inner"),
-    (lambda: ExoGaitOptions(stiffness=(1.0, 2.0)), "--stiffness"),
-    (lambda: ExoGaitOptions(damping=(1.0, -2.0, 3.0)), "--damping"),
-    (lambda: ExoGaitOptions(cycles=100.0, period=10.0), "--cycles"),     # 1e7 samples: refused, not run
-    (lambda: ExoGaitOptions(period=0.1), "--period"),
-    (lambda: ExoGaitOptions(rtf_s=float("inf")), "--rtf-s"),
-    (lambda: ExoDisturbanceOptions(t_f=9.5), "--t-f"),
-    (lambda: ExoTransparencyOptions(clearance=-1.0), "--clearance"),
-])
+@pytest.mark.parametrize(
+    "options, flag",
+    [
+        (lambda: PidStepOptions(step=0.0), "--step"),
+        (lambda: PidStepOptions(duration=float("nan")), "--duration"),
+        (lambda: PidStepOptions(rate=1e9), "--rate"),
+        (lambda: PidStepOptions(delay=2), "--delay"),
+        (lambda: PidStepOptions(integrator="leapfrog"), "--integrator"),
+        (lambda: PidStepOptions(trace_format="hdf5"), "--trace-format"),
+        (lambda: PidStepOptions(fps=-1.0), "--fps"),
+        (lambda: PidStepOptions(size="100"), "--size"),
+        (lambda: ForceDisturbanceOptions(weights="fancy"), "--weights"),
+        (lambda: ForceDisturbanceOptions(faults="gremlins"), "--faults"),
+        (lambda: ForceDisturbanceOptions(duration=61.0), "--duration"),
+        (lambda: ImpedanceZeroRefOptions(disturbance_at="roof"), "--disturbance-at"),
+        (lambda: ClosedLoopBodeOptions(frequencies=2), "--frequencies"),
+        (lambda: ClosedLoopBodeOptions(settle=1e6), "--settle"),
+        (lambda: StepUncertaintyOptions(samples=-1), "--samples"),
+        (lambda: StepUncertaintyOptions(workers=0), "--workers"),
+        (lambda: ExoGaitOptions(inner="lqr"), "--inner"),
+        (lambda: ExoGaitOptions(stiffness=(1.0, 2.0)), "--stiffness"),
+        (lambda: ExoGaitOptions(damping=(1.0, -2.0, 3.0)), "--damping"),
+        (lambda: ExoGaitOptions(cycles=100.0, period=10.0), "--cycles"),  # 1e7 samples: refused, not run
+        (lambda: ExoGaitOptions(period=0.1), "--period"),
+        (lambda: ExoGaitOptions(rtf_s=float("inf")), "--rtf-s"),
+        (lambda: ExoDisturbanceOptions(t_f=9.5), "--t-f"),
+        (lambda: ExoTransparencyOptions(clearance=-1.0), "--clearance"),
+    ],
+)
 def test_validate_names_the_option(options, flag):
     with pytest.raises(SeasimError) as exc:
         options().validate()
@@ -116,8 +119,12 @@ def test_run_refuses_a_namespace_and_bad_options_before_running(tmp_path):
 
 def test_no_getattr_defaults_on_options():
     pattern = re.compile(r"getattr\((options|opts|args|ns)\s*,[^)]*,")
-    hits = [f"{p.relative_to(SEASIM)}:{i}" for p in SEASIM.rglob("*.py")
-            for i, line in enumerate(p.read_text().splitlines(), 1) if pattern.search(line)]
+    hits = [
+        f"{p.relative_to(SEASIM)}:{i}"
+        for p in SEASIM.rglob("*.py")
+        for i, line in enumerate(p.read_text().splitlines(), 1)
+        if pattern.search(line)
+    ]
     assert hits == []
 
 

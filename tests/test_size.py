@@ -15,8 +15,14 @@ from seasim.exo.control import gravity_torque
 from seasim.params import GAIT_SEA, PAPER_SEA
 from seasim.sizing import MARGINS, GaitCase, assess, joint_demand, sea_requirement
 
-KEYS = ("required_peak_force_N", "required_peak_speed_m_s", "required_rms_force_N", "force_margin",
-        "speed_margin", "thermal_margin")
+KEYS = (
+    "required_peak_force_N",
+    "required_peak_speed_m_s",
+    "required_rms_force_N",
+    "force_margin",
+    "speed_margin",
+    "thermal_margin",
+)
 
 
 @pytest.fixture(scope="module")
@@ -53,10 +59,10 @@ def test_stance_shares_pass_the_load_smoothly_between_the_feet():
     left = np.array([stance_share(x) for x in s])
     right = np.array([stance_share((x + 0.5) % 1.0) for x in s])
     np.testing.assert_allclose(left + right, 1.0, atol=1e-12)
-    ds = STANCE_FRACTION - 0.5                                     # each double support
+    ds = STANCE_FRACTION - 0.5  # each double support
     assert left[s >= STANCE_FRACTION].max() == 0.0 and left[(s > ds) & (s < 0.5)].min() == 1.0
-    slope = np.pi / (2 * (STANCE_FRACTION - 0.5))                  # the half cosine's steepest, per cycle
-    assert np.abs(np.diff(left)).max() <= 1.0001 * slope * (s[1] - s[0])   # no jump (a step: 0.5 or 1)
+    slope = np.pi / (2 * (STANCE_FRACTION - 0.5))  # the half cosine's steepest, per cycle
+    assert np.abs(np.diff(left)).max() <= 1.0001 * slope * (s[1] - s[0])  # no jump (a step: 0.5 or 1)
 
 
 def test_partial_body_weight_support_loads_the_rotor_like_the_gait_not_like_a_step():
@@ -66,7 +72,7 @@ def test_partial_body_weight_support_loads_the_rotor_like_the_gait_not_like_a_st
     walk = sea_requirement(joint_demand(GaitCase(body_weight_support=0.3, rate_hz=1000)), GAIT_SEA, GAIT_DRIVE)
     inertial = [GAIT_SEA.m_m * np.abs(r["a_m"]).max(axis=0) for r in (air, walk)]
     assert np.all(inertial[1] < 1.5 * inertial[0]), inertial
-    assert np.abs(walk["F_l"]).max() > 1.2 * np.abs(air["F_l"]).max()      # the stance load is there
+    assert np.abs(walk["F_l"]).max() > 1.2 * np.abs(air["F_l"]).max()  # the stance load is there
 
 
 def test_paper_sea_is_not_feasible_and_the_knee_speed_is_named(demand):
@@ -74,7 +80,7 @@ def test_paper_sea_is_not_feasible_and_the_knee_speed_is_named(demand):
     assert a["feasible"] is False
     for knee in ("knee_l", "knee_r"):
         j = a["joints"][knee]
-        assert j["required_peak_rod_speed_m_s"] == pytest.approx(0.243, abs=0.005)      # the issue's 0.243 m/s
+        assert j["required_peak_rod_speed_m_s"] == pytest.approx(0.243, abs=0.005)  # the issue's 0.243 m/s
         assert j["rod_speed_margin"] == pytest.approx(PAPER_DRIVE.no_load_speed_m_s / j["required_peak_rod_speed_m_s"])
         assert any(msg.startswith("rod speed") and "> 0.2 m/s" in msg for msg in j["failed"])
     assert set(a["worst_margin"]) == set(MARGINS)
@@ -87,7 +93,7 @@ def test_size_json_keys_and_verdicts(tmp_path, cli):
     assert rep["feasible"] is False and (tmp_path / "size_envelopes.png").is_file()
     for j in rep["joints"].values():
         assert all(k in j for k in KEYS)
-        assert j["motor_speed_margin"] is None          # the RE 40's max. speed was not found: null, strict JSON
+        assert j["motor_speed_margin"] is None  # the RE 40's max. speed was not found: null, strict JSON
     assert "Infinity" not in r.stdout
     assert any("knee" in f and "rod speed" in f for f in rep["failed"])
     bad = cli("size", "--sea", "nope")
@@ -100,7 +106,7 @@ def test_gait_preset_report(tmp_path):
     w = rep["worst_margin"]
     assert rep["feasible"] is True and not rep["below_target"] and not rep["failed"]
     assert set(w) == set(MARGINS) and min(w.values()) >= 1.1, w
-    assert 1.1 <= w["thermal_margin"] < 1.3 and w["rod_speed_margin"] < 1.5        # no hidden slack
+    assert 1.1 <= w["thermal_margin"] < 1.3 and w["rod_speed_margin"] < 1.5  # no hidden slack
     assert 1.1 <= w["bandwidth_margin"] < 1.3
     assert rep["drive"]["motor"] == MOTORS["re65_48v"].name and rep["drive"]["lead_mm"] == pytest.approx(4.0)
 
@@ -116,24 +122,32 @@ def test_margins_hold_the_reflected_inertia_and_the_data_sheet_limits(demand):
     np.testing.assert_allclose(req["F_em"] - light["F_em"], (GAIT_SEA.m_m - light_sea.m_m) * req["a_m"], atol=1e-6)
     a = assess(demand, GAIT_SEA, GAIT_DRIVE)
     ankle = a["joints"]["ankle_l"]
-    assert ankle["required_rms_force_N"] > 2 * assess(demand, light_sea, GAIT_DRIVE)["joints"]["ankle_l"]["required_rms_force_N"]
+    assert (
+        ankle["required_rms_force_N"]
+        > 2 * assess(demand, light_sea, GAIT_DRIVE)["joints"]["ankle_l"]["required_rms_force_N"]
+    )
     hip = a["joints"]["hip_l"]
     assert GAIT_DRIVE.reflected_mass_kg == pytest.approx((1340e-7 + 21.4e-7) * (2 * np.pi / 0.004) ** 2)
     assert GAIT_DRIVE.continuous_limit_A == 6.8 < GAIT_DRIVE.thermal_current_A
     assert hip["thermal_margin"] == pytest.approx(6.8 / hip["required_rms_current_A"])
     assert hip["motor_speed_margin"] == pytest.approx(5500 / 60 * 0.004 / hip["required_peak_speed_m_s"])
     assert assess(demand, PAPER_SEA, PAPER_DRIVE)["worst_margin"]["motor_speed_margin"] == np.inf
-    assert hip["bandwidth_margin"] == pytest.approx(np.sqrt(GAIT_SEA.k_s / GAIT_SEA.m_m) / hip["required_force_bandwidth_rad_s"])
-    soft = assess(demand, GAIT_SEA.replace(k_s=300e3), GAIT_DRIVE)      # limit-cycled on the exo (docs/drive.md)
+    assert hip["bandwidth_margin"] == pytest.approx(
+        np.sqrt(GAIT_SEA.k_s / GAIT_SEA.m_m) / hip["required_force_bandwidth_rad_s"]
+    )
+    soft = assess(demand, GAIT_SEA.replace(k_s=300e3), GAIT_DRIVE)  # limit-cycled on the exo (docs/drive.md)
     assert soft["worst_margin"]["bandwidth_margin"] < 1.0 and soft["feasible"] is False
-    assert (GAIT_DRIVE.peak_current_A, GAIT_DRIVE.continuous_current_A) == (EPOS_70_10["peak_current_A"],
-                                                                           EPOS_70_10["continuous_current_A"])
+    assert (GAIT_DRIVE.peak_current_A, GAIT_DRIVE.continuous_current_A) == (
+        EPOS_70_10["peak_current_A"],
+        EPOS_70_10["continuous_current_A"],
+    )
     assert GAIT_DRIVE.supply_voltage_V <= EPOS_70_10["max_duty"] * EPOS_70_10["supply_V"][1]
 
 
 def test_proposal_produces_the_gait_preset(demand):
     """``seasim size --sea paper`` proposes the gait preset: the RE 65 on a 4 mm screw, 63 V, 800 kN/m."""
     from seasim.sizing import propose
+
     p = propose(demand, PAPER_SEA, PAPER_DRIVE)
     s, d = p.pop("_objects")
     assert p["found"] is True and p["still_below_target"] == [] and p["worst_margin"] >= 1.1

@@ -88,8 +88,7 @@ def _toml(text):
 def test_seeded_sweep_rows_identical_with_1_and_2_workers_and_dask(spec_file, tmp_path):
     spec = load_spec(spec_file)
     files = {}
-    for name, kwargs in (("one", {"workers": 1}), ("two", {"workers": 2}),
-                         ("dask", {"workers": 2, "dask": "local"})):
+    for name, kwargs in (("one", {"workers": 1}), ("two", {"workers": 2}), ("dask", {"workers": 2, "dask": "local"})):
         out = tmp_path / f"{name}.csv"
         result = run_sweep(spec, out, progress=False, **kwargs)
         assert result.complete and result.n_run == 6
@@ -106,7 +105,7 @@ def test_interrupted_sweep_resumes_to_the_same_file(spec_file, tmp_path):
     run_sweep(spec, whole, workers=1, progress=False)
 
     part = tmp_path / "part.csv"
-    first = run_sweep(spec, part, workers=1, progress=False, limit=2)       # stopped after 2 rows
+    first = run_sweep(spec, part, workers=1, progress=False, limit=2)  # stopped after 2 rows
     assert not first.complete and first.n_done == 2 and not part.exists()
     # a kill in the middle of writing a row leaves a torn last line: it is dropped and rerun
     with open(journal_path(part), "a") as f:
@@ -128,17 +127,31 @@ def test_killed_sweep_loses_at_most_the_runs_in_flight(cli, spec_file, tmp_path)
     journal = journal_path(out)
     from conftest import ROOT
 
-    proc = subprocess.Popen([sys.executable, "-m", "seasim.cli", "sweep", str(spec_file), "--out", str(out),
-                             "--workers", "1", "--no-progress"], cwd=ROOT, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "seasim.cli",
+            "sweep",
+            str(spec_file),
+            "--out",
+            str(out),
+            "--workers",
+            "1",
+            "--no-progress",
+        ],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
-        if journal.exists() and journal.read_text().count("\n") >= 4:     # header + 3 rows
+        if journal.exists() and journal.read_text().count("\n") >= 4:  # header + 3 rows
             break
         time.sleep(0.01)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    done = journal.read_text().count("\n") - 1        # complete rows (a torn last line is not one)
+    done = journal.read_text().count("\n") - 1  # complete rows (a torn last line is not one)
     assert 3 <= done < 40 and not out.exists()
     r = cli("sweep", spec_file, "--out", out, "--workers", "2", "--no-progress")
     assert r.returncode == 0, r.stderr
@@ -157,8 +170,14 @@ def test_changed_spec_is_refused_when_resuming(spec_file, tmp_path):
 
 def test_invalid_parameters_give_a_row_status_not_a_crash(tmp_path):
     # a constant m = -1 is refused when the spec is read; an unbounded normal can still draw one
-    spec = parse_spec({"scenario": "step", "samples": 3, "seed": 1,
-                       "parameters": {"m": {"distribution": "normal", "mean": 0.002, "std": 1.0}}})
+    spec = parse_spec(
+        {
+            "scenario": "step",
+            "samples": 3,
+            "seed": 1,
+            "parameters": {"m": {"distribution": "normal", "mean": 0.002, "std": 1.0}},
+        }
+    )
     result = run_sweep(spec, tmp_path / "bad.csv", workers=1, progress=False)
     bad = [r for r in result.rows if r["m"] <= 0]
     assert result.complete and bad and all(r["status"].startswith("invalid:") for r in bad)
@@ -174,22 +193,25 @@ def test_parquet_results(spec_file, tmp_path):
     assert table.num_rows == 2 and table.column_names[-1] == "status"
 
 
-@pytest.mark.parametrize("change, field", [
-    ({"scenario": "walk"}, "scenario"),
-    ({"parameters": {"mass": {"distribution": "uniform", "low": 0.5, "high": 1.5}}}, "parameters.mass"),
-    ({"samples": -3}, "samples"),
-    ({"samples": 2.5}, "samples"),
-    ({"seed": -1}, "seed"),
-    ({"metrics": ["rise_time_s", "speed"]}, "metrics"),
-    ({"options": {"controller": "lqr"}}, "options.controller"),
-    ({"options": {"colour": "red"}}, "options.colour"),
-    ({"parameters": {"m": {"distribution": "beta"}}}, "parameters.m.distribution"),
-    ({"parameters": {"m": {"distribution": "uniform", "low": 1.5, "high": 0.5}}}, "parameters.m.high"),
-    ({"parameters": {"m": {"distribution": "uniform", "low": 0.5}}}, "parameters.m.high"),
-    ({"parameters": {"m": {"distribution": "normal", "mean": 1.0, "std": 0}}}, "parameters.m.std"),
-    ({"parameters": {"k": {"distribution": "grid", "values": []}}}, "parameters.k.values"),
-    ({"runs": 5}, "runs"),
-])
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        ({"scenario": "walk"}, "scenario"),
+        ({"parameters": {"mass": {"distribution": "uniform", "low": 0.5, "high": 1.5}}}, "parameters.mass"),
+        ({"samples": -3}, "samples"),
+        ({"samples": 2.5}, "samples"),
+        ({"seed": -1}, "seed"),
+        ({"metrics": ["rise_time_s", "speed"]}, "metrics"),
+        ({"options": {"controller": "lqr"}}, "options.controller"),
+        ({"options": {"colour": "red"}}, "options.colour"),
+        ({"parameters": {"m": {"distribution": "beta"}}}, "parameters.m.distribution"),
+        ({"parameters": {"m": {"distribution": "uniform", "low": 1.5, "high": 0.5}}}, "parameters.m.high"),
+        ({"parameters": {"m": {"distribution": "uniform", "low": 0.5}}}, "parameters.m.high"),
+        ({"parameters": {"m": {"distribution": "normal", "mean": 1.0, "std": 0}}}, "parameters.m.std"),
+        ({"parameters": {"k": {"distribution": "grid", "values": []}}}, "parameters.k.values"),
+        ({"runs": 5}, "runs"),
+    ],
+)
 def test_malformed_spec_names_the_field(change, field):
     data = {**_toml(SPEC), **change}
     with pytest.raises(SeasimError) as info:
@@ -197,12 +219,15 @@ def test_malformed_spec_names_the_field(change, field):
     assert info.value.field == field
 
 
-@pytest.mark.parametrize("text, field", [
-    ('scenario = "walk"\n', "scenario"),
-    ('scenario = "step"\n[parameters]\nmass = 1.0\n', "parameters.mass"),
-    ('scenario = "step"\nsamples = -4\n', "samples"),
-    ('scenario = "step"\nsamples = \n', "sweep file"),
-])
+@pytest.mark.parametrize(
+    "text, field",
+    [
+        ('scenario = "walk"\n', "scenario"),
+        ('scenario = "step"\n[parameters]\nmass = 1.0\n', "parameters.mass"),
+        ('scenario = "step"\nsamples = -4\n', "samples"),
+        ('scenario = "step"\nsamples = \n', "sweep file"),
+    ],
+)
 def test_malformed_spec_file_names_the_field(tmp_path, text, field):
     path = tmp_path / "bad.toml"
     path.write_text(text)
@@ -211,8 +236,9 @@ def test_malformed_spec_file_names_the_field(tmp_path, text, field):
     assert info.value.field == field and field in str(info.value)
 
 
-@pytest.mark.parametrize("text, field", [('scenario = "walk"\n', "scenario"),
-                                         ('scenario = "step"\nsamples = -4\n', "samples")])
+@pytest.mark.parametrize(
+    "text, field", [('scenario = "walk"\n', "scenario"), ('scenario = "step"\nsamples = -4\n', "samples")]
+)
 def test_malformed_spec_file_exits_2_with_one_line(cli, tmp_path, text, field):
     path = tmp_path / "bad.toml"
     path.write_text(text)
@@ -242,9 +268,14 @@ def test_journal_lines_are_json_rows(spec_file, tmp_path):
 
 def test_step_study_runs_the_hinf_law(tmp_path):
     pytest.importorskip("seasim.design")
-    spec = parse_spec({"scenario": "step", "samples": 1,
-                       "options": {"controller": "hinf", "duration_s": 0.1},
-                       "parameters": {"m": 1.5, "b": 0.5, "k": 1.5}})
+    spec = parse_spec(
+        {
+            "scenario": "step",
+            "samples": 1,
+            "options": {"controller": "hinf", "duration_s": 0.1},
+            "parameters": {"m": 1.5, "b": 0.5, "k": 1.5},
+        }
+    )
     result = run_sweep(spec, tmp_path / "h.csv", workers=1, progress=False)
     row = result.rows[0]
     assert row["status"] == "ok" and row["stable"] and 0 < row["rise_time_s"] < 0.1

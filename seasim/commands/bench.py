@@ -14,8 +14,11 @@ __all__ = ["register"]
 
 
 def register(sub) -> None:
-    parser = sub.add_parser("bench", help="measure speed: physics with and without the controllers, "
-                            "controller update, design, sweep throughput, rendering")
+    parser = sub.add_parser(
+        "bench",
+        help="measure speed: physics with and without the controllers, "
+        "controller update, design, sweep throughput, rendering",
+    )
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     parser.add_argument("--quick", action="store_true", help="tiny sizes (checks that everything runs)")
     parser.set_defaults(func=_handler)

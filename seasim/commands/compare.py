@@ -18,7 +18,6 @@ overlay figure ``compare.<fmt>`` into ``--out`` (default ``out/compare``).
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -31,8 +30,12 @@ __all__ = ["register", "read_measured", "compare_traces"]
 
 
 def register(sub) -> None:
-    p = sub.add_parser("compare", help="overlay a measured trace (CSV) on a scenario's simulated one",
-                       add_help=False, description=_DESCRIPTION)
+    p = sub.add_parser(
+        "compare",
+        help="overlay a measured trace (CSV) on a scenario's simulated one",
+        add_help=False,
+        description=_DESCRIPTION,
+    )
     p.add_argument("-h", "--help", action="store_true", help="show this help and exit")
     p.add_argument("argv", nargs=argparse.REMAINDER, help="MEASURED.csv --scenario NAME [options]")
     p.set_defaults(func=_handler)
@@ -42,8 +45,11 @@ _DESCRIPTION = __doc__.split("\n\n")[1].strip().replace("%", "%%")
 
 
 def _parser():
-    p = OneLineParser(prog="seasim compare", description=_DESCRIPTION,
-                epilog="Other options are the scenario's (seasim run NAME --help), e.g. --duration 0.5.")
+    p = OneLineParser(
+        prog="seasim compare",
+        description=_DESCRIPTION,
+        epilog="Other options are the scenario's (seasim run NAME --help), e.g. --duration 0.5.",
+    )
     p.add_argument("measured", type=Path, help="measured trace: CSV with t_s and signal columns (see above)")
     p.add_argument("--scenario", required=True, help="scenario to simulate (seasim list)")
     p.add_argument("--trace", default=None, help="simulated trace of the scenario to compare (default: its first)")
@@ -63,8 +69,12 @@ def read_measured(path) -> dict[str, np.ndarray]:
     check(len(lines) >= 3, "MEASURED.csv", str(path), "a header row and at least two rows of numbers")
     names = [n.strip() for n in lines[0].split(",")]
     check("t_s" in names, f"{path.name}: header", lines[0][:80], "column names including t_s (time, s)")
-    check(len(names) >= 2 and len(set(names)) == len(names), f"{path.name}: header", lines[0][:80],
-          "t_s and at least one signal column, each once")
+    check(
+        len(names) >= 2 and len(set(names)) == len(names),
+        f"{path.name}: header",
+        lines[0][:80],
+        "t_s and at least one signal column, each once",
+    )
     rows = []
     for i, ln in enumerate(lines[1:], start=2):
         try:
@@ -92,22 +102,35 @@ def compare_traces(measured: dict, trace) -> dict:
     t_sim = trace.t
     t = measured["t_s"]
     inside = (t >= t_sim[0]) & (t <= t_sim[-1])
-    check(int(inside.sum()) >= 2, "MEASURED.csv t_s", f"{t[0]:g}..{t[-1]:g} s",
-          f"times overlapping the simulated run ({t_sim[0]:g}..{t_sim[-1]:g} s)")
+    check(
+        int(inside.sum()) >= 2,
+        "MEASURED.csv t_s",
+        f"{t[0]:g}..{t[-1]:g} s",
+        f"times overlapping the simulated run ({t_sim[0]:g}..{t_sim[-1]:g} s)",
+    )
     report = {}
     for name, values in measured.items():
         if name == "t_s":
             continue
         col = _match(name, trace.columns)
-        check(col is not None, "MEASURED.csv column", name,
-              "a simulated column: " + ", ".join(c for c in trace.columns if c != "t_s"))
+        check(
+            col is not None,
+            "MEASURED.csv column",
+            name,
+            "a simulated column: " + ", ".join(c for c in trace.columns if c != "t_s"),
+        )
         sim = np.interp(t[inside], t_sim, trace[col])
         err = sim - values[inside]
         span = float(np.ptp(values[inside]))
-        rms = float(np.sqrt(np.mean(err ** 2)))
-        report[name] = {"simulated_column": col, "samples": int(inside.sum()), "rms_error": rms,
-                        "peak_error": float(np.max(np.abs(err))), "mean_error": float(np.mean(err)),
-                        "rms_error_pct_of_range": 100 * rms / span if span > 0 else None}
+        rms = float(np.sqrt(np.mean(err**2)))
+        report[name] = {
+            "simulated_column": col,
+            "samples": int(inside.sum()),
+            "rms_error": rms,
+            "peak_error": float(np.max(np.abs(err))),
+            "mean_error": float(np.mean(err)),
+            "rms_error_pct_of_range": 100 * rms / span if span > 0 else None,
+        }
     report["_window_s"] = [float(t[inside][0]), float(t[inside][-1])]
     return report
 
@@ -122,8 +145,10 @@ def _figure(measured, trace, report, path: Path, title: str) -> Path:
         ax.plot(trace.t, trace[r["simulated_column"]], lw=1.8, label="simulated")
         ax.plot(measured["t_s"], measured[name], lw=1.0, alpha=0.8, label="measured")
         pct = r["rms_error_pct_of_range"]
-        ax.set_title(f"{name}: RMS error {r['rms_error']:.4g}" + (f" ({pct:.2f} % of range)" if pct is not None else ""),
-                     fontsize=10)
+        ax.set_title(
+            f"{name}: RMS error {r['rms_error']:.4g}" + (f" ({pct:.2f} % of range)" if pct is not None else ""),
+            fontsize=10,
+        )
         ax.set_ylabel(name)
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
@@ -142,24 +167,41 @@ def _handler(cli_args) -> int:
     scenarios.get(args.scenario)
     measured = read_measured(args.measured)
     rest = [a for a in rest if a != "--"]
-    options = scenarios.parse_options(args.scenario, rest,
-                                      prog=f"seasim compare MEASURED.csv --scenario {args.scenario}")
+    options = scenarios.parse_options(
+        args.scenario, rest, prog=f"seasim compare MEASURED.csv --scenario {args.scenario}"
+    )
     result = scenarios.run(args.scenario, options, out=args.out / "simulated")
     check(bool(result.traces), "--scenario", args.scenario, "a scenario that writes a trace")
     name = args.trace or next(iter(result.traces))
     check(name in result.traces, "--trace", name, "one of " + ", ".join(result.traces))
     trace = result.traces[name]
     report = compare_traces(measured, trace)
-    fig = _figure(measured, trace, report, args.out / f"compare.{args.figure_format}",
-                  f"{args.measured.name} against {args.scenario} ({name})")
-    out = {"measured": str(args.measured), "scenario": args.scenario, "trace": name,
-           "window_s": report.pop("_window_s"), "signals": report, "figure": fig.name}
+    fig = _figure(
+        measured,
+        trace,
+        report,
+        args.out / f"compare.{args.figure_format}",
+        f"{args.measured.name} against {args.scenario} ({name})",
+    )
+    out = {
+        "measured": str(args.measured),
+        "scenario": args.scenario,
+        "trace": name,
+        "window_s": report.pop("_window_s"),
+        "signals": report,
+        "figure": fig.name,
+    }
     write_json(args.out / "compare.json", out)
-    print(f"seasim compare: {args.measured.name} against {args.scenario}/{name}, "
-          f"{out['window_s'][0]:g}-{out['window_s'][1]:g} s")
+    print(
+        f"seasim compare: {args.measured.name} against {args.scenario}/{name}, "
+        f"{out['window_s'][0]:g}-{out['window_s'][1]:g} s"
+    )
     for sig, r in report.items():
         pct = r["rms_error_pct_of_range"]
-        print(f"  {sig:14s} RMS error {r['rms_error']:.4g}, peak {r['peak_error']:.4g}"
-              + (f", {pct:.3g} % of range" if pct is not None else "") + f"  ({r['samples']} samples)")
+        print(
+            f"  {sig:14s} RMS error {r['rms_error']:.4g}, peak {r['peak_error']:.4g}"
+            + (f", {pct:.3g} % of range" if pct is not None else "")
+            + f"  ({r['samples']} samples)"
+        )
     print(f"  wrote {args.out / 'compare.json'} and {fig}", file=sys.stderr)
     return 0

@@ -33,12 +33,20 @@ def register(sub) -> None:
     p = sub.add_parser("export-c", help="export a controller file as a C99 module for a drive, with a test program")
     p.add_argument("controller", metavar="CONTROLLER.json", help="a controller file from seasim design --out")
     p.add_argument("--out", required=True, metavar="DIR", help="folder for NAME.h, NAME.c, NAME_test.c, ...")
-    p.add_argument("--prefix", default=None, metavar="NAME", help="C name prefix and file stem "
-                   "(default seasim_force or seasim_impedance)")
+    p.add_argument(
+        "--prefix",
+        default=None,
+        metavar="NAME",
+        help="C name prefix and file stem (default seasim_force or seasim_impedance)",
+    )
     p.add_argument("--float32", action="store_true", help="float arithmetic (drives without double precision)")
-    p.add_argument("--anti-windup", choices=("none", "hanus"), default="none",
-                   help="none: clip only, as the rig runtime (default); hanus: self-conditioning, as the exo's "
-                        "force loops (force controllers only)")
+    p.add_argument(
+        "--anti-windup",
+        choices=("none", "hanus"),
+        default="none",
+        help="none: clip only, as the rig runtime (default); hanus: self-conditioning, as the exo's "
+        "force loops (force controllers only)",
+    )
     p.add_argument("--json", action="store_true", help="print the export report as JSON")
     p.set_defaults(func=_handler)
 
@@ -49,20 +57,38 @@ def claw_from_design(d, path: Path, anti_windup: str = "none"):
     from ..errors import check
     from ..native.codegen import CLaw
 
-    check(anti_windup == "none" or d.kind == "force", "--anti-windup", anti_windup,
-          "none for an impedance controller (hanus conditions a force law on its error)")
+    check(
+        anti_windup == "none" or d.kind == "force",
+        "--anti-windup",
+        anti_windup,
+        "none for an impedance controller (hanus conditions a force law on its error)",
+    )
     K = d.runtime
     units = ("N", "N") if d.kind == "force" else ("m", "m", "N")
     w = d.weights.to_dict()
-    prov = {"controller file": f"{path.name} (sha256 {hashlib.sha256(path.read_bytes()).hexdigest()[:16]})",
-            "kind": f"H-infinity {d.kind} controller", "gamma": f"{d.gamma!r}",
-            "weights": json.dumps(w, sort_keys=True), "SEA params": json.dumps(d.params.to_dict(), sort_keys=True),
-            "exported": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-            "seasim version": __version__}
+    prov = {
+        "controller file": f"{path.name} (sha256 {hashlib.sha256(path.read_bytes()).hexdigest()[:16]})",
+        "kind": f"H-infinity {d.kind} controller",
+        "gamma": f"{d.gamma!r}",
+        "weights": json.dumps(w, sort_keys=True),
+        "SEA params": json.dumps(d.params.to_dict(), sort_keys=True),
+        "exported": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "seasim version": __version__,
+    }
     if d.spec is not None:
         prov["impedance"] = json.dumps(d.spec.to_dict(), sort_keys=True)
-    return CLaw(np.asarray(K.A, float), np.asarray(K.B, float), np.asarray(K.C, float), np.asarray(K.D, float),
-                tuple(d.inputs), units, d.rate_hz, float(d.params.f_max), anti_windup, prov).validate()
+    return CLaw(
+        np.asarray(K.A, float),
+        np.asarray(K.B, float),
+        np.asarray(K.C, float),
+        np.asarray(K.D, float),
+        tuple(d.inputs),
+        units,
+        d.rate_hz,
+        float(d.params.f_max),
+        anti_windup,
+        prov,
+    ).validate()
 
 
 def reference_inputs(d) -> np.ndarray:
@@ -108,9 +134,9 @@ def python_commands(d, inputs: np.ndarray, anti_windup: str = "none") -> np.ndar
     for k, row in enumerate(inputs):
         ctrl.update(row[None, :], u)
         out[k, 1] = u[0]
-        out[k, 0] = min(max(u[0], -f_max), f_max)       # what ControlLoop applies
+        out[k, 0] = min(max(u[0], -f_max), f_max)  # what ControlLoop applies
     if anti_windup == "hanus":
-        out[:, 1] = np.nan                                 # the conditioned loop keeps no raw command
+        out[:, 1] = np.nan  # the conditioned loop keeps no raw command
     return out
 
 
@@ -131,12 +157,27 @@ def _handler(args) -> int:
     written = write_module(files, out)
     inputs = reference_inputs(d)
     ref = python_commands(d, inputs, args.anti_windup)
-    written.append(write_trace(out / f"{prefix}_ref.csv", inputs, d.inputs, ref[:, 0],
-                               f"{prefix}: reference input trace (closed-loop rig run, then saturating), "
-                               f"{len(inputs)} samples at {d.rate_hz:g} Hz"))
-    report = {"prefix": prefix, "real": real, "anti_windup": args.anti_windup, "rate_hz": d.rate_hz,
-              "samples": len(inputs), "files": [p.name for p in written], "compiler": find_compiler() and
-              Path(find_compiler()).name, "flags": " ".join(STRICT_FLAGS), "tolerance": TOLERANCE}
+    written.append(
+        write_trace(
+            out / f"{prefix}_ref.csv",
+            inputs,
+            d.inputs,
+            ref[:, 0],
+            f"{prefix}: reference input trace (closed-loop rig run, then saturating), "
+            f"{len(inputs)} samples at {d.rate_hz:g} Hz",
+        )
+    )
+    report = {
+        "prefix": prefix,
+        "real": real,
+        "anti_windup": args.anti_windup,
+        "rate_hz": d.rate_hz,
+        "samples": len(inputs),
+        "files": [p.name for p in written],
+        "compiler": find_compiler() and Path(find_compiler()).name,
+        "flags": " ".join(STRICT_FLAGS),
+        "tolerance": TOLERANCE,
+    }
     ok = True
     if report["compiler"] is None:
         report["checked"] = False
@@ -157,13 +198,17 @@ def _handler(args) -> int:
         print(f"wrote {', '.join(p.name for p in written)}, {prefix}_export.json into {out}")
         if report["checked"]:
             r = report["float64_vs_python"]
-            print(f"  float64 C ({report['compiler']} {report['flags']}) vs the Python controller on "
-                  f"{len(inputs)} samples: max |diff| {r['max_abs_diff_N']:.3g} N, relative {r['max_rel_diff']:.3g} "
-                  f"(tolerance {TOLERANCE:g}): {'PASSED' if ok else 'FAILED'}")
+            print(
+                f"  float64 C ({report['compiler']} {report['flags']}) vs the Python controller on "
+                f"{len(inputs)} samples: max |diff| {r['max_abs_diff_N']:.3g} N, relative {r['max_rel_diff']:.3g} "
+                f"(tolerance {TOLERANCE:g}): {'PASSED' if ok else 'FAILED'}"
+            )
             if args.float32:
                 r = report["float32_vs_python_float64"]
-                print(f"  float32 C vs float64 Python: max |diff| {r['max_abs_diff_N']:.3g} N, "
-                      f"relative {r['max_rel_diff']:.3g}")
+                print(
+                    f"  float32 C vs float64 Python: max |diff| {r['max_abs_diff_N']:.3g} N, "
+                    f"relative {r['max_rel_diff']:.3g}"
+                )
         else:
             print(f"  {report['note']}", file=sys.stderr)
     return 0 if ok else 1

@@ -11,37 +11,75 @@ __all__ = ["register", "parse_range", "parse_mount", "parse_role"]
 
 
 def register(sub) -> None:
-    p = sub.add_parser("import-urdf", help="build an MJCF with SEAs on the named joints of a URDF",
-                       description="Load a URDF (yourdfpy), put the bench's SEA chain across each named "
-                                   "hinge and write robot.xml, scene.xml, meshes/ and seasim.json (read by the exo "
-                                   "scenarios' --model DIR). Writes nothing on a bad URDF.")
+    p = sub.add_parser(
+        "import-urdf",
+        help="build an MJCF with SEAs on the named joints of a URDF",
+        description="Load a URDF (yourdfpy), put the bench's SEA chain across each named "
+        "hinge and write robot.xml, scene.xml, meshes/ and seasim.json (read by the exo "
+        "scenarios' --model DIR). Writes nothing on a bad URDF.",
+    )
     p.add_argument("urdf", type=Path, help="the URDF file")
     p.add_argument("--sea", required=True, help="comma-separated joints to actuate with SEAs")
     p.add_argument("--out", required=True, type=Path, help="output folder")
-    p.add_argument("--range", action="append", default=[], metavar="JOINT=LO:HI",
-                   help="range the SEA must cover, deg (overrides the URDF limit; needed for a continuous joint "
-                        "without one); repeatable")
-    p.add_argument("--mount", action="append", default=[], metavar="JOINT=RHO,HOUSING,LATERAL",
-                   help="SEA geometry, m: rod pin RHO and housing pin HOUSING from the joint, both offset LATERAL "
-                        "along its axis (default: scaled to the link lengths); repeatable")
-    p.add_argument("--sea-params", default=None, metavar="FILE",
-                   help="SEA parameter file (.toml, as examples/sea/paper.toml; [sea]: every SEA, [joint.NAME]: one SEA)")
-    p.add_argument("--base", choices=("bws", "fixed", "free"), default=None,
-                   help="root link held by the body-weight-support frame (bws), welded to the world (fixed) or "
-                        "free (a floating base); default: what a 'world' root link says, else bws")
-    p.add_argument("--base-height", type=float, default=None,
-                   help="root height added to its URDF pose, m (default: computed so the lowest geom clears the "
-                        "floor by --clearance; 0 when a 'world' root link places the robot)")
+    p.add_argument(
+        "--range",
+        action="append",
+        default=[],
+        metavar="JOINT=LO:HI",
+        help="range the SEA must cover, deg (overrides the URDF limit; needed for a continuous joint "
+        "without one); repeatable",
+    )
+    p.add_argument(
+        "--mount",
+        action="append",
+        default=[],
+        metavar="JOINT=RHO,HOUSING,LATERAL",
+        help="SEA geometry, m: rod pin RHO and housing pin HOUSING from the joint, both offset LATERAL "
+        "along its axis (default: scaled to the link lengths); repeatable",
+    )
+    p.add_argument(
+        "--sea-params",
+        default=None,
+        metavar="FILE",
+        help="SEA parameter file (.toml, as examples/sea/paper.toml; [sea]: every SEA, [joint.NAME]: one SEA)",
+    )
+    p.add_argument(
+        "--base",
+        choices=("bws", "fixed", "free"),
+        default=None,
+        help="root link held by the body-weight-support frame (bws), welded to the world (fixed) or "
+        "free (a floating base); default: what a 'world' root link says, else bws",
+    )
+    p.add_argument(
+        "--base-height",
+        type=float,
+        default=None,
+        help="root height added to its URDF pose, m (default: computed so the lowest geom clears the "
+        "floor by --clearance; 0 when a 'world' root link places the robot)",
+    )
     p.add_argument("--clearance", type=float, default=0.02, help="gap below the lowest geom, m (default 0.02)")
-    p.add_argument("--package-path", action="append", default=[], metavar="DIR",
-                   help="folder of a ROS package (or of packages) for package:// meshes; repeatable "
-                        "(ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are searched too)")
-    p.add_argument("--allow-outside-package", action="store_true",
-                   help="read mesh files outside the robot's package and the declared package paths")
+    p.add_argument(
+        "--package-path",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="folder of a ROS package (or of packages) for package:// meshes; repeatable "
+        "(ROS_PACKAGE_PATH and AMENT_PREFIX_PATH are searched too)",
+    )
+    p.add_argument(
+        "--allow-outside-package",
+        action="store_true",
+        help="read mesh files outside the robot's package and the declared package paths",
+    )
     p.add_argument("--xacro", action="store_true", help="expand a .xacro file first (needs the xacro package)")
-    p.add_argument("--role", action="append", default=[], metavar="ROLE=JOINT",
-                   help="gait role (hip_l, knee_l, ankle_l, hip_r, knee_r, ankle_r) of an SEA joint, for "
-                        "exo_gait --model; default: SEA joints named by role")
+    p.add_argument(
+        "--role",
+        action="append",
+        default=[],
+        metavar="ROLE=JOINT",
+        help="gait role (hip_l, knee_l, ankle_l, hip_r, knee_r, ankle_r) of an SEA joint, for "
+        "exo_gait --model; default: SEA joints named by role",
+    )
     p.set_defaults(func=_run)
 
 
@@ -86,12 +124,22 @@ def _run(args) -> int:
     from ..exo.importer import ImportOptions, import_urdf
 
     joints = tuple(j.strip() for j in args.sea.split(",") if j.strip())
-    opts = ImportOptions(sea=joints, ranges=dict(parse_range(t) for t in args.range),
-                         mounts=dict(parse_mount(t) for t in args.mount), sea_params=args.sea_params,
-                         base=args.base, base_height=args.base_height, clearance=args.clearance,
-                         package_paths=tuple(args.package_path), allow_outside_package=args.allow_outside_package,
-                         xacro=args.xacro, roles=dict(parse_role(t) for t in args.role))
+    opts = ImportOptions(
+        sea=joints,
+        ranges=dict(parse_range(t) for t in args.range),
+        mounts=dict(parse_mount(t) for t in args.mount),
+        sea_params=args.sea_params,
+        base=args.base,
+        base_height=args.base_height,
+        clearance=args.clearance,
+        package_paths=tuple(args.package_path),
+        allow_outside_package=args.allow_outside_package,
+        xacro=args.xacro,
+        roles=dict(parse_role(t) for t in args.role),
+    )
     result = import_urdf(args.urdf, opts, args.out)
-    print(f"import-urdf: {len(joints)} SEA(s), {result.mesh_geoms} of {result.urdf_mesh_geoms} mesh geom(s); "
-          f"wrote {', '.join(str(f) for f in result.files if f.parent == Path(args.out))}")
+    print(
+        f"import-urdf: {len(joints)} SEA(s), {result.mesh_geoms} of {result.urdf_mesh_geoms} mesh geom(s); "
+        f"wrote {', '.join(str(f) for f in result.files if f.parent == Path(args.out))}"
+    )
     return 0

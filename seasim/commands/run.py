@@ -10,8 +10,12 @@ __all__ = ["register"]
 
 
 def register(sub) -> None:
-    parser = sub.add_parser("run", help="run a scenario", add_help=False,
-                            description="Run one scenario; `seasim run NAME --help` lists its options.")
+    parser = sub.add_parser(
+        "run",
+        help="run a scenario",
+        add_help=False,
+        description="Run one scenario; `seasim run NAME --help` lists its options.",
+    )
     parser.add_argument("-h", "--help", action="store_true", help="show this help (and the scenarios) and exit")
     parser.add_argument("name", nargs="?", help="scenario name (see seasim list)")
     parser.add_argument("options", nargs=argparse.REMAINDER, help="scenario options")

@@ -26,50 +26,89 @@ def register(sub) -> None:
     parser.add_argument("--sea", default="paper", help="SEA preset (paper, gait) or an SEA parameter file (.toml)")
     parser.add_argument("--mass", type=float, default=75.0, help="body mass of the wearer, kg (default 75)")
     parser.add_argument("--height", type=float, default=1.75, help="body height of the wearer, m (default 1.75)")
-    parser.add_argument("--bws", type=float, default=1.0,
-                        help="body-weight support, fraction of the weight the frame carries (default 1: "
-                             "exo_gait's air-stepping; below 1 the stance feet carry the rest)")
+    parser.add_argument(
+        "--bws",
+        type=float,
+        default=1.0,
+        help="body-weight support, fraction of the weight the frame carries (default 1: "
+        "exo_gait's air-stepping; below 1 the stance feet carry the rest)",
+    )
     parser.add_argument("--period", type=float, default=1.6, help="gait cycle period, s (default 1.6)")
-    parser.add_argument("--cadence", type=float, default=None,
-                        help="cadence, steps/min (sets --period = 120 / cadence)")
+    parser.add_argument(
+        "--cadence", type=float, default=None, help="cadence, steps/min (sets --period = 120 / cadence)"
+    )
     parser.add_argument("--rate", type=float, default=1000.0, help="sample rate of the requirement, Hz (default 1000)")
-    parser.add_argument("--target-margin", type=float, default=1.1,
-                        help="margin the proposed change must reach on every check (default 1.1)")
+    parser.add_argument(
+        "--target-margin",
+        type=float,
+        default=1.1,
+        help="margin the proposed change must reach on every check (default 1.1)",
+    )
     parser.add_argument("--no-propose", action="store_true", help="skip the search for a feasible change")
     parser.add_argument("--out", default="out/size", help="folder for the figure and the proposed SEA file")
     parser.add_argument("--json", action="store_true", help="print the report as JSON")
     parser.set_defaults(func=_handler)
 
 
-def size_report(sea_text: str = "paper", case: GaitCase = GaitCase(), target: float = 1.1, do_propose: bool = True,
-                out=None) -> dict:
+def size_report(
+    sea_text: str = "paper",
+    case: GaitCase = GaitCase(),  # noqa: B008 (frozen)
+    target: float = 1.1,
+    do_propose: bool = True,
+    out=None,
+) -> dict:
     """The sizing report (the ``--json`` object); writes the figure (and proposed SEA file) under ``out``."""
     label, sea, drive = resolve_sea(sea_text)
     demand = joint_demand(case)
     a = assess(demand, sea, drive)
-    rep = {"sea": label, "feasible": a["feasible"], "gait": {
-        "person_mass_kg": case.person_mass_kg, "person_height_m": case.person_height_m,
-        "body_weight_support": case.body_weight_support, "period_s": case.period_s,
-        "cadence_steps_per_min": case.cadence_steps_per_min, "reference": "CPG (synthetic, seasim.exo.gait)"},
-        "drive": {"motor": drive.motor, "controller": drive.controller, "mode": drive.mode,
-                  "lead_mm": 1e3 * drive.lead_m, "supply_voltage_V": drive.supply_voltage_V,
-                  "peak_force_N": drive.peak_force_N, "no_load_speed_m_s": drive.no_load_speed_m_s,
-                  "continuous_current_A": drive.continuous_limit_A, "k_s_N_per_m": sea.k_s},
-        "worst_margin": a["worst_margin"], "joints": a["joints"]}
+    rep = {
+        "sea": label,
+        "feasible": a["feasible"],
+        "gait": {
+            "person_mass_kg": case.person_mass_kg,
+            "person_height_m": case.person_height_m,
+            "body_weight_support": case.body_weight_support,
+            "period_s": case.period_s,
+            "cadence_steps_per_min": case.cadence_steps_per_min,
+            "reference": "CPG (synthetic, seasim.exo.gait)",
+        },
+        "drive": {
+            "motor": drive.motor,
+            "controller": drive.controller,
+            "mode": drive.mode,
+            "lead_mm": 1e3 * drive.lead_m,
+            "supply_voltage_V": drive.supply_voltage_V,
+            "peak_force_N": drive.peak_force_N,
+            "no_load_speed_m_s": drive.no_load_speed_m_s,
+            "continuous_current_A": drive.continuous_limit_A,
+            "k_s_N_per_m": sea.k_s,
+        },
+        "worst_margin": a["worst_margin"],
+        "joints": a["joints"],
+    }
     failing = [f"{n}: {msg}" for n, j in a["joints"].items() for msg in j["failed"]]
     rep["failed"] = failing
     rep["below_target"] = sorted({m for m, v in a["worst_margin"].items() if v < target})
     if out is not None:
         out = Path(out)
-        rep["figure"] = envelope_figure(demand, sea, drive, a, out / "size_envelopes.png",
-                                        f"seasim size --sea {label}: {drive.motor}, lead {1e3 * drive.lead_m:g} mm, "
-                                        f"{drive.mode} mode, U = {drive.supply_voltage_V:g} V, K_s = {sea.k_s / 1e3:g} kN/m")
+        rep["figure"] = envelope_figure(
+            demand,
+            sea,
+            drive,
+            a,
+            out / "size_envelopes.png",
+            f"seasim size --sea {label}: {drive.motor}, lead {1e3 * drive.lead_m:g} mm, "
+            f"{drive.mode} mode, U = {drive.supply_voltage_V:g} V, K_s = {sea.k_s / 1e3:g} kN/m",
+        )
     if do_propose and (not a["feasible"] or rep["below_target"]):
         p = propose(demand, sea, drive, target)
         s, d = p.pop("_objects")
         if out is not None:
-            p["sea_file"] = str(write_sea_file(out / "proposed_sea.toml", s, d,
-                                               f"seasim size --sea {label}: proposed change {p['change']}"))
+            p["sea_file"] = str(
+                write_sea_file(
+                    out / "proposed_sea.toml", s, d, f"seasim size --sea {label}: proposed change {p['change']}"
+                )
+            )
         rep["proposal"] = p
     return rep
 
@@ -87,24 +126,39 @@ def _finite(x):
 def _handler(args) -> int:
     period = args.period
     if args.cadence is not None:
-        check(math.isfinite(args.cadence) and 12 <= args.cadence <= 300, "--cadence", args.cadence,
-              "steps per minute in [12, 300]")
+        check(
+            math.isfinite(args.cadence) and 12 <= args.cadence <= 300,
+            "--cadence",
+            args.cadence,
+            "steps per minute in [12, 300]",
+        )
         period = 120.0 / args.cadence
-    check(math.isfinite(args.target_margin) and args.target_margin > 0, "--target-margin", args.target_margin,
-          "a number > 0")
+    check(
+        math.isfinite(args.target_margin) and args.target_margin > 0,
+        "--target-margin",
+        args.target_margin,
+        "a number > 0",
+    )
     case = GaitCase(args.mass, args.height, args.bws, period, args.rate).validate()
     rep = size_report(args.sea, case, args.target_margin, not args.no_propose, args.out)
     if args.json:
         print(json.dumps(_finite(rep), indent=2, allow_nan=False))
         return 0
-    print(f"seasim size --sea {rep['sea']}: {'FEASIBLE' if rep['feasible'] else 'NOT FEASIBLE'} for the gait "
-          f"(period {case.period_s:g} s, {case.person_mass_kg:g} kg, {case.person_height_m:g} m, "
-          f"body-weight support {case.body_weight_support:g})")
-    print(f"  {'joint':8s} {'F_peak N':>9s} {'v_peak m/s':>10s} {'F_rms N':>8s} " +
-          " ".join(f"{m.removesuffix('_margin'):>9s}" for m in MARGINS))
+    print(
+        f"seasim size --sea {rep['sea']}: {'FEASIBLE' if rep['feasible'] else 'NOT FEASIBLE'} for the gait "
+        f"(period {case.period_s:g} s, {case.person_mass_kg:g} kg, {case.person_height_m:g} m, "
+        f"body-weight support {case.body_weight_support:g})"
+    )
+    print(
+        f"  {'joint':8s} {'F_peak N':>9s} {'v_peak m/s':>10s} {'F_rms N':>8s} "
+        + " ".join(f"{m.removesuffix('_margin'):>9s}" for m in MARGINS)
+    )
     for n, j in rep["joints"].items():
-        print(f"  {n:8s} {j['required_peak_force_N']:9.0f} {j['required_peak_speed_m_s']:10.3f} "
-              f"{j['required_rms_force_N']:8.0f} " + " ".join(f"{j[m]:9.2f}" if math.isfinite(j[m]) else f"{'-':>9s}" for m in MARGINS))
+        print(
+            f"  {n:8s} {j['required_peak_force_N']:9.0f} {j['required_peak_speed_m_s']:10.3f} "
+            f"{j['required_rms_force_N']:8.0f} "
+            + " ".join(f"{j[m]:9.2f}" if math.isfinite(j[m]) else f"{'-':>9s}" for m in MARGINS)
+        )
     if any(not math.isfinite(j[m]) for j in rep["joints"].values() for m in MARGINS):
         print("  -: not checked (the motor data sheet's figure was not found)")
     for msg in rep["failed"]:
@@ -114,8 +168,10 @@ def _handler(args) -> int:
     if "proposal" in rep:
         p = rep["proposal"]
         state = "smallest feasible change" if p["found"] else "no change reaches the target; best found"
-        print(f"  {state}: {p['change']} -> worst margin {p['worst_margin']:.2f}"
-              + (f" (SEA file {p['sea_file']})" if "sea_file" in p else ""))
+        print(
+            f"  {state}: {p['change']} -> worst margin {p['worst_margin']:.2f}"
+            + (f" (SEA file {p['sea_file']})" if "sea_file" in p else "")
+        )
     if "figure" in rep:
         print(f"  figure: {rep['figure']}")
     return 0

@@ -38,7 +38,7 @@ def _int_in(minimum: int, maximum: int):
 
 
 _positive_int = _int_in(1, MAX_WORKERS)
-_count = _int_in(0, 10 ** 9)
+_count = _int_in(0, 10**9)
 
 
 def check_dask_address(text: str | None) -> str | None:
@@ -67,14 +67,23 @@ def check_dask_address(text: str | None) -> str | None:
 def register(sub) -> None:
     parser = sub.add_parser("sweep", help="run a sweep file (TOML): Monte Carlo, grids; resumable, parallel, Dask")
     parser.add_argument("spec", type=Path, help="the sweep file (TOML)")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="results file, .csv or .parquet (default: out/sweeps/<spec name>.csv)")
-    parser.add_argument("--workers", type=_positive_int, default=None,
-                        help=f"worker processes, 1 to {MAX_WORKERS} (default: every CPU; 1 runs in this process)")
-    parser.add_argument("--dask", metavar="ADDRESS", default=None,
-                        help="run on Dask distributed: a scheduler address (tcp://host:8786) or 'local' "
-                             "for a LocalCluster of --workers processes; it exchanges pickles: use only a "
-                             "scheduler you trust")
+    parser.add_argument(
+        "--out", type=Path, default=None, help="results file, .csv or .parquet (default: out/sweeps/<spec name>.csv)"
+    )
+    parser.add_argument(
+        "--workers",
+        type=_positive_int,
+        default=None,
+        help=f"worker processes, 1 to {MAX_WORKERS} (default: every CPU; 1 runs in this process)",
+    )
+    parser.add_argument(
+        "--dask",
+        metavar="ADDRESS",
+        default=None,
+        help="run on Dask distributed: a scheduler address (tcp://host:8786) or 'local' "
+        "for a LocalCluster of --workers processes; it exchanges pickles: use only a "
+        "scheduler you trust",
+    )
     parser.add_argument("--fresh", action="store_true", help="forget finished rows and start over")
     parser.add_argument("--limit", type=_count, default=None, help="run at most this many missing rows now")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -88,20 +97,33 @@ def _handler(args) -> int:
     spec = load_spec(args.spec)
     out = args.out if args.out is not None else Path("out") / "sweeps" / f"{args.spec.stem}.csv"
     try:
-        result = run_sweep(spec, out, workers=args.workers, dask=args.dask, progress=not args.no_progress,
-                           fresh=args.fresh, limit=args.limit)
+        result = run_sweep(
+            spec,
+            out,
+            workers=args.workers,
+            dask=args.dask,
+            progress=not args.no_progress,
+            fresh=args.fresh,
+            limit=args.limit,
+        )
     except KeyboardInterrupt as exc:
         from ..errors import EXIT_INTERRUPTED, EXIT_TERMINATED, Terminated
 
         what = "terminated (SIGTERM)" if isinstance(exc, Terminated) else "interrupted"
-        print(f"seasim: sweep {what}; finished rows are kept in {out}.rows.jsonl: rerun the same "
-              "command to resume", file=sys.stderr)
+        print(
+            f"seasim: sweep {what}; finished rows are kept in {out}.rows.jsonl: rerun the same command to resume",
+            file=sys.stderr,
+        )
         return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
     failed = sum(1 for r in result.rows if r.get("status") != "ok")
     if result.complete:
-        print(f"sweep {spec.scenario}: {result.n_rows} rows ({result.n_run} run now, "
-              f"{result.n_rows - result.n_run} from earlier runs, {failed} not ok) -> {out}")
+        print(
+            f"sweep {spec.scenario}: {result.n_rows} rows ({result.n_run} run now, "
+            f"{result.n_rows - result.n_run} from earlier runs, {failed} not ok) -> {out}"
+        )
     else:
-        print(f"sweep {spec.scenario}: {result.n_done} of {result.n_rows} rows finished ({result.n_run} now); "
-              f"rerun to finish, then the results go to {out}")
+        print(
+            f"sweep {spec.scenario}: {result.n_done} of {result.n_rows} rows finished ({result.n_run} now); "
+            f"rerun to finish, then the results go to {out}"
+        )
     return 0

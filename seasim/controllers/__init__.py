@@ -10,6 +10,21 @@ from .laws import KINDS, SCENARIO_RATE_HZ, ForceLaw, ImpedanceLaw
 from .pid import PAPER_PID, PIDController, PIDGains, pid_discrete, pid_runtime_ss
 from .safety import REASONS, SafeController, SafetyLimits
 
-__all__ = ["FAULT_PRESETS", "FaultyController", "SensorFaults", "parse_faults", "SCENARIO_RATE_HZ", "KINDS",
-           "ForceLaw", "ImpedanceLaw", "PAPER_PID", "PIDController", "PIDGains", "pid_discrete",
-           "pid_runtime_ss", "REASONS", "SafeController", "SafetyLimits"]
+__all__ = [
+    "FAULT_PRESETS",
+    "FaultyController",
+    "SensorFaults",
+    "parse_faults",
+    "SCENARIO_RATE_HZ",
+    "KINDS",
+    "ForceLaw",
+    "ImpedanceLaw",
+    "PAPER_PID",
+    "PIDController",
+    "PIDGains",
+    "pid_discrete",
+    "pid_runtime_ss",
+    "REASONS",
+    "SafeController",
+    "SafetyLimits",
+]

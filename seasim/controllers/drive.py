@@ -76,8 +76,9 @@ class DriveController:
         law conditions on its own limit +-F_max only.
     """
 
-    def __init__(self, inner, drives, seas, dt: float, names=None, powered: bool = True, n_log: int = 0,
-                 condition: bool = False):
+    def __init__(
+        self, inner, drives, seas, dt: float, names=None, powered: bool = True, n_log: int = 0, condition: bool = False
+    ):
         self.inner, self.dt, self.powered = inner, float(dt), bool(powered)
         check(self.dt > 0, "dt", dt, "a control period > 0 s")
         self.drives = tuple(d.validate() for d in drives)
@@ -90,10 +91,9 @@ class DriveController:
         self.inputs = tuple(inner.inputs) + (() if "v_m" in inner.inputs else ("v_m",))
         self.n_inner = len(inner.inputs)
         self.i_vm = self.inputs.index("v_m")
-        arr = lambda f: np.array([f(d, p) for d, p in zip(self.drives, self.seas)], float)   # noqa: E731
+        arr = lambda f: np.array([f(d, p) for d, p in zip(self.drives, self.seas)], float)  # noqa: E731
         self.voltage_mode = np.array([d.mode == "voltage" for d in self.drives])
-        self.winding_lag = np.array([d.mode == "voltage" and d.winding_lag and d.inductance_H > 0
-                                     for d in self.drives])
+        self.winding_lag = np.array([d.mode == "voltage" and d.winding_lag and d.inductance_H > 0 for d in self.drives])
         self.all_voltage = bool(self.voltage_mode.all() and not self.winding_lag.any())
         self.fpa = arr(lambda d, p: d.force_per_amp_N_per_A)
         self.b_el = arr(lambda d, p: d.b_electrical)
@@ -102,10 +102,11 @@ class DriveController:
         self.f_c = arr(lambda d, p: d.coulomb_force_N)
         self.U = arr(lambda d, p: d.supply_voltage_V)
         self.R = arr(lambda d, p: d.resistance_ohm)
-        self.ke_c = arr(lambda d, p: d.torque_constant_Nm_per_A / d.screw_ratio)      # V per m/s
+        self.ke_c = arr(lambda d, p: d.torque_constant_Nm_per_A / d.screw_ratio)  # V per m/s
         self.i_max = arr(lambda d, p: d.peak_current_A)
-        self.lag = arr(lambda d, p: 1.0 - math.exp(-2 * math.pi * d.current_loop_hz * self.dt)
-                       if d.current_loop_hz > 0 else 1.0)
+        self.lag = arr(
+            lambda d, p: 1.0 - math.exp(-2 * math.pi * d.current_loop_hz * self.dt) if d.current_loop_hz > 0 else 1.0
+        )
         # the winding's L di/dt = u - R i - k_e v_m / c over a sample with u and v_m held, from the
         # current i0 at its start: i(t) = i_ss + (i0 - i_ss) exp(-t / tau), tau = L / R; the sample
         # applies its mean, i_ss + (i0 - i_ss) wl_b, and ends at i_ss + (i0 - i_ss) wl_a
@@ -131,7 +132,7 @@ class DriveController:
         if self.cond is not None and not self.cond:
             self.cond = None
         self._cmd, self._target = np.zeros(n), np.zeros(n)
-        self.i_end = np.zeros(n)        # the winding's current at the end of the last sample (winding_lag)
+        self.i_end = np.zeros(n)  # the winding's current at the end of the last sample (winding_lag)
         self.reset()
 
     @property
@@ -156,12 +157,12 @@ class DriveController:
     def _unpowered(self, v_m: np.ndarray) -> np.ndarray:
         """Force the motor makes with the drive off (terminal condition), as an actuator command."""
         F = np.zeros(self.n)
-        e = self.b_el * v_m                    # back-EMF as a braking force at the nut (shorted terminals)
+        e = self.b_el * v_m  # back-EMF as a braking force at the nut (shorted terminals)
         for j, term in enumerate(self.term):
             braking = -e[j]
             if term == "open":
                 braking = 0.0
-            elif term == "disabled":           # diodes conduct once the back-EMF exceeds the supply
+            elif term == "disabled":  # diodes conduct once the back-EMF exceeds the supply
                 over = abs(v_m[j]) * self.ke_c[j] - self.U[j]
                 braking = -math.copysign(over / self.R[j] * self.fpa[j], v_m[j]) if over > 0 else 0.0
             # voltage mode: the plant already brakes with b_el (shorted = u = 0); add the difference
@@ -170,7 +171,7 @@ class DriveController:
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
         v_m = v[:, self.i_vm]
-        self.v_inner[:] = v[:, :self.n_inner]
+        self.v_inner[:] = v[:, : self.n_inner]
         self.inner.update(self.v_inner, out)
         k = self.k
         log = k < self.n_log
@@ -282,8 +283,13 @@ class DriveController:
         cols = self.inner.columns(k) if hasattr(self.inner, "columns") else {}
         m = min(k, self.n_log, self.k)
         th = self.thermal(m)
-        tables = {"current_A": self.log_i[:m], "voltage_V": th["voltage_V"], "winding_temp_C": th["winding_temp_C"],
-                  "housing_temp_C": th["housing_temp_C"], "drive_limited": self.log_lim[:m]}
+        tables = {
+            "current_A": self.log_i[:m],
+            "voltage_V": th["voltage_V"],
+            "winding_temp_C": th["winding_temp_C"],
+            "housing_temp_C": th["housing_temp_C"],
+            "drive_limited": self.log_lim[:m],
+        }
         for name in DRIVE_COLUMNS:
             for j, sea in enumerate(self.names):
                 col = np.asarray(tables[name][:, j], float).copy()
@@ -309,14 +315,17 @@ def drive_metrics(trace, names, drives) -> dict:
         r_t = d.resistance_ohm * (1.0 + COPPER_ALPHA_PER_K * (np.nan_to_num(T_w, nan=25.0) - 25.0))
         p = r_t * i * i
         loss = float(np.sum(0.5 * (p[1:] + p[:-1]) * np.diff(t))) if len(t) > 1 else 0.0
-        out[name] = {"peak_current_A": float(np.abs(i).max()) if len(i) else 0.0,
-                     "rms_current_A": float(np.sqrt(np.mean(i * i))) if len(i) else 0.0,
-                     "winding_temp_rise_K": float(np.nanmax(T_w) - d.thermal.ambient_temp_C) if len(i) else 0.0,
-                     "copper_loss_J": loss,
-                     "peak_voltage_V": float(np.abs(u).max()) if len(u) else 0.0,
-                     "drive_limited_pct": 100.0 * float(np.nanmean(trace[f"{name}/drive_limited"])) if len(i) else 0.0,
-                     "peak_current_limit_A": d.peak_current_A, "continuous_current_limit_A": d.continuous_limit_A,
-                     "winding_temp_rise_limit_K": d.thermal.allowed_rise_K}
+        out[name] = {
+            "peak_current_A": float(np.abs(i).max()) if len(i) else 0.0,
+            "rms_current_A": float(np.sqrt(np.mean(i * i))) if len(i) else 0.0,
+            "winding_temp_rise_K": float(np.nanmax(T_w) - d.thermal.ambient_temp_C) if len(i) else 0.0,
+            "copper_loss_J": loss,
+            "peak_voltage_V": float(np.abs(u).max()) if len(u) else 0.0,
+            "drive_limited_pct": 100.0 * float(np.nanmean(trace[f"{name}/drive_limited"])) if len(i) else 0.0,
+            "peak_current_limit_A": d.peak_current_A,
+            "continuous_current_limit_A": d.continuous_limit_A,
+            "winding_temp_rise_limit_K": d.thermal.allowed_rise_K,
+        }
     keys = ("peak_current_A", "rms_current_A", "winding_temp_rise_K")
     out["max"] = {k: max(out[n][k] for n in names) for k in keys}
     out["total"] = {"copper_loss_J": float(sum(out[n]["copper_loss_J"] for n in names))}

@@ -54,18 +54,43 @@ class SensorFaults:
     """Seed of the noise generator."""
 
     def validate(self) -> "SensorFaults":
-        check(math.isfinite(self.noise_std_m) and self.noise_std_m >= 0, "faults.noise_std_m", self.noise_std_m,
-              "a standard deviation >= 0 m")
-        check(isinstance(self.adc_bits, int) and 0 <= self.adc_bits <= 32, "faults.adc_bits", self.adc_bits,
-              "an integer number of bits in [0, 32] (0 = off)")
-        check(math.isfinite(self.adc_range_m) and self.adc_range_m > 0, "faults.adc_range_m", self.adc_range_m, "a range > 0 m")
-        check(isinstance(self.delay_samples, int) and 0 <= self.delay_samples <= 1000, "faults.delay_samples",
-              self.delay_samples, "an integer in [0, 1000]")
-        check(isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0, "faults.seed",
-              self.seed, "an integer >= 0")
+        check(
+            math.isfinite(self.noise_std_m) and self.noise_std_m >= 0,
+            "faults.noise_std_m",
+            self.noise_std_m,
+            "a standard deviation >= 0 m",
+        )
+        check(
+            isinstance(self.adc_bits, int) and 0 <= self.adc_bits <= 32,
+            "faults.adc_bits",
+            self.adc_bits,
+            "an integer number of bits in [0, 32] (0 = off)",
+        )
+        check(
+            math.isfinite(self.adc_range_m) and self.adc_range_m > 0,
+            "faults.adc_range_m",
+            self.adc_range_m,
+            "a range > 0 m",
+        )
+        check(
+            isinstance(self.delay_samples, int) and 0 <= self.delay_samples <= 1000,
+            "faults.delay_samples",
+            self.delay_samples,
+            "an integer in [0, 1000]",
+        )
+        check(
+            isinstance(self.seed, int) and not isinstance(self.seed, bool) and self.seed >= 0,
+            "faults.seed",
+            self.seed,
+            "an integer >= 0",
+        )
         check(self.dropout_start_s >= 0, "faults.dropout_start_s", self.dropout_start_s, "a time >= 0 s")
-        check(math.isfinite(self.dropout_duration_s) and self.dropout_duration_s >= 0, "faults.dropout_duration_s",
-              self.dropout_duration_s, "a duration >= 0 s")
+        check(
+            math.isfinite(self.dropout_duration_s) and self.dropout_duration_s >= 0,
+            "faults.dropout_duration_s",
+            self.dropout_duration_s,
+            "a duration >= 0 s",
+        )
         check(self.f_max_N > 0, "faults.f_max_N", self.f_max_N, "a force limit > 0 N")
         return self
 
@@ -81,10 +106,10 @@ class SensorFaults:
 
 FAULT_PRESETS = {
     "none": SensorFaults(),
-    "noise": SensorFaults(noise_std_m=2e-6),                 # 0.16 N rms of F_l at K_s = 78.9 kN/m
-    "adc8": SensorFaults(adc_bits=8, adc_range_m=0.03),     # 0.23 mm steps = 18.5 N of F_l
-    "adc12": SensorFaults(adc_bits=12, adc_range_m=0.03),   # 14.6 um steps = 1.16 N of F_l
-    "delay3": SensorFaults(delay_samples=3),                # 1.5 ms more at 2 kHz
+    "noise": SensorFaults(noise_std_m=2e-6),  # 0.16 N rms of F_l at K_s = 78.9 kN/m
+    "adc8": SensorFaults(adc_bits=8, adc_range_m=0.03),  # 0.23 mm steps = 18.5 N of F_l
+    "adc12": SensorFaults(adc_bits=12, adc_range_m=0.03),  # 14.6 um steps = 1.16 N of F_l
+    "delay3": SensorFaults(delay_samples=3),  # 1.5 ms more at 2 kHz
     "dropout": SensorFaults(dropout_start_s=0.02, dropout_duration_s=0.01),
     "weak_motor": SensorFaults(f_max_N=200.0),
 }
@@ -103,12 +128,20 @@ def parse_faults(text: str) -> SensorFaults:
     """
     text = str(text).strip()
     parts = [x.strip() for x in text.split(",")] if text else []
-    check(bool(parts) and all(parts), "--faults", text,
-          "a preset (" + ", ".join(FAULT_PRESETS) + ") or key=value pairs, e.g. noise_std_m=2e-6,seed=1")
+    check(
+        bool(parts) and all(parts),
+        "--faults",
+        text,
+        "a preset (" + ", ".join(FAULT_PRESETS) + ") or key=value pairs, e.g. noise_std_m=2e-6,seed=1",
+    )
     base = SensorFaults()
     if "=" not in parts[0]:
-        check(parts[0] in FAULT_PRESETS, "--faults", parts[0], "a preset: " + ", ".join(FAULT_PRESETS)
-              + " (or key=value pairs)")
+        check(
+            parts[0] in FAULT_PRESETS,
+            "--faults",
+            parts[0],
+            "a preset: " + ", ".join(FAULT_PRESETS) + " (or key=value pairs)",
+        )
         base = FAULT_PRESETS[parts.pop(0)]
     changes = {}
     for part in parts:

@@ -53,7 +53,6 @@ class ForceLaw:
         return LinearController(self.ss, ("F_ref", "F_l"), n)
 
 
-
 @dataclass(frozen=True)
 class ImpedanceLaw:
     """A discrete impedance controller F_m = K(x_ref, x_l, F_l), with its desired Z(s)."""
@@ -77,4 +76,3 @@ class ImpedanceLaw:
 
     def runtime(self, n: int = 1) -> LinearController:
         return LinearController(self.ss, ("x_ref", "x_l", "F_l"), n)
-

@@ -26,15 +26,26 @@ from .pid import PIDController
 
 __all__ = ["FAULTS", "linear_group_fields", "faults_update"]
 
-FAULTS = Struct("sl_faults", [
-    ("n", "i8", "SEAs"), ("ni", "i8", "inputs per SEA"), ("j", "i8", "index of F_l among the inputs"),
-    ("k_s", "pf8", "n: spring stiffness, N/m"), ("q", "f8", "ADC step, m (0: ideal)"),
-    ("adc_range", "f8", "ADC range, +- m"), ("delay", "i8", "extra measurement delay, samples"),
-    ("ring", "wf8", "(delay + 1) x n: the delay line"), ("held", "wf8", "n: last reading before a dropout, m"),
-    ("defl", "wf8", "n: the deflection the controller sees, m"), ("k0", "i8", "first dropout sample (-1: none)"),
-    ("k1", "i8", "first sample after the dropout"), ("k", "i8", "updates since reset"),
-    ("f_cap", "f8", "motor force available, N (inf: as designed)"), ("group", "ptr", "the inner law (sl_group)"),
-])
+FAULTS = Struct(
+    "sl_faults",
+    [
+        ("n", "i8", "SEAs"),
+        ("ni", "i8", "inputs per SEA"),
+        ("j", "i8", "index of F_l among the inputs"),
+        ("k_s", "pf8", "n: spring stiffness, N/m"),
+        ("q", "f8", "ADC step, m (0: ideal)"),
+        ("adc_range", "f8", "ADC range, +- m"),
+        ("delay", "i8", "extra measurement delay, samples"),
+        ("ring", "wf8", "(delay + 1) x n: the delay line"),
+        ("held", "wf8", "n: last reading before a dropout, m"),
+        ("defl", "wf8", "n: the deflection the controller sees, m"),
+        ("k0", "i8", "first dropout sample (-1: none)"),
+        ("k1", "i8", "first sample after the dropout"),
+        ("k", "i8", "updates since reset"),
+        ("f_cap", "f8", "motor force available, N (inf: as designed)"),
+        ("group", "ptr", "the inner law (sl_group)"),
+    ],
+)
 
 SOURCE = r"""
 #include <math.h>
@@ -87,10 +98,24 @@ def linear_group_fields(c, idx, out: np.ndarray | None = None):
     n = len(idx)
     base = dict(n=n, idx=idx, out=np.zeros(n) if out is None else out)
     if type(c) is PIDController:
-        return dict(base, kind=0, nx=3, ni=2, M=c.M, z=c.z, w=c._w, vin=c.z[3 * n:], u_max=c.u_max,
-                    limit=c._u_max_min, has_aw=1, aw_gain=c.aw, aw_stride=3, aw_offset=0)
+        return dict(
+            base,
+            kind=0,
+            nx=3,
+            ni=2,
+            M=c.M,
+            z=c.z,
+            w=c._w,
+            vin=c.z[3 * n :],
+            u_max=c.u_max,
+            limit=c._u_max_min,
+            has_aw=1,
+            aw_gain=c.aw,
+            aw_stride=3,
+            aw_offset=0,
+        )
     if type(c) is LinearController:
-        return dict(base, kind=0, nx=c.nx, ni=len(c.inputs), M=c.M, z=c.z, w=c.w, vin=c.z[n * c.nx:], has_aw=0)
+        return dict(base, kind=0, nx=c.nx, ni=len(c.inputs), M=c.M, z=c.z, w=c.w, vin=c.z[n * c.nx :], has_aw=0)
     return None
 
 
@@ -108,11 +133,24 @@ def faults_update(fc):
     keep: list = []
     group = GROUP.make(keep, **fields)
     keep.append(group)
-    ctx = FAULTS.make(keep, n=fc.n, ni=len(fc.inputs), j=fc.j, k_s=fc.k_s, q=float(fc.q),
-                      adc_range=float(f.adc_range_m), delay=f.delay_samples, ring=fc.ring, held=fc.held,
-                      defl=fc.defl, k0=fc.k0, k1=fc.k1, k=fc.k,
-                      f_cap=float(f.f_max_N) if math.isfinite(f.f_max_N) else math.inf,
-                      group=ctypes.addressof(group))
+    ctx = FAULTS.make(
+        keep,
+        n=fc.n,
+        ni=len(fc.inputs),
+        j=fc.j,
+        k_s=fc.k_s,
+        q=float(fc.q),
+        adc_range=float(f.adc_range_m),
+        delay=f.delay_samples,
+        ring=fc.ring,
+        held=fc.held,
+        defl=fc.defl,
+        k0=fc.k0,
+        k1=fc.k1,
+        k=fc.k,
+        f_cap=float(f.f_max_N) if math.isfinite(f.f_max_N) else math.inf,
+        group=ctypes.addressof(group),
+    )
     keep.append(ctx)
 
     def push():
@@ -121,5 +159,11 @@ def faults_update(fc):
     def pull():
         fc.k = int(ctx.k)
 
-    return NativeUpdate({"seasim_faults.c": SOURCE.replace("@FAULTS@", FAULTS.c_typedef())},
-                        "seasim_faults_update", lambda lib: ctypes.addressof(ctx), push, pull, keep)
+    return NativeUpdate(
+        {"seasim_faults.c": SOURCE.replace("@FAULTS@", FAULTS.c_typedef())},
+        "seasim_faults_update",
+        lambda lib: ctypes.addressof(ctx),
+        push,
+        pull,
+        keep,
+    )

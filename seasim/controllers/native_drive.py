@@ -33,39 +33,63 @@ from .native import linear_group_fields
 
 __all__ = ["DRIVE", "drive_update"]
 
-DRIVE = Struct("sl_drive", [
-    ("n", "i8", "SEAs"), ("ni", "i8", "inputs per SEA (the drive's: the inner's, then v_m)"),
-    ("n_inner", "i8", "inputs per SEA of the inner controller"), ("i_vm", "i8", "index of v_m among the inputs"),
-    ("inner_fn", ("fn", "void (*%s)(void *ctx, mjData *d, int64_t k, const double *v, double *u)"),
-     "the inner controller's update"), ("inner_ctx", "ptr", "its context"),
-    ("vin", "wf8", "n x n_inner: the inner controller's inputs"),
-    ("powered", "i8", "0: the terminal condition (safe torque off, unpowered)"),
-    ("all_voltage", "i8", "every SEA's drive is in voltage mode"), ("has_fc", "i8", "some Coulomb friction > 0"),
-    ("vmode", "pi8", "n: 1 voltage mode, 0 current mode"), ("term", "pi8", "n: index in TERMINALS"),
-    ("fpa", "pf8", "n: force per ampere eta k_t / c, N/A"), ("b_el", "pf8", "n: electrical damping, N s/m"),
-    ("f_max", "pf8", "n: actuator force limit, N"), ("f_i", "pf8", "n: force at the peak current, N"),
-    ("f_c", "pf8", "n: Coulomb friction, N"), ("U", "pf8", "n: supply voltage, V"),
-    ("R", "pf8", "n: winding resistance, ohm"), ("ke_c", "pf8", "n: back-EMF per nut speed, V s/m"),
-    ("i_max", "pf8", "n: peak current, A"), ("lag", "pf8", "n: current loop's step per sample (1: none)"),
-    ("i_prev", "wf8", "n: the current of the last sample, A"), ("cmd", "wf8", "n scratch: the inner command, N"),
-    ("lim", "wf8", "n scratch: drive-limited flags"), ("n_log", "i8", "logged samples"),
-    ("log_i", "wf8", "n_log x n, A"), ("log_v", "wf8", "n_log x n: nut speed, m/s"),
-    ("log_lim", "wf8", "n_log x n: 1 where the drive limited the command"), ("k", "i8", "updates since reset"),
-    ("log_s", "wf8", "n_log_s x n x ns_log: a group inner's states per sample (NULL: not logged)"),
-    ("n_log_s", "i8", "rows of log_s"), ("ns_log", "i8", "states per SEA in log_s"),
-    ("has_cond", "i8", "1: condition the laws' anti-windup on the delivered command (DriveConditioning)"),
-    ("c_adr", "pi8", "n: address of each SEA's first conditioned state (0: none)"),
-    ("c_m", "pi8", "n: states conditioned per SEA"), ("c_mmax", "i8", "row length of c_g"),
-    ("c_g", "pf8", "n x c_mmax: their gains per newton"), ("c_a", "pf8", "n: the law's own limit, N (inf: none)"),
-    ("target", "wf8", "n scratch: the command the laws are conditioned on, N"),
-    ("delta", "wf8", "n scratch: delivered - the law's own clip, N"),
-    ("c_log", "wf8", "n_c_log x n x ns_c_log: the loop's state log, rewritten where conditioned (NULL: none)"),
-    ("n_c_log", "i8", "rows of c_log"), ("ns_c_log", "i8", "states per SEA in c_log"),
-    ("wlag", "pi8", "n: 1 where the voltage-mode current lags through the winding's L / R"),
-    ("wl_a", "pf8", "n: exp(-dt R / L), the lag's decay over a sample"),
-    ("wl_b", "pf8", "n: (1 - wl_a) L / (R dt), the mean of the decay over a sample"),
-    ("i_end", "wf8", "n: the winding's current at the end of the last sample, A"),
-])
+DRIVE = Struct(
+    "sl_drive",
+    [
+        ("n", "i8", "SEAs"),
+        ("ni", "i8", "inputs per SEA (the drive's: the inner's, then v_m)"),
+        ("n_inner", "i8", "inputs per SEA of the inner controller"),
+        ("i_vm", "i8", "index of v_m among the inputs"),
+        (
+            "inner_fn",
+            ("fn", "void (*%s)(void *ctx, mjData *d, int64_t k, const double *v, double *u)"),
+            "the inner controller's update",
+        ),
+        ("inner_ctx", "ptr", "its context"),
+        ("vin", "wf8", "n x n_inner: the inner controller's inputs"),
+        ("powered", "i8", "0: the terminal condition (safe torque off, unpowered)"),
+        ("all_voltage", "i8", "every SEA's drive is in voltage mode"),
+        ("has_fc", "i8", "some Coulomb friction > 0"),
+        ("vmode", "pi8", "n: 1 voltage mode, 0 current mode"),
+        ("term", "pi8", "n: index in TERMINALS"),
+        ("fpa", "pf8", "n: force per ampere eta k_t / c, N/A"),
+        ("b_el", "pf8", "n: electrical damping, N s/m"),
+        ("f_max", "pf8", "n: actuator force limit, N"),
+        ("f_i", "pf8", "n: force at the peak current, N"),
+        ("f_c", "pf8", "n: Coulomb friction, N"),
+        ("U", "pf8", "n: supply voltage, V"),
+        ("R", "pf8", "n: winding resistance, ohm"),
+        ("ke_c", "pf8", "n: back-EMF per nut speed, V s/m"),
+        ("i_max", "pf8", "n: peak current, A"),
+        ("lag", "pf8", "n: current loop's step per sample (1: none)"),
+        ("i_prev", "wf8", "n: the current of the last sample, A"),
+        ("cmd", "wf8", "n scratch: the inner command, N"),
+        ("lim", "wf8", "n scratch: drive-limited flags"),
+        ("n_log", "i8", "logged samples"),
+        ("log_i", "wf8", "n_log x n, A"),
+        ("log_v", "wf8", "n_log x n: nut speed, m/s"),
+        ("log_lim", "wf8", "n_log x n: 1 where the drive limited the command"),
+        ("k", "i8", "updates since reset"),
+        ("log_s", "wf8", "n_log_s x n x ns_log: a group inner's states per sample (NULL: not logged)"),
+        ("n_log_s", "i8", "rows of log_s"),
+        ("ns_log", "i8", "states per SEA in log_s"),
+        ("has_cond", "i8", "1: condition the laws' anti-windup on the delivered command (DriveConditioning)"),
+        ("c_adr", "pi8", "n: address of each SEA's first conditioned state (0: none)"),
+        ("c_m", "pi8", "n: states conditioned per SEA"),
+        ("c_mmax", "i8", "row length of c_g"),
+        ("c_g", "pf8", "n x c_mmax: their gains per newton"),
+        ("c_a", "pf8", "n: the law's own limit, N (inf: none)"),
+        ("target", "wf8", "n scratch: the command the laws are conditioned on, N"),
+        ("delta", "wf8", "n scratch: delivered - the law's own clip, N"),
+        ("c_log", "wf8", "n_c_log x n x ns_c_log: the loop's state log, rewritten where conditioned (NULL: none)"),
+        ("n_c_log", "i8", "rows of c_log"),
+        ("ns_c_log", "i8", "states per SEA in c_log"),
+        ("wlag", "pi8", "n: 1 where the voltage-mode current lags through the winding's L / R"),
+        ("wl_a", "pf8", "n: exp(-dt R / L), the lag's decay over a sample"),
+        ("wl_b", "pf8", "n: (1 - wl_a) L / (R dt), the mean of the decay over a sample"),
+        ("i_end", "wf8", "n: the winding's current at the end of the last sample, A"),
+    ],
+)
 
 SOURCE = r"""
 #include <math.h>
@@ -225,8 +249,10 @@ def drive_update(dc):
     """``dc`` (a DriveController whose ``update`` is its own) as a :class:`NativeUpdate`, or a one-line
     reason why not."""
     if hasattr(dc.inner, "tripped"):
-        return (f"the drive's inner controller {type(dc.inner).__name__} can trip (safe torque off), "
-                f"which the native drive does not follow")
+        return (
+            f"the drive's inner controller {type(dc.inner).__name__} can trip (safe torque off), "
+            f"which the native drive does not follow"
+        )
     got = _inner_update(dc.inner, dc.n)
     if isinstance(got, str):
         return got
@@ -234,17 +260,52 @@ def drive_update(dc):
     n = dc.n
     keep: list = [inner]
     i_prev = np.array(dc.i, float)
-    vals = dict(n=n, ni=len(dc.inputs), n_inner=dc.n_inner, i_vm=dc.i_vm, vin=dc.v_inner,
-                powered=int(dc.powered), all_voltage=int(dc.all_voltage), has_fc=int(bool(dc.f_c.any())),
-                vmode=dc.voltage_mode.astype(np.int64), term=np.array([TERMINALS.index(t) for t in dc.term], np.int64),
-                fpa=dc.fpa, b_el=dc.b_el, f_max=dc.f_max, f_i=dc.f_i, f_c=dc.f_c, U=dc.U, R=dc.R, ke_c=dc.ke_c,
-                i_max=dc.i_max, lag=dc.lag, i_prev=i_prev, cmd=np.zeros(n), lim=np.zeros(n), n_log=dc.n_log,
-                log_i=dc.log_i, log_v=dc.log_v, log_lim=dc.log_lim, k=dc.k, target=dc._target,
-                wlag=dc.winding_lag.astype(np.int64), wl_a=dc.wl_a, wl_b=dc.wl_b, i_end=dc.i_end)
+    vals = dict(
+        n=n,
+        ni=len(dc.inputs),
+        n_inner=dc.n_inner,
+        i_vm=dc.i_vm,
+        vin=dc.v_inner,
+        powered=int(dc.powered),
+        all_voltage=int(dc.all_voltage),
+        has_fc=int(bool(dc.f_c.any())),
+        vmode=dc.voltage_mode.astype(np.int64),
+        term=np.array([TERMINALS.index(t) for t in dc.term], np.int64),
+        fpa=dc.fpa,
+        b_el=dc.b_el,
+        f_max=dc.f_max,
+        f_i=dc.f_i,
+        f_c=dc.f_c,
+        U=dc.U,
+        R=dc.R,
+        ke_c=dc.ke_c,
+        i_max=dc.i_max,
+        lag=dc.lag,
+        i_prev=i_prev,
+        cmd=np.zeros(n),
+        lim=np.zeros(n),
+        n_log=dc.n_log,
+        log_i=dc.log_i,
+        log_v=dc.log_v,
+        log_lim=dc.log_lim,
+        k=dc.k,
+        target=dc._target,
+        wlag=dc.winding_lag.astype(np.int64),
+        wl_a=dc.wl_a,
+        wl_b=dc.wl_b,
+        i_end=dc.i_end,
+    )
     cond = dc.cond
     if cond is not None:
-        vals.update(has_cond=1, c_adr=cond.addresses(), c_m=cond.m, c_mmax=cond.g.shape[1], c_g=cond.g,
-                    c_a=cond.a, delta=cond.delta)
+        vals.update(
+            has_cond=1,
+            c_adr=cond.addresses(),
+            c_m=cond.m,
+            c_mmax=cond.g.shape[1],
+            c_g=cond.g,
+            c_a=cond.a,
+            delta=cond.delta,
+        )
         keep.append(cond)
     ctx = DRIVE.make(keep, **vals)
     keep.append(ctx)
@@ -275,7 +336,9 @@ def drive_update(dc):
             keep.append(log_x)
             ctx.c_log = log_x.ctypes.data if log_x.size else None
             ctx.n_c_log, ctx.ns_c_log = log_x.shape[0], log_x.shape[2]
+
     if group is not None:
+
         def log_states(log_x: np.ndarray) -> None:
             """Record the group's states into the loop's ``log_x`` (n_log, n, n_states), as ``state_vector``."""
             if not (log_x.dtype == np.float64 and log_x.flags.c_contiguous and log_x.ndim == 3):

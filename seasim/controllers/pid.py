@@ -51,8 +51,9 @@ class PIDGains:
     def validate(self) -> "PIDGains":
         for name in ("kp", "ki", "kd", "tau_d", "t_t"):
             value = getattr(self, name)
-            check(isinstance(value, (int, float)) and math.isfinite(value), f"PIDGains.{name}", value,
-                  "a finite number")
+            check(
+                isinstance(value, (int, float)) and math.isfinite(value), f"PIDGains.{name}", value, "a finite number"
+            )
         for name in ("kp", "ki", "kd"):
             check(getattr(self, name) >= 0, f"PIDGains.{name}", getattr(self, name), "a number >= 0")
         check(self.tau_d > 0, "PIDGains.tau_d", self.tau_d, "a time constant > 0 s")
@@ -64,8 +65,8 @@ PAPER_PID = PIDGains().validate()
 
 
 def _coefficients(g: PIDGains, dt: float):
-    a = g.tau_d / (g.tau_d + dt)          # derivative filter pole (backward Euler)
-    gd = g.kd / (g.tau_d + dt)            # derivative gain per unit error change
+    a = g.tau_d / (g.tau_d + dt)  # derivative filter pole (backward Euler)
+    gd = g.kd / (g.tau_d + dt)  # derivative gain per unit error change
     return a, gd
 
 
@@ -118,17 +119,18 @@ class PIDController:
         A, B, C, D = (np.asarray(x, float) for x in (K.A, K.B, K.C, K.D))
         eye = np.eye(n)
         # z = [x (n*3, SEA-major); v (n*2, SEA-major)] -> w = [x' (n*3); u (n)]
-        self.M = np.ascontiguousarray(np.block([[np.kron(eye, A), np.kron(eye, B)],
-                                                [np.kron(eye, C), np.kron(eye, D)]]))
+        self.M = np.ascontiguousarray(
+            np.block([[np.kron(eye, A), np.kron(eye, B)], [np.kron(eye, C), np.kron(eye, D)]])
+        )
         self.z = np.zeros(5 * n)
         self._w = np.zeros(4 * n)
-        self.x = self.z[:3 * n]
-        self.v = self.z[3 * n:].reshape(n, 2)      # the runtime writes its inputs here
-        self.integral = self.x[0::3]                # views of the state
+        self.x = self.z[: 3 * n]
+        self.v = self.z[3 * n :].reshape(n, 2)  # the runtime writes its inputs here
+        self.integral = self.x[0::3]  # views of the state
         self.deriv = self.x[1::3]
         self.e_prev = self.x[2::3]
         self._sat = np.zeros(n)
-        self._w_x, self._w_u = self._w[:3 * n], self._w[3 * n:]
+        self._w_x, self._w_u = self._w[: 3 * n], self._w[3 * n :]
 
     @property
     def n_states(self) -> int:
@@ -147,7 +149,7 @@ class PIDController:
         out[:] = u
         us = u.tolist()
         if max(us) > self._u_max_min or min(us) < -self._u_max_min:
-            sat = self._sat                          # back-calculation: zero where unsaturated
+            sat = self._sat  # back-calculation: zero where unsaturated
             np.maximum(u, -self.u_max, out=sat)
             np.minimum(sat, self.u_max, out=sat)
             np.subtract(sat, u, out=sat)
@@ -163,8 +165,13 @@ class PIDController:
         own (None for a subclass that redefines ``update``)."""
         if type(self).update is not PIDController.update:
             return None
-        return LinearCore(self.M, self.x, self._u_max_min, self._anti_windup,
-                          {"offset": 0, "stride": 3, "gain": self.aw, "u_max": self.u_max})
+        return LinearCore(
+            self.M,
+            self.x,
+            self._u_max_min,
+            self._anti_windup,
+            {"offset": 0, "stride": 3, "gain": self.aw, "u_max": self.u_max},
+        )
 
     def _anti_windup(self, x_next: np.ndarray, u: np.ndarray) -> None:
         """Back-calculation on the next state's integrators (zero where |u| <= u_max)."""

@@ -37,8 +37,14 @@ __all__ = ["SafetyLimits", "SafeController", "REASONS"]
 
 EXTRA_INPUTS = ("F_l", "x_m", "v_m")
 
-REASONS = ("spring over-deflection", "nut end stop", "nut over-speed", "motor saturated too long",
-           "joint range", "cuff interaction force")
+REASONS = (
+    "spring over-deflection",
+    "nut end stop",
+    "nut over-speed",
+    "motor saturated too long",
+    "joint range",
+    "cuff interaction force",
+)
 """Every reason a trip can give, in the order the checks run."""
 
 
@@ -75,8 +81,12 @@ class SafetyLimits:
     def validate(self) -> "SafetyLimits":
         """Check every field (numbers > 0; the duty in (0, 1)); returns ``self``."""
         for name, value in asdict(self).items():
-            check(isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0
-                  and not math.isnan(value), f"safety.{name}", value, "a number > 0")
+            check(
+                isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0 and not math.isnan(value),
+                f"safety.{name}",
+                value,
+                "a number > 0",
+            )
         check(0 < self.saturation_duty < 1, "safety.saturation_duty", self.saturation_duty, "a fraction in (0, 1)")
         return self
 
@@ -84,8 +94,17 @@ class SafetyLimits:
     def for_sea(cls, p: SEAParams, margin: float = 0.9, **changes) -> "SafetyLimits":
         """Limits at ``margin`` of the SEA's spring and nut travel, 1.25 V_max and its F_max."""
         check(0 < margin <= 1, "safety margin", margin, "a fraction in (0, 1]")
-        return cls(**{**dict(spring_deflection_m=margin * p.spring_travel, nut_travel_m=margin * p.nut_travel,
-                             nut_speed_m_s=1.25 * p.v_max, f_max_N=p.f_max), **changes}).validate()
+        return cls(
+            **{
+                **dict(
+                    spring_deflection_m=margin * p.spring_travel,
+                    nut_travel_m=margin * p.nut_travel,
+                    nut_speed_m_s=1.25 * p.v_max,
+                    f_max_N=p.f_max,
+                ),
+                **changes,
+            }
+        ).validate()
 
     def __post_init__(self):
         check(0 < self.saturation_duty < 1, "safety.saturation_duty", self.saturation_duty, "a fraction in (0, 1)")
@@ -167,14 +186,26 @@ class SafeController:
         lim = self.limits
         defl = np.abs(v[:, self.idx["F_l"]]) / self.k_s
         x_m, v_m = v[:, self.idx["x_m"]], v[:, self.idx["v_m"]]
-        bad = (defl > lim.spring_deflection_m, np.abs(x_m) > lim.nut_travel_m,
-               np.abs(v_m) > lim.nut_speed_m_s, self.sat_avg > lim.saturation_duty)
+        bad = (
+            defl > lim.spring_deflection_m,
+            np.abs(x_m) > lim.nut_travel_m,
+            np.abs(v_m) > lim.nut_speed_m_s,
+            self.sat_avg > lim.saturation_duty,
+        )
         for r, mask in enumerate(bad):
             if mask.any():
                 i = int(np.flatnonzero(mask)[0])
-                self._trip(REASONS[r], self.names[i],
-                           {"spring_deflection_m": float(defl[i]), "x_m_m": float(x_m[i]),
-                            "v_m_m_per_s": float(v_m[i]), "saturation_duty": float(self.sat_avg[i])}, out)
+                self._trip(
+                    REASONS[r],
+                    self.names[i],
+                    {
+                        "spring_deflection_m": float(defl[i]),
+                        "x_m_m": float(x_m[i]),
+                        "v_m_m_per_s": float(v_m[i]),
+                        "saturation_duty": float(self.sat_avg[i]),
+                    },
+                    out,
+                )
                 return
         if self.monitor is not None:
             hit = self.monitor.check()
@@ -214,7 +245,7 @@ class SafeController:
         if self.trip is not None:
             trip = dict(self.trip)
             k = int(trip["sample"])
-            col[min(k, n):] = 1.0
+            col[min(k, n) :] = 1.0
             if k < n:
                 trip["trace_time_s"] = float(trace.t[k])
         trace.columns["safety/tripped"] = col

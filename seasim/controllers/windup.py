@@ -39,9 +39,16 @@ __all__ = ["DriveConditioning", "conditioned_laws"]
 
 def _is_hanus(c) -> bool:
     x, b, f_max = getattr(c, "x", None), getattr(c, "b", None), getattr(c, "f_max", None)
-    return (isinstance(x, np.ndarray) and x.ndim == 2 and isinstance(b, np.ndarray) and b.shape == (x.shape[1],)
-            and isinstance(getattr(c, "d", None), float) and isinstance(f_max, np.ndarray)
-            and f_max.shape == (x.shape[0],) and tuple(getattr(c, "inputs", ())) == ("F_ref", "F_l"))
+    return (
+        isinstance(x, np.ndarray)
+        and x.ndim == 2
+        and isinstance(b, np.ndarray)
+        and b.shape == (x.shape[1],)
+        and isinstance(getattr(c, "d", None), float)
+        and isinstance(f_max, np.ndarray)
+        and f_max.shape == (x.shape[0],)
+        and tuple(getattr(c, "inputs", ())) == ("F_ref", "F_l")
+    )
 
 
 def conditioned_laws(ctrl, idx) -> list:
@@ -84,13 +91,13 @@ class DriveConditioning:
         self.a = np.full(n, np.inf)
         self.covered = np.zeros(n, bool)
         self.m_max = max([X.shape[1] for X, *_ in self.laws], default=0)
-        self.m = np.zeros(n, np.int64)                  # states conditioned per SEA
-        self.g = np.zeros((n, max(self.m_max, 1)))      # their gains
+        self.m = np.zeros(n, np.int64)  # states conditioned per SEA
+        self.g = np.zeros((n, max(self.m_max, 1)))  # their gains
         for X, g, sea, a in self.laws:
             self.a[sea] = a
             self.covered[sea] = True
             self.m[sea] = X.shape[1]
-            self.g[sea, :X.shape[1]] = g
+            self.g[sea, : X.shape[1]] = g
         self._neg_a = -self.a
         self.delta = np.zeros(n)
 

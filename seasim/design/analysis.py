@@ -27,9 +27,23 @@ from scipy.optimize import minimize_scalar
 from ..params import SEAParams
 from .weights import Weights
 
-__all__ = ["OMEGA", "DISTURBANCE", "is_stable", "hinf_norm", "loop_functions", "weight_check",
-           "bandwidth", "margins", "lti_step_metrics", "disturbance_metrics", "corner_scales", "corners",
-           "delay", "sampled_loop", "finite_or_none"]
+__all__ = [
+    "OMEGA",
+    "DISTURBANCE",
+    "is_stable",
+    "hinf_norm",
+    "loop_functions",
+    "weight_check",
+    "bandwidth",
+    "margins",
+    "lti_step_metrics",
+    "disturbance_metrics",
+    "corner_scales",
+    "corners",
+    "delay",
+    "sampled_loop",
+    "finite_or_none",
+]
 
 OMEGA = np.logspace(-2, 7, 2000)
 """Dense frequency grid for bounds and peaks, rad/s."""
@@ -68,14 +82,14 @@ def hinf_norm(sys) -> float:
         lw = np.linspace(-3.0, top, 1500)
 
         def mag(x):
-            return float(abs(complex(np.squeeze(s(np.exp(1j * 10.0 ** x * s.dt))))))
-        m = np.abs(np.squeeze(s(np.exp(1j * 10.0 ** lw * s.dt))))
+            return float(abs(complex(np.squeeze(s(np.exp(1j * 10.0**x * s.dt))))))
+
+        m = np.abs(np.squeeze(s(np.exp(1j * 10.0**lw * s.dt))))
         i = int(np.argmax(m))
         lo, hi = lw[max(i - 1, 0)], lw[min(i + 1, lw.size - 1)]
         best = float(m[i])
         if hi > lo:
-            res = minimize_scalar(lambda x: -mag(x), bounds=(lo, hi), method="bounded",
-                                  options={"xatol": 1e-7})
+            res = minimize_scalar(lambda x: -mag(x), bounds=(lo, hi), method="bounded", options={"xatol": 1e-7})
             best = max(best, -float(res.fun))
         return best
     return float(control.norm(control.ss(sys), "inf"))
@@ -94,8 +108,13 @@ def loop_functions(g, k) -> dict:
     g, k = control.ss(g), control.ss(k)
     l = g * k
     one = control.ss([], [], [], [[1.0]], g.dt if control.isdtime(g, strict=True) else 0)
-    return {"L": l, "S": control.feedback(one, l),
-            "T": control.feedback(l, 1), "KS": control.feedback(k, g), "GS": control.feedback(g, k)}
+    return {
+        "L": l,
+        "S": control.feedback(one, l),
+        "T": control.feedback(l, 1),
+        "KS": control.feedback(k, g),
+        "GS": control.feedback(g, k),
+    }
 
 
 def weight_check(s_sys, ks_sys, weights: Weights, omega=OMEGA) -> dict:
@@ -109,9 +128,13 @@ def weight_check(s_sys, ks_sys, weights: Weights, omega=OMEGA) -> dict:
     wu_inv = np.abs(np.squeeze(weights.wu_inv()(1j * omega)))
     s_margin = float(np.min(20 * np.log10(we_inv / np.maximum(np.abs(s), 1e-300))))
     ks_margin = float(np.min(20 * np.log10(wu_inv / np.maximum(np.abs(ks), 1e-300))))
-    return {"S_below_We_inv": s_margin >= 0.0, "KS_below_Wu_inv": ks_margin >= 0.0,
-            "S_margin_db": s_margin, "KS_margin_db": ks_margin,
-            "weights_met": s_margin >= 0.0 and ks_margin >= 0.0}
+    return {
+        "S_below_We_inv": s_margin >= 0.0,
+        "KS_below_Wu_inv": ks_margin >= 0.0,
+        "S_margin_db": s_margin,
+        "KS_margin_db": ks_margin,
+        "weights_met": s_margin >= 0.0 and ks_margin >= 0.0,
+    }
 
 
 def bandwidth(t_sys, dt: float | None = None, omega=None) -> float:
@@ -163,9 +186,12 @@ def margins(l_sys) -> dict:
             data = l_sys
         gm, pm, _sm, wpc, wgc, _wms = control.stability_margins(data, epsw=1e-6)
     gm_db = 20.0 * math.log10(gm) if (gm is not None and math.isfinite(gm) and gm > 0) else math.inf
-    return {"gain_margin_db": gm_db, "phase_margin_deg": float(pm) if math.isfinite(pm) else math.inf,
-            "w_phase_crossover": float(wpc) if math.isfinite(wpc) else math.nan,
-            "w_gain_crossover": float(wgc) if math.isfinite(wgc) else math.nan}
+    return {
+        "gain_margin_db": gm_db,
+        "phase_margin_deg": float(pm) if math.isfinite(pm) else math.inf,
+        "w_phase_crossover": float(wpc) if math.isfinite(wpc) else math.nan,
+        "w_gain_crossover": float(wgc) if math.isfinite(wgc) else math.nan,
+    }
 
 
 def _step(sys, tend, dt, n=2001):
@@ -204,8 +230,13 @@ def lti_step_metrics(t_sys, dt: float | None = None, bw: float | None = None) ->
     rise = float(t1[i90[0]] - t1[i10[0]]) if i90.size and i10.size else math.nan
     out = np.nonzero(np.abs(y2 - yf) > 0.02 * abs(yf))[0]
     settling = float(t2[min(out[-1] + 1, t2.size - 1)]) if out.size else 0.0
-    return {"overshoot_pct": overshoot, "rise_time_s": rise, "settling_time_s": settling,
-            "final_value": yf, "peak": peak}
+    return {
+        "overshoot_pct": overshoot,
+        "rise_time_s": rise,
+        "settling_time_s": settling,
+        "final_value": yf,
+        "peak": peak,
+    }
 
 
 def disturbance_metrics(gs_sys, dt: float | None = None, simulate: bool | None = None) -> dict:
@@ -222,7 +253,7 @@ def disturbance_metrics(gs_sys, dt: float | None = None, simulate: bool | None =
         return {"gain_at_2rad_s": float(abs(h)), "peak_response": None}
     step = dt if dt else 5e-3
     t = np.arange(0.0, d["duration"], step)
-    w = d["amplitude"] * np.exp(-(t - d["t_f"]) ** 2 / (2 * d["sigma"] ** 2)) * np.sin(d["omega"] * t)
+    w = d["amplitude"] * np.exp(-((t - d["t_f"]) ** 2) / (2 * d["sigma"] ** 2)) * np.sin(d["omega"] * t)
     y = np.squeeze(control.forced_response(gs_sys, t, w).outputs)
     return {"gain_at_2rad_s": float(abs(h)), "peak_response": float(np.max(np.abs(y)))}
 

@@ -18,10 +18,12 @@ from pathlib import Path
 
 __all__ = ["single_thread", "single_threaded"]
 
-_NAMES = (("scipy_openblas_get_num_threads64_", "scipy_openblas_set_num_threads64_"),
-          ("scipy_openblas_get_num_threads", "scipy_openblas_set_num_threads"),
-          ("openblas_get_num_threads64_", "openblas_set_num_threads64_"),
-          ("openblas_get_num_threads", "openblas_set_num_threads"))
+_NAMES = (
+    ("scipy_openblas_get_num_threads64_", "scipy_openblas_set_num_threads64_"),
+    ("scipy_openblas_get_num_threads", "scipy_openblas_set_num_threads"),
+    ("openblas_get_num_threads64_", "openblas_set_num_threads64_"),
+    ("openblas_get_num_threads", "openblas_set_num_threads"),
+)
 _handles: list | None = None
 
 
@@ -58,6 +60,7 @@ def single_thread():
     global _handles
     if _handles is None:
         import slycot  # noqa: F401  (load it so that its bundled OpenBLAS is found)
+
         _handles = _find()
     old = []
     for get_f, set_f in _handles:
@@ -78,8 +81,10 @@ def single_thread():
 
 def single_threaded(func):
     """Decorator: run ``func`` inside :func:`single_thread`."""
+
     @functools.wraps(func)
     def wrapper(*args, **kw):
         with single_thread():
             return func(*args, **kw)
+
     return wrapper

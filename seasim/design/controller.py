@@ -83,8 +83,15 @@ class ControllerDesign:
 
 def _force_runtime(k_disc: control.StateSpace) -> control.StateSpace:
     k = control.ss(k_disc)
-    return control.ss(k.A, np.hstack([k.B, -k.B]), k.C, np.hstack([k.D, -k.D]), k.dt,
-                      inputs=list(RUNTIME_INPUTS["force"]), outputs=["F_m"])
+    return control.ss(
+        k.A,
+        np.hstack([k.B, -k.B]),
+        k.C,
+        np.hstack([k.D, -k.D]),
+        k.dt,
+        inputs=list(RUNTIME_INPUTS["force"]),
+        outputs=["F_m"],
+    )
 
 
 def runtime_ss(design: ControllerDesign) -> control.StateSpace:

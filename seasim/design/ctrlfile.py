@@ -28,8 +28,8 @@ from ..atomic import read_limited, write_json
 from ..errors import SeasimError, check
 from ..params import SEAParams
 from .controller import RUNTIME_INPUTS, ControllerDesign
-from .impedance import ImpedanceSpec
 from .evaluation import clean
+from .impedance import ImpedanceSpec
 from .weights import Weights
 
 __all__ = ["FORMAT", "VERSION", "save_controller", "load_controller", "design_to_dict", "design_from_dict"]
@@ -45,8 +45,15 @@ def _mat(m) -> list:
 def _ss_dict(sys) -> dict:
     s = control.ss(sys)
     n, m, p = s.nstates, s.ninputs, s.noutputs
-    return {"A": _mat(s.A) if n else [], "B": _mat(s.B) if n else [],
-            "C": _mat(s.C) if n else [], "D": _mat(s.D), "n": n, "m": m, "p": p}
+    return {
+        "A": _mat(s.A) if n else [],
+        "B": _mat(s.B) if n else [],
+        "C": _mat(s.C) if n else [],
+        "D": _mat(s.D),
+        "n": n,
+        "m": m,
+        "p": p,
+    }
 
 
 MAX_STATES = 200
@@ -57,8 +64,12 @@ def _ss_from(d: dict, dt: float, field: str, inputs=None, outputs=None) -> contr
     check(isinstance(d, dict), field, type(d).__name__, "a state-space object with n, m, p, A, B, C, D")
     for key in ("n", "m", "p"):
         v = d.get(key)
-        check(isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= MAX_STATES, f"{field}.{key}", v,
-              f"an integer in [0, {MAX_STATES}]")
+        check(
+            isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= MAX_STATES,
+            f"{field}.{key}",
+            v,
+            f"an integer in [0, {MAX_STATES}]",
+        )
     try:
         n, m, p = int(d["n"]), int(d["m"]), int(d["p"])
         a = np.array(d["A"], dtype=float).reshape(n, n)
@@ -74,12 +85,20 @@ def _ss_from(d: dict, dt: float, field: str, inputs=None, outputs=None) -> contr
         poles = np.linalg.eigvals(a)
         if dt:
             radius = float(np.max(np.abs(poles)))
-            check(radius <= 1.0 + 1e-12, f"{field}.A", f"spectral radius {radius:.6g}",
-                  "a stable discrete controller (every pole inside the unit circle)")
+            check(
+                radius <= 1.0 + 1e-12,
+                f"{field}.A",
+                f"spectral radius {radius:.6g}",
+                "a stable discrete controller (every pole inside the unit circle)",
+            )
         else:
             worst = float(np.max(poles.real))
-            check(worst <= 1e-9 * max(1.0, float(np.max(np.abs(poles)))), f"{field}.A", f"pole real part {worst:.6g}",
-                  "a stable continuous controller (every pole in the left half-plane)")
+            check(
+                worst <= 1e-9 * max(1.0, float(np.max(np.abs(poles)))),
+                f"{field}.A",
+                f"pole real part {worst:.6g}",
+                "a stable continuous controller (every pole in the left half-plane)",
+            )
     kw = {}
     if inputs:
         kw["inputs"] = list(inputs)
@@ -91,15 +110,25 @@ def _ss_from(d: dict, dt: float, field: str, inputs=None, outputs=None) -> contr
 def design_to_dict(d: ControllerDesign) -> dict:
     """The JSON object of :data:`FORMAT` for ``d``."""
     return {
-        "format": FORMAT, "version": VERSION, "kind": d.kind, "rate_hz": d.rate_hz, "dt": d.dt,
-        "inputs": list(d.inputs), "outputs": ["F_m"],
+        "format": FORMAT,
+        "version": VERSION,
+        "kind": d.kind,
+        "rate_hz": d.rate_hz,
+        "dt": d.dt,
+        "inputs": list(d.inputs),
+        "outputs": ["F_m"],
         "units": {"inputs": ["N", "N"] if d.kind == "force" else ["m", "m", "N"], "outputs": ["N"]},
         "computation_delay_included": False,
-        "runtime": _ss_dict(d.runtime), "discrete": _ss_dict(d.k_discrete),
-        "reduced": _ss_dict(d.k_reduced), "continuous": _ss_dict(d.k_full),
-        "gamma": d.gamma, "params": d.params.to_dict(), "weights": d.weights.to_dict(),
+        "runtime": _ss_dict(d.runtime),
+        "discrete": _ss_dict(d.k_discrete),
+        "reduced": _ss_dict(d.k_reduced),
+        "continuous": _ss_dict(d.k_full),
+        "gamma": d.gamma,
+        "params": d.params.to_dict(),
+        "weights": d.weights.to_dict(),
         "impedance": d.spec.to_dict() if d.spec is not None else None,
-        "synthesis": clean(d.synthesis), "report": d.report,
+        "synthesis": clean(d.synthesis),
+        "report": d.report,
     }
 
 
@@ -113,14 +142,21 @@ def design_from_dict(data: dict) -> ControllerDesign:
         if isinstance(exc, SeasimError):
             raise
         what = exc.args[0] if isinstance(exc, KeyError) and exc.args else exc
-        raise SeasimError("controller file", type(exc).__name__, f"every field of format '{FORMAT}' version "
-                          f"{VERSION} with its type ({' '.join(str(what).split())[:160]})") from None
+        raise SeasimError(
+            "controller file",
+            type(exc).__name__,
+            f"every field of format '{FORMAT}' version {VERSION} with its type ({' '.join(str(what).split())[:160]})",
+        ) from None
     if d.kind == "force":
         from .analysis import is_stable
         from .prediction import sampled_force_loop
 
-        check(is_stable(sampled_force_loop(d.params, d.runtime)), "runtime", "…",
-              "a controller that stabilises the sampled loop of the file's SEA (params)")
+        check(
+            is_stable(sampled_force_loop(d.params, d.runtime)),
+            "runtime",
+            "…",
+            "a controller that stabilises the sampled loop of the file's SEA (params)",
+        )
     return d
 
 
@@ -130,22 +166,37 @@ def _design_from_dict(data: dict) -> ControllerDesign:
     kind = data.get("kind")
     check(kind in RUNTIME_INPUTS, "kind", kind, "one of force, impedance")
     rate = data.get("rate_hz")
-    check(isinstance(rate, (int, float)) and not isinstance(rate, bool) and math.isfinite(rate) and 1 <= rate <= 1e6,
-          "rate_hz", rate, "a rate in [1, 1e6] Hz")
+    check(
+        isinstance(rate, (int, float)) and not isinstance(rate, bool) and math.isfinite(rate) and 1 <= rate <= 1e6,
+        "rate_hz",
+        rate,
+        "a rate in [1, 1e6] Hz",
+    )
     dt = 1.0 / rate
     check(abs(float(data.get("dt", dt)) - dt) <= 1e-15 * max(1.0, dt), "dt", data.get("dt"), f"1/rate_hz = {dt!r}")
     gamma = data.get("gamma")
-    check(isinstance(gamma, (int, float)) and not isinstance(gamma, bool) and math.isfinite(gamma) and gamma > 0,
-          "gamma", gamma, "a finite number > 0")
+    check(
+        isinstance(gamma, (int, float)) and not isinstance(gamma, bool) and math.isfinite(gamma) and gamma > 0,
+        "gamma",
+        gamma,
+        "a finite number > 0",
+    )
     spec = ImpedanceSpec.from_dict(data["impedance"]) if data.get("impedance") is not None else None
     check(kind == "force" or spec is not None, "impedance", None, "an ImpedanceSpec object for kind impedance")
     return ControllerDesign(
-        kind=kind, params=SEAParams.from_dict(data["params"]), weights=Weights.from_dict(data["weights"]),
-        rate_hz=float(rate), gamma=float(data["gamma"]),
-        k_full=_ss_from(data["continuous"], 0, "continuous"), k_reduced=_ss_from(data["reduced"], 0, "reduced"),
+        kind=kind,
+        params=SEAParams.from_dict(data["params"]),
+        weights=Weights.from_dict(data["weights"]),
+        rate_hz=float(rate),
+        gamma=float(data["gamma"]),
+        k_full=_ss_from(data["continuous"], 0, "continuous"),
+        k_reduced=_ss_from(data["reduced"], 0, "reduced"),
         k_discrete=_ss_from(data["discrete"], dt, "discrete"),
         runtime=_ss_from(data["runtime"], dt, "runtime", RUNTIME_INPUTS[kind], ["F_m"]),
-        spec=spec, synthesis=dict(data.get("synthesis") or {}), report=data.get("report"))
+        spec=spec,
+        synthesis=dict(data.get("synthesis") or {}),
+        report=data.get("report"),
+    )
 
 
 def save_controller(d: ControllerDesign, path: os.PathLike) -> Path:
@@ -167,4 +218,3 @@ def load_controller(path: os.PathLike) -> ControllerDesign:
 
 MAX_FILE_BYTES = 20_000_000
 """Largest controller file read, bytes."""
-

@@ -14,21 +14,43 @@ import control
 import numpy as np
 
 from ..controllers.pid import PAPER_PID, pid_discrete
-from .pid import pid_tf
 from .analysis import (
-    bandwidth, corners, disturbance_metrics, hinf_norm, is_stable, loop_functions, margins, sampled_loop,
-    lti_step_metrics, weight_check)
+    bandwidth,
+    corners,
+    disturbance_metrics,
+    hinf_norm,
+    is_stable,
+    loop_functions,
+    lti_step_metrics,
+    margins,
+    sampled_loop,
+    weight_check,
+)
 from .blas import single_threaded
 from .controller import ControllerDesign
 from .impedance import impedance_analysis, impedance_controller, pid_impedance_controller
 from .implement import (
-    CONTROL_RATES_HZ, TOLERANCE, discretize, impedance_sampled_passes, implementation_check, implementation_table,
-    reduce_controller)
+    CONTROL_RATES_HZ,
+    TOLERANCE,
+    discretize,
+    impedance_sampled_passes,
+    implementation_check,
+    implementation_table,
+    reduce_controller,
+)
+from .pid import pid_tf
 from .plant import augw_plant, force_tf, paper_augmented_plant
 from .synthesis import synthesize
 
-__all__ = ["REPORT_VERSION", "SMALL_OVERSHOOT_PCT", "force_loop_metrics", "force_report", "impedance_report",
-           "clean", "poles_list"]
+__all__ = [
+    "REPORT_VERSION",
+    "SMALL_OVERSHOOT_PCT",
+    "force_loop_metrics",
+    "force_report",
+    "impedance_report",
+    "clean",
+    "poles_list",
+]
 
 REPORT_VERSION = 1
 SMALL_OVERSHOOT_PCT = 10.0
@@ -67,11 +89,20 @@ def force_loop_metrics(g, k, weights=None, disturbance: bool = True) -> dict:
     bw = bandwidth(lf["T"])
     st = lti_step_metrics(lf["T"], bw=bw)
     m = margins(lf["L"])
-    out.update({"hinf_norm_S": hinf_norm(lf["S"]), "hinf_norm_KS": hinf_norm(lf["KS"]),
-                "bandwidth_rad_s": bw, "gain_margin_db": m["gain_margin_db"],
-                "phase_margin_deg": m["phase_margin_deg"], "w_gain_crossover": m["w_gain_crossover"],
-                "overshoot_pct": st["overshoot_pct"], "rise_time_s": st["rise_time_s"],
-                "settling_time_s": st["settling_time_s"], "steady_state_gain": st["final_value"]})
+    out.update(
+        {
+            "hinf_norm_S": hinf_norm(lf["S"]),
+            "hinf_norm_KS": hinf_norm(lf["KS"]),
+            "bandwidth_rad_s": bw,
+            "gain_margin_db": m["gain_margin_db"],
+            "phase_margin_deg": m["phase_margin_deg"],
+            "w_gain_crossover": m["w_gain_crossover"],
+            "overshoot_pct": st["overshoot_pct"],
+            "rise_time_s": st["rise_time_s"],
+            "settling_time_s": st["settling_time_s"],
+            "steady_state_gain": st["final_value"],
+        }
+    )
     if weights is not None:
         out.update(weight_check(lf["S"], lf["KS"], weights))
     if disturbance:
@@ -86,8 +117,13 @@ def _sampled_metrics(g, kd, dt, delay_samples, reference, corner_plants) -> dict
     loops = sampled_loop(g, kd, dt, delay_samples)
     if chk["stable"]:
         m = margins(loops["L"])
-        chk.update({"gain_margin_db": m["gain_margin_db"], "phase_margin_deg": m["phase_margin_deg"],
-                    "disturbance_gain_at_2rad_s": disturbance_metrics(loops["GS"], dt)["gain_at_2rad_s"]})
+        chk.update(
+            {
+                "gain_margin_db": m["gain_margin_db"],
+                "phase_margin_deg": m["phase_margin_deg"],
+                "disturbance_gain_at_2rad_s": disturbance_metrics(loops["GS"], dt)["gain_at_2rad_s"],
+            }
+        )
     return chk
 
 
@@ -95,9 +131,18 @@ def _corner_table(p, k) -> list:
     rows = []
     for label, pc in corners(p):
         m = force_loop_metrics(force_tf(pc), k, None, disturbance=True)
-        rows.append({"corner": label, "m_m": pc.m_m, "b_m": pc.b_m, "k_s": pc.k_s,
-                     **{key: m.get(key, math.nan) for key in ("stable", "bandwidth_rad_s", "overshoot_pct",
-                                                              "rise_time_s", "disturbance_peak_N")}})
+        rows.append(
+            {
+                "corner": label,
+                "m_m": pc.m_m,
+                "b_m": pc.b_m,
+                "k_s": pc.k_s,
+                **{
+                    key: m.get(key, math.nan)
+                    for key in ("stable", "bandwidth_rad_s", "overshoot_pct", "rise_time_s", "disturbance_peak_N")
+                },
+            }
+        )
     return rows
 
 
@@ -109,26 +154,39 @@ def _claims(h: dict, pid: dict) -> dict:
     max_os_h = max(r["overshoot_pct"] for r in h_all)
     max_os_p = max(r["overshoot_pct"] for r in p_all)
     return {
-        "weights_met_figure7": {"holds": bool(h.get("weights_met")),
-                                "S_margin_db": h.get("S_margin_db"), "KS_margin_db": h.get("KS_margin_db")},
+        "weights_met_figure7": {
+            "holds": bool(h.get("weights_met")),
+            "S_margin_db": h.get("S_margin_db"),
+            "KS_margin_db": h.get("KS_margin_db"),
+        },
         "higher_bandwidth_than_pid": {
             "holds": all(a["bandwidth_rad_s"] > b["bandwidth_rad_s"] for a, b in zip(h_all, p_all)),
-            "hinf_rad_s": h["bandwidth_rad_s"], "pid_rad_s": pid["bandwidth_rad_s"],
+            "hinf_rad_s": h["bandwidth_rad_s"],
+            "pid_rad_s": pid["bandwidth_rad_s"],
             "hinf_min_corner_rad_s": min(r["bandwidth_rad_s"] for r in hc),
-            "pid_min_corner_rad_s": min(r["bandwidth_rad_s"] for r in pc)},
+            "pid_min_corner_rad_s": min(r["bandwidth_rad_s"] for r in pc),
+        },
         "faster_step_under_uncertainty": {
             "holds": all(a["rise_time_s"] < b["rise_time_s"] for a, b in zip(h_all, p_all)),
-            "hinf_rise_s": [r["rise_time_s"] for r in h_all], "pid_rise_s": [r["rise_time_s"] for r in p_all]},
+            "hinf_rise_s": [r["rise_time_s"] for r in h_all],
+            "pid_rise_s": [r["rise_time_s"] for r in p_all],
+        },
         "small_overshoot_under_uncertainty": {
-            "holds": max_os_h <= SMALL_OVERSHOOT_PCT, "threshold_pct": SMALL_OVERSHOOT_PCT,
-            "hinf_max_pct": max_os_h, "pid_max_pct": max_os_p, "hinf_nominal_pct": h["overshoot_pct"],
-            "less_than_pid": max_os_h < max_os_p},
+            "holds": max_os_h <= SMALL_OVERSHOOT_PCT,
+            "threshold_pct": SMALL_OVERSHOOT_PCT,
+            "hinf_max_pct": max_os_h,
+            "pid_max_pct": max_os_p,
+            "hinf_nominal_pct": h["overshoot_pct"],
+            "less_than_pid": max_os_h < max_os_p,
+        },
         "pid_overdamped_as_in_paper": {"holds": pid["overshoot_pct"] < 1.0, "pid_nominal_pct": pid["overshoot_pct"]},
         "better_disturbance_rejection": {
             "holds": all(a["disturbance_peak_N"] < b["disturbance_peak_N"] for a, b in zip(h_all, p_all)),
-            "hinf_peak_N": h["disturbance_peak_N"], "pid_peak_N": pid["disturbance_peak_N"],
+            "hinf_peak_N": h["disturbance_peak_N"],
+            "pid_peak_N": pid["disturbance_peak_N"],
             "hinf_gain_at_2rad_s": h["disturbance_gain_at_2rad_s"],
-            "pid_gain_at_2rad_s": pid["disturbance_gain_at_2rad_s"]},
+            "pid_gain_at_2rad_s": pid["disturbance_gain_at_2rad_s"],
+        },
     }
 
 
@@ -142,49 +200,98 @@ def force_report(d: ControllerDesign, implementation: bool = True) -> dict:
     h = force_loop_metrics(g, d.k_full, w)
     h["corners"] = _corner_table(p, d.k_full)
     h["corners_all_stable"] = all(r["stable"] for r in h["corners"])
-    ref = {"bandwidth_rad_s": h["bandwidth_rad_s"], "overshoot_pct": h["overshoot_pct"],
-           "hinf_norm_S": h["hinf_norm_S"]}
+    ref = {
+        "bandwidth_rad_s": h["bandwidth_rad_s"],
+        "overshoot_pct": h["overshoot_pct"],
+        "hinf_norm_S": h["hinf_norm_S"],
+    }
     kpid = pid_tf(PAPER_PID)
     pid = force_loop_metrics(g, kpid, w)
     pid["corners"] = _corner_table(p, kpid)
     pid["corners_all_stable"] = all(r["stable"] for r in pid["corners"])
-    pid_ref = {"bandwidth_rad_s": pid["bandwidth_rad_s"], "overshoot_pct": pid["overshoot_pct"],
-               "hinf_norm_S": pid["hinf_norm_S"]}
+    pid_ref = {
+        "bandwidth_rad_s": pid["bandwidth_rad_s"],
+        "overshoot_pct": pid["overshoot_pct"],
+        "hinf_norm_S": pid["hinf_norm_S"],
+    }
     pid["sampled"] = _sampled_metrics(g, pid_discrete(PAPER_PID, dt), dt, delay, pid_ref, cps)
     pid["gains"] = {"kp": PAPER_PID.kp, "ki": PAPER_PID.ki, "kd": PAPER_PID.kd, "tau_d": PAPER_PID.tau_d}
     # the PID judged by the same H-infinity criterion: ||T_zw|| of the eq. 7 plant closed with it
     # (eq. 7 closes u = K_p y with y = F_l - r, so the PID on e enters as K_p = -PID)
     aug = paper_augmented_plant(p, w)
     cl_pid = aug.lft(-control.ss(kpid), 1, 1)
-    pid.update({"gamma": hinf_norm(cl_pid), "order": control.ss(kpid).nstates,
-                "order_reduced": pid_discrete(PAPER_PID, dt).nstates, "rate_hz": d.rate_hz})
+    pid.update(
+        {
+            "gamma": hinf_norm(cl_pid),
+            "order": control.ss(kpid).nstates,
+            "order_reduced": pid_discrete(PAPER_PID, dt).nstates,
+            "rate_hz": d.rate_hz,
+        }
+    )
     mix = synthesize(augw_plant(p, w))
     kmix = mix.controller
     mixm = force_loop_metrics(g, kmix, w, disturbance=True)
     report = {
-        "report_version": REPORT_VERSION, "kind": "force", "weights": w.name, "weights_values": w.to_dict(),
-        "plant": d.synthesis.get("plant"), "synthesis_method": d.synthesis.get("method"),
-        "gamma": d.gamma, "gamma_mixsyn": mix.gamma,
-        "order": d.order, "order_reduced": d.order_reduced, "rate_hz": d.rate_hz,
-        "controller_poles": poles_list(d.k_full), "controller_poles_reduced": poles_list(d.k_reduced),
+        "report_version": REPORT_VERSION,
+        "kind": "force",
+        "weights": w.name,
+        "weights_values": w.to_dict(),
+        "plant": d.synthesis.get("plant"),
+        "synthesis_method": d.synthesis.get("method"),
+        "gamma": d.gamma,
+        "gamma_mixsyn": mix.gamma,
+        "order": d.order,
+        "order_reduced": d.order_reduced,
+        "rate_hz": d.rate_hz,
+        "controller_poles": poles_list(d.k_full),
+        "controller_poles_reduced": poles_list(d.k_reduced),
         **{key: h[key] for key in h if key not in ("corners",)},
         "corners": h["corners"],
         "sampled": _sampled_metrics(g, d.k_discrete, dt, delay, ref, cps),
-        "mixsyn": {key: mixm.get(key) for key in ("hinf_norm_S", "hinf_norm_KS", "bandwidth_rad_s", "overshoot_pct",
-                                                   "weights_met", "disturbance_peak_N", "phase_margin_deg")},
+        "mixsyn": {
+            key: mixm.get(key)
+            for key in (
+                "hinf_norm_S",
+                "hinf_norm_KS",
+                "bandwidth_rad_s",
+                "overshoot_pct",
+                "weights_met",
+                "disturbance_peak_N",
+                "phase_margin_deg",
+            )
+        },
         "pid": pid,
     }
     report["sampled"]["order"] = d.order_reduced
     if implementation:
         tab = implementation_table(g, d.k_full, ref, CONTROL_RATES_HZ, None, cps, delay)
         report["implementation"] = {
-            "tolerance": TOLERANCE, "delay_samples": delay, "discretisation": d.synthesis.get("discretisation"),
-            "min_order": tab["min_order"], "min_rate_hz": tab["min_rate_hz"],
+            "tolerance": TOLERANCE,
+            "delay_samples": delay,
+            "discretisation": d.synthesis.get("discretisation"),
+            "min_order": tab["min_order"],
+            "min_rate_hz": tab["min_rate_hz"],
             "min_order_at_rate": {str(k): v for k, v in tab["min_order_at_rate"].items()},
-            "rows": [{k: r[k] for k in ("order", "rate_hz", "bandwidth_rad_s", "bandwidth_error", "overshoot_pct",
-                                        "overshoot_error_pct_points", "hinf_norm_S", "S_peak_error", "stable",
-                                        "corners_stable", "passes")}
-                     for r in tab["rows"]]}
+            "rows": [
+                {
+                    k: r[k]
+                    for k in (
+                        "order",
+                        "rate_hz",
+                        "bandwidth_rad_s",
+                        "bandwidth_error",
+                        "overshoot_pct",
+                        "overshoot_error_pct_points",
+                        "hinf_norm_S",
+                        "S_peak_error",
+                        "stable",
+                        "corners_stable",
+                        "passes",
+                    )
+                }
+                for r in tab["rows"]
+            ],
+        }
     report["paper_claims"] = _claims(h, pid)
     return clean(report)
 
@@ -203,8 +310,13 @@ def _impedance_implementation(d: ControllerDesign, ref: dict) -> dict:
                 out[str(rate)] = r
                 break
     passing = {int(k): v for k, v in out.items() if v is not None}
-    return {"tolerance": TOLERANCE, "delay_samples": delay, "min_order_at_rate": out,
-            "min_order": min(passing.values(), default=None), "min_rate_hz": min(passing, default=None)}
+    return {
+        "tolerance": TOLERANCE,
+        "delay_samples": delay,
+        "min_order_at_rate": out,
+        "min_order": min(passing.values(), default=None),
+        "min_rate_hz": min(passing, default=None),
+    }
 
 
 @single_threaded
@@ -218,29 +330,55 @@ def impedance_report(d: ControllerDesign, implementation: bool = True) -> dict:
     pid["sampled"] = impedance_analysis(p, pid_impedance_controller(spec, dt), spec, None, dt, delay)
     pid["structure"] = "paper PID force loop tracking F_ref = sigma (B_v s + K_v)/(tau_d s + 1) (x_l - x_ref)"
     kpid = pid_impedance_controller(spec)
-    pid.update({"gamma": None, "gamma_note": "not an H-infinity design, and not a controller on e alone",
-                "order": kpid.nstates, "order_reduced": pid_impedance_controller(spec, dt).nstates,
-                "rate_hz": d.rate_hz})
+    pid.update(
+        {
+            "gamma": None,
+            "gamma_note": "not an H-infinity design, and not a controller on e alone",
+            "order": kpid.nstates,
+            "order_reduced": pid_impedance_controller(spec, dt).nstates,
+            "rate_hz": d.rate_hz,
+        }
+    )
     report = {
-        "report_version": REPORT_VERSION, "kind": "impedance", "weights": w.name, "weights_values": w.to_dict(),
-        "impedance_spec": spec.to_dict(), "plant": d.synthesis.get("plant"),
-        "load_model": {"moving_mass_kg": p.ee_mass + p.load_mass, "ee_mass": p.ee_mass, "load_mass": p.load_mass,
-                       "env_stiffness": p.env_stiffness, "env_damping": p.env_damping,
-                       "design_env_stiffness": max(p.env_stiffness, spec.design_env_stiffness)},
-        "synthesis_method": d.synthesis.get("method"), "gamma": d.gamma,
-        "order": d.order, "order_reduced": d.order_reduced, "rate_hz": d.rate_hz,
-        "controller_poles": poles_list(d.k_full), "controller_poles_reduced": poles_list(d.k_reduced),
-        **h, "sampled": sampled, "pid": pid,
+        "report_version": REPORT_VERSION,
+        "kind": "impedance",
+        "weights": w.name,
+        "weights_values": w.to_dict(),
+        "impedance_spec": spec.to_dict(),
+        "plant": d.synthesis.get("plant"),
+        "load_model": {
+            "moving_mass_kg": p.ee_mass + p.load_mass,
+            "ee_mass": p.ee_mass,
+            "load_mass": p.load_mass,
+            "env_stiffness": p.env_stiffness,
+            "env_damping": p.env_damping,
+            "design_env_stiffness": max(p.env_stiffness, spec.design_env_stiffness),
+        },
+        "synthesis_method": d.synthesis.get("method"),
+        "gamma": d.gamma,
+        "order": d.order,
+        "order_reduced": d.order_reduced,
+        "rate_hz": d.rate_hz,
+        "controller_poles": poles_list(d.k_full),
+        "controller_poles_reduced": poles_list(d.k_reduced),
+        **h,
+        "sampled": sampled,
+        "pid": pid,
     }
     report["sampled"]["order"] = d.order_reduced
     if implementation:
         report["implementation"] = _impedance_implementation(d, h)
     robust = bool(h.get("corners_stable")) and all(h.get("load_masses_stable", {}).values())
     report["paper_claims"] = {
-        "follows_desired_impedance": {"holds": h.get("z_fit_rad_s", 0.0) >= 1.0,
-                                      "z_fit_rad_s": h.get("z_fit_rad_s"),
-                                      "criterion": "X_l/F_l within 3 dB and 30 deg of sigma Z(jw) from 0.1 rad/s"},
-        "robust_stability": {"holds": robust, "corners_unstable": h.get("corners_unstable"),
-                             "load_masses_stable": h.get("load_masses_stable")},
+        "follows_desired_impedance": {
+            "holds": h.get("z_fit_rad_s", 0.0) >= 1.0,
+            "z_fit_rad_s": h.get("z_fit_rad_s"),
+            "criterion": "X_l/F_l within 3 dB and 30 deg of sigma Z(jw) from 0.1 rad/s",
+        },
+        "robust_stability": {
+            "holds": robust,
+            "corners_unstable": h.get("corners_unstable"),
+            "load_masses_stable": h.get("load_masses_stable"),
+        },
     }
     return clean(report)

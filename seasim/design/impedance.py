@@ -41,13 +41,25 @@ import numpy as np
 from ..controllers.pid import PAPER_PID, pid_discrete
 from ..errors import check
 from ..params import SEAParams
+from .analysis import bandwidth, corners, delay, hinf_norm, is_stable, lti_step_metrics, margins, weight_check
 from .pid import pid_tf
-from .analysis import bandwidth, corners, delay, hinf_norm, is_stable, margins, lti_step_metrics, weight_check
 from .weights import Weights
 
-__all__ = ["ImpedanceSpec", "PAPER_IMPEDANCE", "TUNED_IMPEDANCE", "ROBUST_IMPEDANCE", "IMPEDANCE_SPECS", "impedance_tf",
-           "free_load_plant", "impedance_augmented_plant", "impedance_controller",
-           "impedance_closed_loop", "impedance_analysis", "pid_impedance_controller", "z_fit"]
+__all__ = [
+    "ImpedanceSpec",
+    "PAPER_IMPEDANCE",
+    "TUNED_IMPEDANCE",
+    "ROBUST_IMPEDANCE",
+    "IMPEDANCE_SPECS",
+    "impedance_tf",
+    "free_load_plant",
+    "impedance_augmented_plant",
+    "impedance_controller",
+    "impedance_closed_loop",
+    "impedance_analysis",
+    "pid_impedance_controller",
+    "z_fit",
+]
 
 
 @dataclass(frozen=True)
@@ -80,12 +92,21 @@ class ImpedanceSpec:
         """Check every field; raise :class:`~seasim.errors.SeasimError` naming the first bad one."""
         for name in ("b_v", "k_v", "position_unit", "design_env_stiffness"):
             v = getattr(self, name)
-            check(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0,
-                  f"ImpedanceSpec.{name}", v, "a finite number > 0")
+            check(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0,
+                f"ImpedanceSpec.{name}",
+                v,
+                "a finite number > 0",
+            )
         check(self.z_sign in (1, -1), "ImpedanceSpec.z_sign", self.z_sign, "+1 or -1")
-        check(isinstance(self.load_masses, tuple) and len(self.load_masses) > 0
-              and all(isinstance(m, (int, float)) and math.isfinite(m) and m >= 0 for m in self.load_masses),
-              "ImpedanceSpec.load_masses", self.load_masses, "a non-empty tuple of masses >= 0 kg")
+        check(
+            isinstance(self.load_masses, tuple)
+            and len(self.load_masses) > 0
+            and all(isinstance(m, (int, float)) and math.isfinite(m) and m >= 0 for m in self.load_masses),
+            "ImpedanceSpec.load_masses",
+            self.load_masses,
+            "a non-empty tuple of masses >= 0 kg",
+        )
         return self
 
     def to_dict(self) -> dict:
@@ -127,14 +148,25 @@ def free_load_plant(p: SEAParams, env_stiffness: float | None = None) -> control
     p.validate()
     ke = p.env_stiffness if env_stiffness is None else env_stiffness
     be, ml, mm, k, b = p.env_damping, p.ee_mass + p.load_mass, p.m_m, p.k_s, p.b_m
-    a = np.array([[0.0, 1.0, 0.0, 0.0],
-                  [-k / mm, -b / mm, k / mm, 0.0],
-                  [0.0, 0.0, 0.0, 1.0],
-                  [k / ml, 0.0, -(k + ke) / ml, -be / ml]])
+    a = np.array(
+        [
+            [0.0, 1.0, 0.0, 0.0],
+            [-k / mm, -b / mm, k / mm, 0.0],
+            [0.0, 0.0, 0.0, 1.0],
+            [k / ml, 0.0, -(k + ke) / ml, -be / ml],
+        ]
+    )
     bmat = np.array([[0.0, 0.0], [1.0 / mm, 0.0], [0.0, 0.0], [0.0, 1.0 / ml]])
     c = np.array([[0.0, 0.0, 1.0, 0.0], [k, 0.0, -k, 0.0]])
-    return control.ss(a, bmat, c, np.zeros((2, 2)), inputs=["F_m", "F_ext"], outputs=["x_l", "F_l"],
-                      states=["x_m", "v_m", "x_l", "v_l"])
+    return control.ss(
+        a,
+        bmat,
+        c,
+        np.zeros((2, 2)),
+        inputs=["F_m", "F_ext"],
+        outputs=["x_l", "F_l"],
+        states=["x_m", "v_m", "x_l", "v_l"],
+    )
 
 
 def _named(sys, inputs, outputs):
@@ -161,8 +193,7 @@ def impedance_augmented_plant(p: SEAParams, weights: Weights, spec: ImpedanceSpe
     err = _named(control.ss([], [], [], [[1.0, spec.z_sign / unit, -1.0 / unit]]), ["w2", "xz", "x_l"], ["y"])
     we = _named(weights.we(), ["y"], ["z1"])
     wu = _named(weights.wu(), ["u"], ["z2"])
-    return control.interconnect([g, z, usum, wd, err, we, wu], inplist=["w1", "w2", "u"],
-                                outlist=["z1", "z2", "y"])
+    return control.interconnect([g, z, usum, wd, err, we, wu], inplist=["w1", "w2", "u"], outlist=["z1", "z2", "y"])
 
 
 def impedance_controller(k_err, spec: ImpedanceSpec, dt: float | None = None) -> control.StateSpace:
@@ -212,8 +243,9 @@ def pid_impedance_controller(spec: ImpedanceSpec, dt: float | None = None, gains
     return control.ss(out.A, out.B, out.C, out.D, out.dt, inputs=["x_ref", "x_l", "F_l"], outputs=["F_m"])
 
 
-def impedance_closed_loop(p: SEAParams, controller, dt: float | None = None,
-                          delay_samples: int = 1) -> control.StateSpace:
+def impedance_closed_loop(
+    p: SEAParams, controller, dt: float | None = None, delay_samples: int = 1
+) -> control.StateSpace:
     """Closed loop of the free-load plant with a runtime-form controller.
 
     Inputs ``[x_ref, F_ext, d]`` (d: disturbance added to F_m), outputs ``[x_l, F_l, F_m]``.
@@ -229,8 +261,7 @@ def impedance_closed_loop(p: SEAParams, controller, dt: float | None = None,
         dl = _named(delay(dt, delay_samples), ["F_m"], ["F_md"])
     else:
         dl = _named(control.ss([], [], [], [[1.0]]), ["F_m"], ["F_md"])
-    return control.interconnect([g, k, usum, dl], inplist=["x_ref", "F_ext", "d"],
-                                outlist=["x_l", "F_l", "F_m"])
+    return control.interconnect([g, k, usum, dl], inplist=["x_ref", "F_ext", "d"], outlist=["x_l", "F_l", "F_m"])
 
 
 def _loop_at_input(p: SEAParams, controller, dt=None, delay_samples=1):
@@ -269,9 +300,16 @@ Z_OMEGA = np.logspace(-1, 3, 400)
 """Frequency grid of the impedance fit, rad/s."""
 
 
-def impedance_analysis(p: SEAParams, controller, spec: ImpedanceSpec, weights: Weights | None = None,
-                       dt: float | None = None, delay_samples: int = 1, robustness: bool = True,
-                       with_margins: bool = True) -> dict:
+def impedance_analysis(
+    p: SEAParams,
+    controller,
+    spec: ImpedanceSpec,
+    weights: Weights | None = None,
+    dt: float | None = None,
+    delay_samples: int = 1,
+    robustness: bool = True,
+    with_margins: bool = True,
+) -> dict:
     """Metrics of an impedance controller (runtime form) on the free-load plant.
 
     ``bandwidth_rad_s`` and the step are x_ref -> x_l; S and KS are those of the loop broken at
@@ -282,8 +320,20 @@ def impedance_analysis(p: SEAParams, controller, spec: ImpedanceSpec, weights: W
     cl = impedance_closed_loop(p, controller, dt, delay_samples)
     out = {"stable": is_stable(cl)}
     if not out["stable"]:
-        out.update({k: math.nan for k in ("bandwidth_rad_s", "overshoot_pct", "rise_time_s",
-                                          "gain_margin_db", "phase_margin_deg", "hinf_norm_S", "hinf_norm_KS")})
+        out.update(
+            {
+                k: math.nan
+                for k in (
+                    "bandwidth_rad_s",
+                    "overshoot_pct",
+                    "rise_time_s",
+                    "gain_margin_db",
+                    "phase_margin_deg",
+                    "hinf_norm_S",
+                    "hinf_norm_KS",
+                )
+            }
+        )
         out["z_fit_rad_s"] = 0.0
         out["weights_met"] = False
     else:
@@ -295,9 +345,17 @@ def impedance_analysis(p: SEAParams, controller, spec: ImpedanceSpec, weights: W
         s_sys = control.feedback(one, lu)
         ks_sys = control.ss(cl.A, cl.B[:, :1], cl.C[2:3, :], cl.D[2:3, :1], cl.dt) * spec.position_unit
         m = margins(lu) if with_margins else {"gain_margin_db": math.nan, "phase_margin_deg": math.nan}
-        out.update({"bandwidth_rad_s": bw, "overshoot_pct": st["overshoot_pct"], "rise_time_s": st["rise_time_s"],
-                    "gain_margin_db": m["gain_margin_db"], "phase_margin_deg": m["phase_margin_deg"],
-                    "hinf_norm_S": hinf_norm(s_sys), "hinf_norm_KS": hinf_norm(ks_sys)})
+        out.update(
+            {
+                "bandwidth_rad_s": bw,
+                "overshoot_pct": st["overshoot_pct"],
+                "rise_time_s": st["rise_time_s"],
+                "gain_margin_db": m["gain_margin_db"],
+                "phase_margin_deg": m["phase_margin_deg"],
+                "hinf_norm_S": hinf_norm(s_sys),
+                "hinf_norm_KS": hinf_norm(ks_sys),
+            }
+        )
         if weights is not None and not dt:
             out.update(weight_check(s_sys, ks_sys, weights))
         w = Z_OMEGA[Z_OMEGA < math.pi / dt] if dt else Z_OMEGA
@@ -306,17 +364,23 @@ def impedance_analysis(p: SEAParams, controller, spec: ImpedanceSpec, weights: W
         zt = spec.z_sign * np.squeeze(impedance_tf(spec)(1j * w))
         out["z_fit_rad_s"] = z_fit(ratio, zt, w)
         mag_only = np.abs(20 * np.log10(np.abs(ratio / zt))) > 3.0
-        out["z_fit_magnitude_only_rad_s"] = (float(w[np.argmax(mag_only) - 1]) if mag_only.any() and np.argmax(mag_only) > 0
-                                             else (0.0 if mag_only.any() else math.inf))
+        out["z_fit_magnitude_only_rad_s"] = (
+            float(w[np.argmax(mag_only) - 1])
+            if mag_only.any() and np.argmax(mag_only) > 0
+            else (0.0 if mag_only.any() else math.inf)
+        )
     if robustness:
-        out["corners_unstable"] = [label for label, pc in corners(p)
-                                   if not is_stable(impedance_closed_loop(pc, controller, dt, delay_samples))]
+        out["corners_unstable"] = [
+            label for label, pc in corners(p) if not is_stable(impedance_closed_loop(pc, controller, dt, delay_samples))
+        ]
         out["corners_stable"] = not out["corners_unstable"]
         loads = {}
         for ml in spec.load_masses:
-            loads[f"{ml:g}"] = is_stable(impedance_closed_loop(p.replace(load_mass=float(ml)), controller, dt,
-                                                               delay_samples))
+            loads[f"{ml:g}"] = is_stable(
+                impedance_closed_loop(p.replace(load_mass=float(ml)), controller, dt, delay_samples)
+            )
         out["load_masses_stable"] = loads
-        out["stiff_env_stable"] = is_stable(impedance_closed_loop(p.replace(env_stiffness=2 * spec.k_v),
-                                                                  controller, dt, delay_samples))
+        out["stiff_env_stable"] = is_stable(
+            impedance_closed_loop(p.replace(env_stiffness=2 * spec.k_v), controller, dt, delay_samples)
+        )
     return out

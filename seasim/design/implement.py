@@ -32,11 +32,22 @@ import math
 import control
 
 from ..errors import check
-from .analysis import bandwidth, hinf_norm, is_stable, sampled_loop, lti_step_metrics
+from .analysis import bandwidth, hinf_norm, is_stable, lti_step_metrics, sampled_loop
 
-__all__ = ["PHYSICS_RATE_HZ", "CONTROL_RATES_HZ", "DISCRETISATION_METHOD", "TOLERANCE",
-           "check_rate", "reduce_controller", "discretize", "implementation_check", "implementation_table",
-           "violation", "impedance_sampled_passes", "impedance_violation"]
+__all__ = [
+    "PHYSICS_RATE_HZ",
+    "CONTROL_RATES_HZ",
+    "DISCRETISATION_METHOD",
+    "TOLERANCE",
+    "check_rate",
+    "reduce_controller",
+    "discretize",
+    "implementation_check",
+    "implementation_table",
+    "violation",
+    "impedance_sampled_passes",
+    "impedance_violation",
+]
 
 PHYSICS_RATE_HZ = 10000
 """MuJoCo physics rate (timestep 1e-4 s); control rates must divide it."""
@@ -57,16 +68,25 @@ def check_rate(rate_hz, field: str = "rate_hz") -> float:
     """Validate a control rate: a positive integer number of Hz dividing 10 kHz (``field`` names it)."""
     ok = isinstance(rate_hz, (int, float)) and not isinstance(rate_hz, bool) and math.isfinite(rate_hz)
     ok = ok and rate_hz >= 100 and float(rate_hz).is_integer() and PHYSICS_RATE_HZ % int(rate_hz) == 0
-    check(ok, field, rate_hz, "a rate in Hz that divides the 10 kHz physics rate and is >= 100 "
-          "(e.g. " + ", ".join(str(r) for r in CONTROL_RATES_HZ) + ")")
+    check(
+        ok,
+        field,
+        rate_hz,
+        "a rate in Hz that divides the 10 kHz physics rate and is >= 100 "
+        "(e.g. " + ", ".join(str(r) for r in CONTROL_RATES_HZ) + ")",
+    )
     return float(rate_hz)
 
 
 def reduce_controller(k, order: int) -> control.StateSpace:
     """Balanced reduction of ``k`` to ``order`` states keeping the DC gain (balred, matchdc)."""
     k = control.ss(k)
-    check(isinstance(order, int) and not isinstance(order, bool) and order >= 1, "order", order,
-          f"an integer >= 1 (the full order is {k.nstates})")
+    check(
+        isinstance(order, int) and not isinstance(order, bool) and order >= 1,
+        "order",
+        order,
+        f"an integer >= 1 (the full order is {k.nstates})",
+    )
     if order >= k.nstates:
         return k
     return control.balred(k, order, method="matchdc")
@@ -74,14 +94,26 @@ def reduce_controller(k, order: int) -> control.StateSpace:
 
 def discretize(k, dt: float, method: str = DISCRETISATION_METHOD) -> control.StateSpace:
     """``control.c2d(k, dt, method)``; Tustin by default."""
-    check(method in ("tustin", "zoh", "foh", "backward_diff", "euler"), "method", method,
-          "one of tustin, zoh, foh, backward_diff, euler")
+    check(
+        method in ("tustin", "zoh", "foh", "backward_diff", "euler"),
+        "method",
+        method,
+        "one of tustin, zoh, foh, backward_diff, euler",
+    )
     return control.c2d(control.ss(k), dt, method)
 
 
-def implementation_check(g, k_disc, dt: float, reference: dict, corner_plants=(),
-                         delay_samples: int = 1, tol: float = TOLERANCE, _zoh=None,
-                         skip_corners_if_failing: bool = False) -> dict:
+def implementation_check(
+    g,
+    k_disc,
+    dt: float,
+    reference: dict,
+    corner_plants=(),
+    delay_samples: int = 1,
+    tol: float = TOLERANCE,
+    _zoh=None,
+    skip_corners_if_failing: bool = False,
+) -> dict:
     """Sampled-data loop of plant ``g`` with ``k_disc`` (on e = r - y) against the continuous design.
 
     Parameters
@@ -105,8 +137,14 @@ def implementation_check(g, k_disc, dt: float, reference: dict, corner_plants=()
     zoh = _zoh or {}
     loops = sampled_loop(g, k_disc, dt, delay_samples, zoh.get(None))
     stable = is_stable(loops["T"])
-    out = {"rate_hz": 1.0 / dt, "delay_samples": delay_samples, "stable": stable,
-           "bandwidth_rad_s": math.nan, "overshoot_pct": math.nan, "hinf_norm_S": math.inf}
+    out = {
+        "rate_hz": 1.0 / dt,
+        "delay_samples": delay_samples,
+        "stable": stable,
+        "bandwidth_rad_s": math.nan,
+        "overshoot_pct": math.nan,
+        "hinf_norm_S": math.inf,
+    }
     if stable:
         out["bandwidth_rad_s"] = bandwidth(loops["T"], dt)
         bw_ok = abs(out["bandwidth_rad_s"] / reference["bandwidth_rad_s"] - 1.0) <= tol
@@ -117,12 +155,18 @@ def implementation_check(g, k_disc, dt: float, reference: dict, corner_plants=()
     out["overshoot_error_pct_points"] = out["overshoot_pct"] - reference["overshoot_pct"]
     s_ref = reference.get("hinf_norm_S")
     out["S_peak_error"] = out["hinf_norm_S"] / s_ref - 1.0 if s_ref else math.nan
-    nominal_ok = bool(stable and abs(out["bandwidth_error"]) <= tol
-                      and abs(out["overshoot_error_pct_points"]) <= 100.0 * tol  # NaN compares False
-                      and (not s_ref or out["S_peak_error"] <= tol))
+    nominal_ok = bool(
+        stable
+        and abs(out["bandwidth_error"]) <= tol
+        and abs(out["overshoot_error_pct_points"]) <= 100.0 * tol  # NaN compares False
+        and (not s_ref or out["S_peak_error"] <= tol)
+    )
     if nominal_ok or not skip_corners_if_failing:
-        unstable = [label for label, gc in corner_plants
-                    if not is_stable(sampled_loop(gc, k_disc, dt, delay_samples, zoh.get(label))["T"])]
+        unstable = [
+            label
+            for label, gc in corner_plants
+            if not is_stable(sampled_loop(gc, k_disc, dt, delay_samples, zoh.get(label))["T"])
+        ]
         out["corners_unstable"] = unstable
         out["corners_stable"] = not unstable
     else:  # already failing: the corners would not change the verdict
@@ -132,8 +176,16 @@ def implementation_check(g, k_disc, dt: float, reference: dict, corner_plants=()
     return out
 
 
-def implementation_table(g, k_cont, reference: dict, rates=CONTROL_RATES_HZ, orders=None,
-                         corner_plants=(), delay_samples: int = 1, method: str = DISCRETISATION_METHOD) -> dict:
+def implementation_table(
+    g,
+    k_cont,
+    reference: dict,
+    rates=CONTROL_RATES_HZ,
+    orders=None,
+    corner_plants=(),
+    delay_samples: int = 1,
+    method: str = DISCRETISATION_METHOD,
+) -> dict:
     """:func:`implementation_check` for every (order, rate); minimum order and rate that pass.
 
     Returns ``{"rows": [...], "min_order": r or None, "min_rate_hz": f or None,
@@ -150,26 +202,31 @@ def implementation_table(g, k_cont, reference: dict, rates=CONTROL_RATES_HZ, ord
         zoh[None] = control.c2d(control.ss(g), 1.0 / rate, "zoh")
         for r in orders:
             kd = discretize(reduced[r], 1.0 / rate, method)
-            row = implementation_check(g, kd, 1.0 / rate, reference, corner_plants, delay_samples, _zoh=zoh,
-                                       skip_corners_if_failing=True)
+            row = implementation_check(
+                g, kd, 1.0 / rate, reference, corner_plants, delay_samples, _zoh=zoh, skip_corners_if_failing=True
+            )
             row["order"] = r
             rows.append(row)
             if row["passes"] and min_order_at[rate] is None:
                 min_order_at[rate] = r
     passing = [row for row in rows if row["passes"]]
-    return {"rows": rows,
-            "min_order": min((row["order"] for row in passing), default=None),
-            "min_rate_hz": min((row["rate_hz"] for row in passing), default=None),
-            "min_order_at_rate": min_order_at}
+    return {
+        "rows": rows,
+        "min_order": min((row["order"] for row in passing), default=None),
+        "min_rate_hz": min((row["rate_hz"] for row in passing), default=None),
+        "min_order_at_rate": min_order_at,
+    }
 
 
 def violation(check: dict, tol: float = TOLERANCE) -> float:
     """How far a sampled-data check misses its tolerances (largest error / tolerance; inf if unstable)."""
     if not check.get("stable"):
         return math.inf
-    errs = [abs(check.get("bandwidth_error", math.nan)) / tol,
-            abs(check.get("overshoot_error_pct_points", math.nan)) / (100 * tol),
-            max(check.get("S_peak_error", 0.0), 0.0) / tol]
+    errs = [
+        abs(check.get("bandwidth_error", math.nan)) / tol,
+        abs(check.get("overshoot_error_pct_points", math.nan)) / (100 * tol),
+        max(check.get("S_peak_error", 0.0), 0.0) / tol,
+    ]
     errs = [e if math.isfinite(e) else math.inf for e in errs]
     return max(errs)
 
@@ -191,17 +248,22 @@ def impedance_sampled_passes(ref: dict, got: dict, tol: float = TOLERANCE) -> bo
     """
     if not got["stable"] or not ref["stable"]:
         return False
-    return (_rel(got["bandwidth_rad_s"], ref["bandwidth_rad_s"]) <= tol
-            and _rel(got["z_fit_rad_s"], ref["z_fit_rad_s"]) <= tol
-            and abs(got["overshoot_pct"] - ref["overshoot_pct"]) <= 100 * tol
-            and got["hinf_norm_S"] <= ref["hinf_norm_S"] * (1.0 + tol))
+    return (
+        _rel(got["bandwidth_rad_s"], ref["bandwidth_rad_s"]) <= tol
+        and _rel(got["z_fit_rad_s"], ref["z_fit_rad_s"]) <= tol
+        and abs(got["overshoot_pct"] - ref["overshoot_pct"]) <= 100 * tol
+        and got["hinf_norm_S"] <= ref["hinf_norm_S"] * (1.0 + tol)
+    )
 
 
 def impedance_violation(ref: dict, got: dict, tol: float = TOLERANCE) -> float:
     """How far a sampled impedance loop misses :func:`impedance_sampled_passes` (largest error / tolerance)."""
     if not got.get("stable") or not ref.get("stable"):
         return math.inf
-    errs = [_rel(got["bandwidth_rad_s"], ref["bandwidth_rad_s"]) / tol, _rel(got["z_fit_rad_s"], ref["z_fit_rad_s"]) / tol,
-            abs(got["overshoot_pct"] - ref["overshoot_pct"]) / (100 * tol),
-            max(got["hinf_norm_S"] / ref["hinf_norm_S"] - 1.0, 0.0) / tol]
+    errs = [
+        _rel(got["bandwidth_rad_s"], ref["bandwidth_rad_s"]) / tol,
+        _rel(got["z_fit_rad_s"], ref["z_fit_rad_s"]) / tol,
+        abs(got["overshoot_pct"] - ref["overshoot_pct"]) / (100 * tol),
+        max(got["hinf_norm_S"] / ref["hinf_norm_S"] - 1.0, 0.0) / tol,
+    ]
     return max(e if math.isfinite(e) else math.inf for e in errs)

@@ -22,8 +22,9 @@ from .weights import WEIGHT_SETS
 __all__ = ["force_law", "impedance_law"]
 
 
-def force_law(kind: str, weights: str | None = "paper", rate_hz: float = SCENARIO_RATE_HZ,
-              p: SEAParams = PAPER_SEA) -> ForceLaw:
+def force_law(
+    kind: str, weights: str | None = "paper", rate_hz: float = SCENARIO_RATE_HZ, p: SEAParams = PAPER_SEA
+) -> ForceLaw:
     """The force controller ``kind`` designed for the nominal SEA ``p`` at ``rate_hz``."""
     check(kind in KINDS, "controller", kind, "one of " + ", ".join(KINDS))
     check(rate_hz > 0, "rate", rate_hz, "a control rate > 0 Hz")
@@ -31,7 +32,6 @@ def force_law(kind: str, weights: str | None = "paper", rate_hz: float = SCENARI
         return ForceLaw("pid", None, float(rate_hz), pid_runtime_ss(PAPER_PID, 1.0 / rate_hz))
     check(weights in WEIGHT_SETS, "weights", weights, "one of " + ", ".join(WEIGHT_SETS))
     return _hinf(weights, float(rate_hz), p)
-
 
 
 @lru_cache(maxsize=16)
@@ -42,14 +42,13 @@ def _hinf(weights: str, rate_hz: float, p: SEAParams) -> ForceLaw:
     return ForceLaw("hinf", weights, rate_hz, ss)
 
 
-
-def impedance_law(kind: str, weights: str = "paper", rate_hz: float = SCENARIO_RATE_HZ,
-                  p: SEAParams = PAPER_SEA) -> ImpedanceLaw:
+def impedance_law(
+    kind: str, weights: str = "paper", rate_hz: float = SCENARIO_RATE_HZ, p: SEAParams = PAPER_SEA
+) -> ImpedanceLaw:
     """The impedance controller ``kind`` for the free-load SEA ``p`` at ``rate_hz``."""
     check(kind in KINDS, "controller", kind, "one of " + ", ".join(KINDS))
     check(weights in WEIGHT_SETS, "weights", weights, "one of " + ", ".join(WEIGHT_SETS))
     return _impedance(kind, weights, float(rate_hz), p)
-
 
 
 @lru_cache(maxsize=16)

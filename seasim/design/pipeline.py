@@ -19,17 +19,29 @@ from .blas import single_threaded
 from .controller import ControllerDesign, _force_runtime
 from .evaluation import force_report, impedance_report
 from .impedance import (
-    IMPEDANCE_SPECS, ImpedanceSpec, impedance_analysis, impedance_augmented_plant, impedance_controller)
+    IMPEDANCE_SPECS,
+    ImpedanceSpec,
+    impedance_analysis,
+    impedance_augmented_plant,
+    impedance_controller,
+)
 from .implement import (
-    DISCRETISATION_METHOD, PHYSICS_RATE_HZ, check_rate, discretize, impedance_sampled_passes, impedance_violation,
-    implementation_check, reduce_controller, violation)
+    DISCRETISATION_METHOD,
+    PHYSICS_RATE_HZ,
+    check_rate,
+    discretize,
+    impedance_sampled_passes,
+    impedance_violation,
+    implementation_check,
+    reduce_controller,
+    violation,
+)
 from .plant import augw_plant, force_tf, paper_augmented_plant
 from .robust.design import design_robust_force, design_robust_impedance
 from .synthesis import InfeasibleDesign, synthesize
 from .weights import weight_set
 
-__all__ = ["DESIGN_RATE_HZ", "MAX_GAMMA", "design_force", "design_impedance", "design",
-           "force_controller_from_plant"]
+__all__ = ["DESIGN_RATE_HZ", "MAX_GAMMA", "design_force", "design_impedance", "design", "force_controller_from_plant"]
 
 DESIGN_RATE_HZ = PHYSICS_RATE_HZ
 """Default control rate of a design (``seasim design``), Hz: the physics rate; the lowest rate each
@@ -62,9 +74,17 @@ def _check_gamma(res, weights, max_gamma):
 
 
 @single_threaded
-def design_force(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DESIGN_RATE_HZ, order=None,
-                 plant: str = "paper", method: str = "auto", max_gamma: float = MAX_GAMMA,
-                 delay_samples: int = 1, analyse: bool = True) -> ControllerDesign:
+def design_force(
+    params: SEAParams = PAPER_SEA,
+    weights="paper",
+    rate_hz=DESIGN_RATE_HZ,
+    order=None,
+    plant: str = "paper",
+    method: str = "auto",
+    max_gamma: float = MAX_GAMMA,
+    delay_samples: int = 1,
+    analyse: bool = True,
+) -> ControllerDesign:
     """Design the H-infinity force controller.
 
     Parameters
@@ -91,7 +111,7 @@ def design_force(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DESIGN_
     """
     p = params.validate()
     w = weight_set(weights, "force")
-    if w.name == "robust":                      # multi-model fixed-structure law (docs/robust.md)
+    if w.name == "robust":  # multi-model fixed-structure law (docs/robust.md)
         check(order is None, "order", order, "no order for the robust set (a fixed-structure law)")
         return design_robust_force(p, w, rate_hz, analyse=analyse)
     rate = check_rate(rate_hz)
@@ -102,8 +122,11 @@ def design_force(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DESIGN_
     if order is None:
         lf = loop_functions(g, k)
         bw = bandwidth(lf["T"])
-        ref = {"bandwidth_rad_s": bw, "overshoot_pct": lti_step_metrics(lf["T"], bw=bw)["overshoot_pct"],
-               "hinf_norm_S": hinf_norm(lf["S"])}
+        ref = {
+            "bandwidth_rad_s": bw,
+            "overshoot_pct": lti_step_metrics(lf["T"], bw=bw)["overshoot_pct"],
+            "hinf_norm_S": hinf_norm(lf["S"]),
+        }
         chosen, passed = None, False
         for r in range(1, k.nstates + 1):
             kd = discretize(reduce_controller(k, r), dt)
@@ -111,18 +134,36 @@ def design_force(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DESIGN_
                 chosen, passed = r, True
                 break
         if chosen is None:
-            checks = {r: implementation_check(g, discretize(reduce_controller(k, r), dt), dt, ref, (), delay_samples)
-                      for r in range(1, k.nstates + 1)}
+            checks = {
+                r: implementation_check(g, discretize(reduce_controller(k, r), dt), dt, ref, (), delay_samples)
+                for r in range(1, k.nstates + 1)
+            }
             chosen = _least_violating({r: violation(c) for r, c in checks.items()})
     else:
         chosen, passed = order, None
     k_red = reduce_controller(k, chosen)
     k_d = discretize(k_red, dt)
-    d = ControllerDesign(kind="force", params=p, weights=w, rate_hz=rate, gamma=res.gamma, k_full=k,
-                         k_reduced=k_red, k_discrete=k_d, runtime=_force_runtime(k_d), spec=None,
-                         synthesis={"plant": plant, "method": res.method, "iterations": res.iterations,
-                                    "discretisation": DISCRETISATION_METHOD, "reduction": "balred matchdc",
-                                    "order_passes_sampled_check": passed, "delay_samples": delay_samples})
+    d = ControllerDesign(
+        kind="force",
+        params=p,
+        weights=w,
+        rate_hz=rate,
+        gamma=res.gamma,
+        k_full=k,
+        k_reduced=k_red,
+        k_discrete=k_d,
+        runtime=_force_runtime(k_d),
+        spec=None,
+        synthesis={
+            "plant": plant,
+            "method": res.method,
+            "iterations": res.iterations,
+            "discretisation": DISCRETISATION_METHOD,
+            "reduction": "balred matchdc",
+            "order_passes_sampled_check": passed,
+            "delay_samples": delay_samples,
+        },
+    )
     if analyse:
         d = _with_report(d, force_report(d))
     return d
@@ -139,9 +180,17 @@ def _with_report(d: ControllerDesign, report: dict) -> ControllerDesign:
 
 
 @single_threaded
-def design_impedance(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DESIGN_RATE_HZ, order=None,
-                     spec: ImpedanceSpec | str | None = None, method: str = "auto",
-                     max_gamma: float = MAX_GAMMA, delay_samples: int = 1, analyse: bool = True) -> ControllerDesign:
+def design_impedance(
+    params: SEAParams = PAPER_SEA,
+    weights="paper",
+    rate_hz=DESIGN_RATE_HZ,
+    order=None,
+    spec: ImpedanceSpec | str | None = None,
+    method: str = "auto",
+    max_gamma: float = MAX_GAMMA,
+    delay_samples: int = 1,
+    analyse: bool = True,
+) -> ControllerDesign:
     """Design the H-infinity impedance controller (Figure 6) for the free-load SEA.
 
     ``weights`` names both the weight set and, unless ``spec`` is given, the impedance spec
@@ -150,7 +199,7 @@ def design_impedance(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DES
     """
     p = params.validate()
     w = weight_set(weights, "impedance")
-    if w.name == "robust":                      # multi-model cascade (docs/robust.md)
+    if w.name == "robust":  # multi-model cascade (docs/robust.md)
         check(order is None, "order", order, "no order for the robust set (a fixed-structure law)")
         return design_robust_impedance(p, w, rate_hz, analyse=analyse)
     if spec is None:
@@ -169,8 +218,16 @@ def design_impedance(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DES
         chosen, passed, got_all = None, False, {}
         for r in range(1, k.nstates + 1):
             kd = discretize(reduce_controller(k, r), dt)
-            got = impedance_analysis(p, impedance_controller(kd, spec, dt), spec, None, dt, delay_samples,
-                                     robustness=False, with_margins=False)
+            got = impedance_analysis(
+                p,
+                impedance_controller(kd, spec, dt),
+                spec,
+                None,
+                dt,
+                delay_samples,
+                robustness=False,
+                with_margins=False,
+            )
             got_all[r] = got
             if impedance_sampled_passes(ref, got):
                 chosen, passed = r, True
@@ -181,12 +238,27 @@ def design_impedance(params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DES
         chosen, passed = order, None
     k_red = reduce_controller(k, chosen)
     k_d = discretize(k_red, dt)
-    d = ControllerDesign(kind="impedance", params=p, weights=w, rate_hz=rate, gamma=res.gamma, k_full=k,
-                         k_reduced=k_red, k_discrete=k_d, runtime=impedance_controller(k_d, spec, dt), spec=spec,
-                         synthesis={"plant": "impedance (Figure 6, free load)", "method": res.method,
-                                    "iterations": res.iterations, "discretisation": DISCRETISATION_METHOD,
-                                    "reduction": "balred matchdc", "order_passes_sampled_check": passed,
-                                    "delay_samples": delay_samples})
+    d = ControllerDesign(
+        kind="impedance",
+        params=p,
+        weights=w,
+        rate_hz=rate,
+        gamma=res.gamma,
+        k_full=k,
+        k_reduced=k_red,
+        k_discrete=k_d,
+        runtime=impedance_controller(k_d, spec, dt),
+        spec=spec,
+        synthesis={
+            "plant": "impedance (Figure 6, free load)",
+            "method": res.method,
+            "iterations": res.iterations,
+            "discretisation": DISCRETISATION_METHOD,
+            "reduction": "balred matchdc",
+            "order_passes_sampled_check": passed,
+            "delay_samples": delay_samples,
+        },
+    )
     if analyse:
         d = _with_report(d, impedance_report(d))
     return d

@@ -75,8 +75,9 @@ def sea_state_space(p: SEAParams = PAPER_SEA) -> control.StateSpace:
     p.validate()
     a = np.array([[0.0, 1.0], [-p.k_s / p.m_m, -p.b_m / p.m_m]])
     b = np.array([[0.0], [p.k_s / p.m_m]])
-    return control.ss(a, np.hstack([b, b]), [[1.0, 0.0]], [[0.0, 0.0]],
-                      inputs=["u", "w"], outputs=["F_l"], states=["F_l", "dF_l"])
+    return control.ss(
+        a, np.hstack([b, b]), [[1.0, 0.0]], [[0.0, 0.0]], inputs=["u", "w"], outputs=["F_l"], states=["F_l", "dF_l"]
+    )
 
 
 def paper_augmented_plant(p: SEAParams, weights: Weights) -> control.StateSpace:
@@ -119,9 +120,14 @@ def paper_augmented_plant(p: SEAParams, weights: Weights) -> control.StateSpace:
     d12 = np.array([[0.0], [wu.D[0, 0]]])
     d21 = np.array([[0.0, 1.0]])
     d22 = np.zeros((1, 1))
-    return control.ss(a, np.hstack([b1, b2]), np.vstack([c1, c2]),
-                      np.block([[d11, d12], [d21, d22]]),
-                      inputs=["w1", "w2", "u"], outputs=["z1", "z2", "y"])
+    return control.ss(
+        a,
+        np.hstack([b1, b2]),
+        np.vstack([c1, c2]),
+        np.block([[d11, d12], [d21, d22]]),
+        inputs=["w1", "w2", "u"],
+        outputs=["z1", "z2", "y"],
+    )
 
 
 def augw_plant(p: SEAParams, weights: Weights) -> control.StateSpace:

@@ -41,7 +41,7 @@ def figure5(weights: Weights, path: os.PathLike, title: str = "") -> Path:
     ax.set_ylabel("magnitude [dB]")
     ax.set_title(title or f"Figure 5: weighting functions ({weights.name})")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))          # off the data
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))  # off the data
     return _save(fig, path)
 
 

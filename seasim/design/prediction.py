@@ -29,8 +29,9 @@ def _sum(dt: float):
     return control.summing_junction(inputs=["F_m", "w"], output="u_tot", dt=dt, name="sum")
 
 
-def sampled_force_loop(p: SEAParams, controller: control.StateSpace, delay_samples: int = 1,
-                       plant: control.StateSpace | None = None) -> control.StateSpace:
+def sampled_force_loop(
+    p: SEAParams, controller: control.StateSpace, delay_samples: int = 1, plant: control.StateSpace | None = None
+) -> control.StateSpace:
     """Discrete closed loop from ``(F_ref, w)`` to ``(F_l, F_m)`` at the controller's sample time.
 
     Parameters
@@ -46,10 +47,24 @@ def sampled_force_loop(p: SEAParams, controller: control.StateSpace, delay_sampl
     plant = plant if plant is not None else control.ss(force_tf(p))  # eq. 5, input F_m + w, output F_l
     Gd = control.c2d(plant, dt, "zoh")
     G = control.ss(Gd.A, Gd.B, Gd.C, Gd.D, dt, inputs=["u_tot"], outputs=["F_l"], name="plant")
-    K = control.ss(controller.A, controller.B, controller.C, controller.D, dt,
-                   inputs=["F_ref", "F_l"], outputs=["u"], name="controller")
-    return control.interconnect([G, K, _delay(dt, delay_samples), _sum(dt)], inplist=["F_ref", "w"],
-                                outlist=["F_l", "F_m"], inputs=["F_ref", "w"], outputs=["F_l", "F_m"], dt=dt)
+    K = control.ss(
+        controller.A,
+        controller.B,
+        controller.C,
+        controller.D,
+        dt,
+        inputs=["F_ref", "F_l"],
+        outputs=["u"],
+        name="controller",
+    )
+    return control.interconnect(
+        [G, K, _delay(dt, delay_samples), _sum(dt)],
+        inplist=["F_ref", "w"],
+        outlist=["F_l", "F_m"],
+        inputs=["F_ref", "w"],
+        outputs=["F_l", "F_m"],
+        dt=dt,
+    )
 
 
 def predict(loop: control.StateSpace, ref: np.ndarray, w: np.ndarray | None = None) -> dict:

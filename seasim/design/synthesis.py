@@ -34,8 +34,11 @@ class InfeasibleDesign(SeasimError):
         self.gamma = gamma
         self.limit = limit
         best = f"{gamma:.6g}" if math.isfinite(gamma) else "none (no stabilising controller)"
-        super().__init__(field, value, f"weights that admit gamma <= {limit:g} "
-                         f"(||T_zw||inf <= gamma); the best gamma found is {best}")
+        super().__init__(
+            field,
+            value,
+            f"weights that admit gamma <= {limit:g} (||T_zw||inf <= gamma); the best gamma found is {best}",
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,8 +58,7 @@ class HinfResult:
     """Fixed-gamma syntheses tried by the bisection (0 for hinfsyn)."""
 
 
-def closed_loop(plant: control.StateSpace, k: control.StateSpace, nmeas: int = 1,
-                ncon: int = 1) -> control.StateSpace:
+def closed_loop(plant: control.StateSpace, k: control.StateSpace, nmeas: int = 1, ncon: int = 1) -> control.StateSpace:
     """The closed loop T_zw = lft(P, K) with ``u = K y`` (python-control's ``StateSpace.lft``)."""
     return plant.lft(k, ncon, nmeas)
 
@@ -69,8 +71,7 @@ def _norm(sys: control.StateSpace) -> float:
     return float(control.norm(sys, "inf")) if _stable(sys) else math.inf
 
 
-def fixed_gamma(plant: control.StateSpace, gamma: float, nmeas: int = 1,
-                ncon: int = 1) -> control.StateSpace | None:
+def fixed_gamma(plant: control.StateSpace, gamma: float, nmeas: int = 1, ncon: int = 1) -> control.StateSpace | None:
     """The central controller of slycot ``sb10fd`` for ``gamma``; None if gamma is not admissible."""
     from slycot import sb10fd
     from slycot.exceptions import SlycotError
@@ -89,8 +90,15 @@ def fixed_gamma(plant: control.StateSpace, gamma: float, nmeas: int = 1,
     return k
 
 
-def bisect_gamma(plant: control.StateSpace, nmeas: int = 1, ncon: int = 1, *, rtol: float = 1e-3,
-                 gamma_max: float = 1e6, start: float = 1.0) -> HinfResult:
+def bisect_gamma(
+    plant: control.StateSpace,
+    nmeas: int = 1,
+    ncon: int = 1,
+    *,
+    rtol: float = 1e-3,
+    gamma_max: float = 1e6,
+    start: float = 1.0,
+) -> HinfResult:
     """Bisect (geometrically) the smallest admissible gamma of :func:`fixed_gamma`.
 
     Raises :class:`InfeasibleDesign` if no gamma up to ``gamma_max`` is admissible.
@@ -131,8 +139,9 @@ def bisect_gamma(plant: control.StateSpace, nmeas: int = 1, ncon: int = 1, *, rt
 
 
 @single_threaded
-def synthesize(plant: control.StateSpace, nmeas: int = 1, ncon: int = 1, *, method: str = "auto",
-               rtol: float = 1e-3) -> HinfResult:
+def synthesize(
+    plant: control.StateSpace, nmeas: int = 1, ncon: int = 1, *, method: str = "auto", rtol: float = 1e-3
+) -> HinfResult:
     """H-infinity controller for ``plant`` (inputs ``[w, u]``, outputs ``[z, y]``).
 
     Parameters

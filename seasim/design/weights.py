@@ -27,8 +27,17 @@ import control
 
 from ..errors import check
 
-__all__ = ["Weights", "PAPER_WEIGHTS", "TUNED_WEIGHTS", "ROBUST_WEIGHTS", "ROBUST_IMPEDANCE_WEIGHTS", "WEIGHT_SETS",
-           "TUNED_IMPEDANCE_WEIGHTS", "IMPEDANCE_WEIGHT_SETS", "weight_set"]
+__all__ = [
+    "Weights",
+    "PAPER_WEIGHTS",
+    "TUNED_WEIGHTS",
+    "ROBUST_WEIGHTS",
+    "ROBUST_IMPEDANCE_WEIGHTS",
+    "WEIGHT_SETS",
+    "TUNED_IMPEDANCE_WEIGHTS",
+    "IMPEDANCE_WEIGHT_SETS",
+    "weight_set",
+]
 
 
 @dataclass(frozen=True)
@@ -98,8 +107,12 @@ class Weights:
             if f.name == "name":
                 continue
             value = getattr(self, f.name)
-            check(isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value),
-                  f"Weights.{f.name}", value, "a finite number")
+            check(
+                isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value),
+                f"Weights.{f.name}",
+                value,
+                "a finite number",
+            )
         check(isinstance(self.name, str) and self.name != "", "Weights.name", self.name, "a non-empty string")
         check(self.wb > 0, "Weights.wb", self.wb, "a frequency > 0 rad/s")
         check(self.wbc > 0, "Weights.wbc", self.wbc, "a frequency > 0 rad/s")
@@ -131,8 +144,7 @@ class Weights:
 PAPER_WEIGHTS = Weights(name="paper").validate()
 """Table 1 of the paper, literally (M_s = M_u = 50 dB, w_b = 600, eps = 0.0015, w_bc = 1e5, eps_1 = 0.01)."""
 
-TUNED_WEIGHTS = Weights(ms_db=6.0, wb=300.0, eps=1e-4, mu_db=50.0, wbc=1e4, eps1=0.01, w_d=6.0,
-                        name="tuned").validate()
+TUNED_WEIGHTS = Weights(ms_db=6.0, wb=300.0, eps=1e-4, mu_db=50.0, wbc=1e4, eps1=0.01, w_d=6.0, name="tuned").validate()
 """seasim's force-control weights, NOT the paper's (reasoning and numbers in ``docs/design.md``).
 
 - ``M_s = 6 dB``: |S| may peak at 2 (Table 1's 50 dB lets |S| reach 316 above w_b, and puts
@@ -144,8 +156,9 @@ TUNED_WEIGHTS = Weights(ms_db=6.0, wb=300.0, eps=1e-4, mu_db=50.0, wbc=1e4, eps1
   slow plant pole (6.3 rad/s), which is what makes it reject input disturbances better than the PID.
 """
 
-TUNED_IMPEDANCE_WEIGHTS = Weights(ms_db=6.0, wb=30.0, eps=1e-4, mu_db=60.0, wbc=1e4, eps1=0.01, w_d=1.0,
-                                  name="tuned").validate()
+TUNED_IMPEDANCE_WEIGHTS = Weights(
+    ms_db=6.0, wb=30.0, eps=1e-4, mu_db=60.0, wbc=1e4, eps1=0.01, w_d=1.0, name="tuned"
+).validate()
 """seasim's impedance-control weights (position error in mm, force in N), NOT the paper's.
 
 Rendering K_v = 60 N/mm through a 78.9 N/mm spring needs a position loop of several hundred N/mm

@@ -12,6 +12,21 @@ from .motors import EPOS_70_10, MOTORS, PAPER_DRIVE, MotorSpec, drive_for
 from .params_file import dumps_sea_file, load_sea_file, write_sea_file
 from .presets import DRIVE_PRESETS, GAIT_DRIVE, drive_for_sea, resolve_sea
 
-__all__ = ["MODES", "TERMINALS", "DriveParams", "ThermalParams", "EPOS_70_10", "MOTORS", "PAPER_DRIVE",
-           "MotorSpec", "drive_for", "dumps_sea_file", "load_sea_file", "write_sea_file", "DRIVE_PRESETS",
-           "GAIT_DRIVE", "drive_for_sea", "resolve_sea"]
+__all__ = [
+    "MODES",
+    "TERMINALS",
+    "DriveParams",
+    "ThermalParams",
+    "EPOS_70_10",
+    "MOTORS",
+    "PAPER_DRIVE",
+    "MotorSpec",
+    "drive_for",
+    "dumps_sea_file",
+    "load_sea_file",
+    "write_sea_file",
+    "DRIVE_PRESETS",
+    "GAIT_DRIVE",
+    "drive_for_sea",
+    "resolve_sea",
+]

@@ -73,13 +73,20 @@ class ThermalParams:
         """Check every field; raise :class:`~seasim.errors.SeasimError` naming the first bad one."""
         for f in dataclasses.fields(self):
             v = getattr(self, f.name)
-            check(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v),
-                  f"drive.thermal.{f.name}", v, "a finite number")
-        for name in ("r_th_winding_housing_K_per_W", "r_th_housing_ambient_K_per_W", "tau_winding_s",
-                     "tau_housing_s"):
+            check(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v),
+                f"drive.thermal.{f.name}",
+                v,
+                "a finite number",
+            )
+        for name in ("r_th_winding_housing_K_per_W", "r_th_housing_ambient_K_per_W", "tau_winding_s", "tau_housing_s"):
             check(getattr(self, name) > 0, f"drive.thermal.{name}", getattr(self, name), "a number > 0")
-        check(self.winding_temp_max_C > self.ambient_temp_C, "drive.thermal.winding_temp_max_C",
-              self.winding_temp_max_C, f"a temperature above the ambient {self.ambient_temp_C} deg C")
+        check(
+            self.winding_temp_max_C > self.ambient_temp_C,
+            "drive.thermal.winding_temp_max_C",
+            self.winding_temp_max_C,
+            f"a temperature above the ambient {self.ambient_temp_C} deg C",
+        )
         return self
 
     @property
@@ -166,7 +173,7 @@ class DriveParams:
     @property
     def b_mechanical(self) -> float:
         """Viscous friction at the nut b_v / c**2, N s/m."""
-        return self.viscous_friction_Nms_per_rad / self.screw_ratio ** 2
+        return self.viscous_friction_Nms_per_rad / self.screw_ratio**2
 
     @property
     def coulomb_force_N(self) -> float:
@@ -196,15 +203,16 @@ class DriveParams:
     @property
     def reflected_mass_kg(self) -> float:
         """Rotor and screw inertia seen at the nut (J_rotor + J_screw) / c**2, kg (without the nut)."""
-        return (self.rotor_inertia_kgm2 + self.screw_inertia_kgm2) / self.screw_ratio ** 2
+        return (self.rotor_inertia_kgm2 + self.screw_inertia_kgm2) / self.screw_ratio**2
 
     @property
     def thermal_current_A(self) -> float:
         """Continuous motor current that holds the winding at its limit (hot resistance), A."""
         th = self.thermal
         r_hot = self.resistance_ohm * (1.0 + COPPER_ALPHA_PER_K * (th.winding_temp_max_C - 25.0))
-        return math.sqrt(th.allowed_rise_K / ((th.r_th_winding_housing_K_per_W + th.r_th_housing_ambient_K_per_W)
-                                              * r_hot))
+        return math.sqrt(
+            th.allowed_rise_K / ((th.r_th_winding_housing_K_per_W + th.r_th_housing_ambient_K_per_W) * r_hot)
+        )
 
     @property
     def continuous_limit_A(self) -> float:
@@ -240,16 +248,34 @@ class DriveParams:
                 check(isinstance(self.winding_lag, bool), "drive.winding_lag", self.winding_lag, "true or false")
                 continue
             v = getattr(self, f.name)
-            check(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v),
-                  f"drive.{f.name}", v, "a finite number")
-            allowed_zero = f.name in ("current_loop_hz", "viscous_friction_Nms_per_rad", "coulomb_friction_Nm",
-                                      "screw_inertia_kgm2", "inductance_H", "motor_nominal_current_A",
-                                      "motor_max_speed_rpm")
-            check(v >= 0 if allowed_zero else v > 0, f"drive.{f.name}", v,
-                  "a number >= 0" if allowed_zero else "a number > 0")
+            check(
+                isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v),
+                f"drive.{f.name}",
+                v,
+                "a finite number",
+            )
+            allowed_zero = f.name in (
+                "current_loop_hz",
+                "viscous_friction_Nms_per_rad",
+                "coulomb_friction_Nm",
+                "screw_inertia_kgm2",
+                "inductance_H",
+                "motor_nominal_current_A",
+                "motor_max_speed_rpm",
+            )
+            check(
+                v >= 0 if allowed_zero else v > 0,
+                f"drive.{f.name}",
+                v,
+                "a number >= 0" if allowed_zero else "a number > 0",
+            )
         check(self.screw_efficiency <= 1.0, "drive.screw_efficiency", self.screw_efficiency, "a fraction in (0, 1]")
-        check(self.continuous_current_A <= self.peak_current_A, "drive.continuous_current_A",
-              self.continuous_current_A, f"at most the peak current {self.peak_current_A} A")
+        check(
+            self.continuous_current_A <= self.peak_current_A,
+            "drive.continuous_current_A",
+            self.continuous_current_A,
+            f"at most the peak current {self.peak_current_A} A",
+        )
         check(self.lead_m < 0.1, "drive.lead_m", self.lead_m, "a ball-screw lead below 0.1 m/rev")
         check(isinstance(self.thermal, ThermalParams), "drive.thermal", self.thermal, "a ThermalParams")
         self.thermal.validate()
@@ -266,8 +292,13 @@ class DriveParams:
         ``F_max`` = :attr:`command_limit_N` (the rest of ``base``: spring, travel, masses, kept).
         """
         nut = base.nut_mass if nut_mass is None else nut_mass
-        return base.replace(lead_m=self.lead_m, m_m=self.reflected_mass_kg + nut, b_m=self.plant_damping,
-                            f_max=self.command_limit_N, nut_mass=nut)
+        return base.replace(
+            lead_m=self.lead_m,
+            m_m=self.reflected_mass_kg + nut,
+            b_m=self.plant_damping,
+            f_max=self.command_limit_N,
+            nut_mass=nut,
+        )
 
     def consistency(self, sea: SEAParams) -> dict:
         """Relative difference of :meth:`sea_params` from ``sea`` per field (``m_m``, ``b_m``, ``f_max``, ``v_max``)."""

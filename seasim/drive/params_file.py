@@ -58,8 +58,12 @@ def _sea(base: SEAParams, table, where: str) -> SEAParams:
     known = {f.name for f in dataclasses.fields(SEAParams)}
     for key, val in table.items():
         check(key in known, f"{where}.{key}", val, "a SEAParams field: " + ", ".join(sorted(known)))
-        check(isinstance(val, (int, float)) and not isinstance(val, bool), f"{where}.{key}", val,
-              "a number (SI units, see examples/sea/paper.toml)")
+        check(
+            isinstance(val, (int, float)) and not isinstance(val, bool),
+            f"{where}.{key}",
+            val,
+            "a number (SI units, see examples/sea/paper.toml)",
+        )
     try:
         return base.replace(**{k: float(v) for k, v in table.items()}).validate()
     except SeasimError as exc:
@@ -70,8 +74,9 @@ def _parse(path, option: str):
     data = _toml(path, option)
     name = Path(path).name
     for key in data:
-        check(key in TABLES, f"{name}: [{key}]", key, "the tables [sea], [drive] (with [drive.thermal]) and "
-                                                       "[joint.NAME]")
+        check(
+            key in TABLES, f"{name}: [{key}]", key, "the tables [sea], [drive] (with [drive.thermal]) and [joint.NAME]"
+        )
     sea = _sea(PAPER_SEA, data.get("sea", {}), f"{name}: sea")
     table = data.get("drive", {})
     check(isinstance(table, dict), f"{name}: [drive]", table, "a table of DriveParams fields")
@@ -81,8 +86,12 @@ def _parse(path, option: str):
         raise SeasimError(f"{name}: {exc.field}", exc.value, exc.allowed) from None
     except TypeError as exc:
         raise SeasimError(f"{name}: [drive]", "fields", str(exc)) from None
-    check(abs(drive.lead_m - sea.lead_m) < 1e-12, f"{name}: drive.lead_m", drive.lead_m,
-          f"the SEA's lead_m = {sea.lead_m} m")
+    check(
+        abs(drive.lead_m - sea.lead_m) < 1e-12,
+        f"{name}: drive.lead_m",
+        drive.lead_m,
+        f"the SEA's lead_m = {sea.lead_m} m",
+    )
     joints = data.get("joint", {})
     check(isinstance(joints, dict), f"{name}: joint", joints, "tables [joint.NAME]")
     return sea, drive, joints

@@ -32,8 +32,12 @@ def resolve_sea(text: str, sea_params=None) -> tuple:
         return str(sea_params), sea, drive
     if text in SEA_PRESETS:
         return text, SEA_PRESETS[text], DRIVE_PRESETS[text]
-    check(str(text).endswith(".toml"), "--sea", text,
-          "one of " + ", ".join(SEA_PRESETS) + " or an SEA parameter file (.toml)")
+    check(
+        str(text).endswith(".toml"),
+        "--sea",
+        text,
+        "one of " + ", ".join(SEA_PRESETS) + " or an SEA parameter file (.toml)",
+    )
     sea, drive = load_sea_file(text, "--sea")
     return str(text), sea, drive
 

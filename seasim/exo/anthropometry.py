@@ -67,10 +67,18 @@ class Anthropometry:
     """Body height H, m (default adult: 1.75 m)."""
 
     def validate(self) -> "Anthropometry":
-        check(isinstance(self.mass, (int, float)) and 30.0 <= self.mass <= 200.0,
-              "Anthropometry.mass", self.mass, "a body mass in [30, 200] kg")
-        check(isinstance(self.height, (int, float)) and 1.2 <= self.height <= 2.2,
-              "Anthropometry.height", self.height, "a body height in [1.2, 2.2] m")
+        check(
+            isinstance(self.mass, (int, float)) and 30.0 <= self.mass <= 200.0,
+            "Anthropometry.mass",
+            self.mass,
+            "a body mass in [30, 200] kg",
+        )
+        check(
+            isinstance(self.height, (int, float)) and 1.2 <= self.height <= 2.2,
+            "Anthropometry.height",
+            self.height,
+            "a body height in [1.2, 2.2] m",
+        )
         return self
 
     def segment(self, name: str) -> Segment:

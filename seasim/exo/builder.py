@@ -24,15 +24,33 @@ from .anthropometry import Anthropometry
 from .mjcf import comment, num, sub, to_string, vec
 from .moment_arm import MomentArm
 from .mount import moment_arms
-from .person_tree import (CUFFS, HUMAN_SEGMENTS, check_layout, cuff_body, human_tree, person_actuators,
-                          person_defaults, person_equalities, person_sensors)
+from .person_tree import (
+    CUFFS,
+    HUMAN_SEGMENTS,
+    check_layout,
+    cuff_body,
+    human_tree,
+    person_actuators,
+    person_defaults,
+    person_equalities,
+    person_sensors,
+)
 from .scene import compile_model, pose_qpos, scene_xml
 from .sea_chain import sea_actuators, sea_body, sea_equalities, sea_sensors, sea_tendons
 from .tree import BASES, kinematic_tree
 from .urdf import Kinematics
 
-__all__ = ["ExoOptions", "CuffParams", "ExoModel", "build", "scene_xml", "compile_model", "pose_qpos",
-           "HUMAN_SEGMENTS", "CUFFS"]
+__all__ = [
+    "ExoOptions",
+    "CuffParams",
+    "ExoModel",
+    "build",
+    "scene_xml",
+    "compile_model",
+    "pose_qpos",
+    "HUMAN_SEGMENTS",
+    "CUFFS",
+]
 
 
 @dataclass(frozen=True)
@@ -58,10 +76,18 @@ class CuffParams:
             check(isinstance(v, (int, float)) and math.isfinite(v) and v > 0, f"CuffParams.{f}", v, "a number > 0")
         for f in ("rot_stiffness", "rot_damping"):
             v = getattr(self, f)
-            check(isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 1e4, f"CuffParams.{f}", v,
-                  "a number in [0, 1e4]")
-        check(self.rot_stiffness > 0 or self.rot_damping == 0, "CuffParams.rot_damping", self.rot_damping,
-              "0 when rot_stiffness is 0 (a pinned cuff has no rotational spring)")
+            check(
+                isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 1e4,
+                f"CuffParams.{f}",
+                v,
+                "a number in [0, 1e4]",
+            )
+        check(
+            self.rot_stiffness > 0 or self.rot_damping == 0,
+            "CuffParams.rot_damping",
+            self.rot_damping,
+            "0 when rot_stiffness is 0 (a pinned cuff has no rotational spring)",
+        )
         return self
 
     @property
@@ -101,18 +127,31 @@ class ExoOptions:
 
     def validate(self) -> "ExoOptions":
         check(self.integrator in INTEGRATORS, "integrator", self.integrator, "one of " + ", ".join(INTEGRATORS))
-        check(isinstance(self.timestep, float) and 1e-6 <= self.timestep <= 1e-3, "timestep", self.timestep,
-              "a number of seconds in [1e-6, 1e-3]")
-        check(isinstance(self.base_height, (int, float)) and -3.0 <= self.base_height <= 3.0, "base_height",
-              self.base_height, "metres in [-3, 3]")
+        check(
+            isinstance(self.timestep, float) and 1e-6 <= self.timestep <= 1e-3,
+            "timestep",
+            self.timestep,
+            "a number of seconds in [1e-6, 1e-3]",
+        )
+        check(
+            isinstance(self.base_height, (int, float)) and -3.0 <= self.base_height <= 3.0,
+            "base_height",
+            self.base_height,
+            "metres in [-3, 3]",
+        )
         check(self.base in BASES, "base", self.base, "one of " + ", ".join(BASES))
         if self.person is not None:
             self.person.validate()
         self.cuff.validate()
         km = self.knee_misalignment
-        check(isinstance(km, tuple) and len(km) == 2 and all(isinstance(v, (int, float)) and math.isfinite(v)
-                                                            and abs(v) <= 0.05 for v in km),
-              "knee_misalignment", km, "two offsets (x, z) in metres, each within +-0.05")
+        check(
+            isinstance(km, tuple)
+            and len(km) == 2
+            and all(isinstance(v, (int, float)) and math.isfinite(v) and abs(v) <= 0.05 for v in km),
+            "knee_misalignment",
+            km,
+            "two offsets (x, z) in metres, each within +-0.05",
+        )
         return self
 
 
@@ -152,11 +191,27 @@ def _exo_defaults(default, options, screw_ratio: float) -> None:
     ts = options.timestep
     exo = sub(default, "default", {"class": "exo"})
     sub(exo, "joint", type="hinge", damping=num(options.joint_damping))
-    sub(sub(exo, "default", {"class": "visual"}), "geom", contype="0", conaffinity="0", group="2",
-        rgba="0.6 0.62 0.66 1", mass="0")
+    sub(
+        sub(exo, "default", {"class": "visual"}),
+        "geom",
+        contype="0",
+        conaffinity="0",
+        group="2",
+        rgba="0.6 0.62 0.66 1",
+        mass="0",
+    )
     comment(exo, "Soles touch only the floor (contype 2 / conaffinity 1 vs the floor's 1 / 2).")
-    sub(sub(exo, "default", {"class": "sole"}), "geom", contype="2", conaffinity="1", condim="3",
-        friction="1 0.005 0.0001", group="3", rgba="0.2 0.2 0.2 1", mass="0")
+    sub(
+        sub(exo, "default", {"class": "sole"}),
+        "geom",
+        contype="2",
+        conaffinity="1",
+        condim="3",
+        friction="1 0.005 0.0001",
+        group="3",
+        rgba="0.2 0.2 0.2 1",
+        mass="0",
+    )
     sub(sub(exo, "default", {"class": "marker"}), "site", size="0.006", rgba="0.9 0.2 0.2 1", group="4")
     sea = sub(default, "default", {"class": "sea"})
     comment(sea, "Exact constraints (facts measured for the bench): time constant 2*timestep, impedance 0.9999.")
@@ -172,11 +227,21 @@ def _exo_defaults(default, options, screw_ratio: float) -> None:
     nut = sub(sea, "default", {"class": "nut"})
     sub(nut, "joint", type="slide", axis="1 0 0")
     sub(nut, "geom", type="box", rgba="0.20 0.45 0.80 1")
-    comment(sea, "The spring pair as one slide of stiffness K_s, limited to the spring travel: the springs bottom out "
-                 "on a hard stop (the exact-constraint settings, not MuJoCo's soft default) at K_s x travel, "
-                 "which can be below F_max (the paper's SEA: 2367 N < 2600 N).")
-    sub(sub(sea, "default", {"class": "spring"}), "joint", type="slide", axis="1 0 0", limited="true",
-        solreflimit=f"{num(2 * ts)} 1", solimplimit="0.9999 0.9999 0.001 0.5 2")
+    comment(
+        sea,
+        "The spring pair as one slide of stiffness K_s, limited to the spring travel: the springs bottom out "
+        "on a hard stop (the exact-constraint settings, not MuJoCo's soft default) at K_s x travel, "
+        "which can be below F_max (the paper's SEA: 2367 N < 2600 N).",
+    )
+    sub(
+        sub(sea, "default", {"class": "spring"}),
+        "joint",
+        type="slide",
+        axis="1 0 0",
+        limited="true",
+        solreflimit=f"{num(2 * ts)} 1",
+        solimplimit="0.9999 0.9999 0.001 0.5 2",
+    )
     sub(sub(sea, "default", {"class": "end_effector"}), "geom", type="cylinder", rgba="0.20 0.65 0.35 1")
     comment(sea, "The rod eye's axial freedom along pin B (no stiffness: the rod pin's out-of-plane row holds it).")
     sub(sub(sea, "default", {"class": "rod_eye"}), "joint", type="slide", damping="0")
@@ -184,11 +249,17 @@ def _exo_defaults(default, options, screw_ratio: float) -> None:
 
 
 def _header(root, kin, options) -> None:
-    comment(root, f'Generated by seasim.exo.builder.build from the URDF "{kin.name}" and a mount specification: '
-                  "edit those, not this file. Derivation of every number: models/exo/README.md.")
+    comment(
+        root,
+        f'Generated by seasim.exo.builder.build from the URDF "{kin.name}" and a mount specification: '
+        "edit those, not this file. Derivation of every number: models/exo/README.md.",
+    )
     sub(root, "compiler", angle="radian", autolimits="true")
-    comment(root, "The bench's settings: implicitfast, 1e-4 s (resolves K_s on the 0.3 kg end-effector), and "
-                  "diagexact, without which the screw coupling is ~109 dB wrong.")
+    comment(
+        root,
+        "The bench's settings: implicitfast, 1e-4 s (resolves K_s on the 0.3 kg end-effector), and "
+        "diagexact, without which the screw coupling is ~109 dB wrong.",
+    )
     opt = sub(root, "option", timestep=num(options.timestep), integrator=options.integrator)
     sub(opt, "flag", diagexact="enable")
 
@@ -203,16 +274,33 @@ def _assets(root, assets: dict) -> None:
 def _urdf_equalities(equality, kin) -> None:
     comment(equality, "Joint locks for the physics checks (inactive; q = polycoef[0] when active).")
     for jn in kin.movable():
-        sub(equality, "joint", {"name": f"lock_{jn}", "class": "sea", "joint1": jn, "polycoef": "0 0 0 0 0",
-                                "active": "false"})
+        sub(
+            equality,
+            "joint",
+            {"name": f"lock_{jn}", "class": "sea", "joint1": jn, "polycoef": "0 0 0 0 0", "active": "false"},
+        )
     for mj in kin.mimics:
         comment(equality, f"URDF mimic: {mj.joint} = {mj.offset} + {mj.multiplier} * {mj.target}.")
-        sub(equality, "joint", {"name": f"mimic_{mj.joint}", "joint1": mj.joint, "joint2": mj.target,
-                                "polycoef": f"{num(mj.offset)} {num(mj.multiplier)} 0 0 0"})
+        sub(
+            equality,
+            "joint",
+            {
+                "name": f"mimic_{mj.joint}",
+                "joint1": mj.joint,
+                "joint2": mj.target,
+                "polycoef": f"{num(mj.offset)} {num(mj.multiplier)} 0 0 0",
+            },
+        )
 
 
-def build(kin: Kinematics, mounts, options: ExoOptions = ExoOptions(), meshes: dict | None = None,
-          assets: dict | None = None, primitives: dict | None = None) -> ExoModel:
+def build(
+    kin: Kinematics,
+    mounts,
+    options: ExoOptions = ExoOptions(),
+    meshes: dict | None = None,
+    assets: dict | None = None,
+    primitives: dict | None = None,
+) -> ExoModel:
     """Generate the MJCF of ``kin`` with an SEA on each mount.
 
     Parameters
@@ -258,10 +346,15 @@ def build(kin: Kinematics, mounts, options: ExoOptions = ExoOptions(), meshes: d
 
     def extras(body, name: str, is_root: bool) -> None:
         for i in by_child.get(name, []):
-            sub(body, "site", {"name": f"{mounts[i].prefix}distal_pin", "class": "marker", "pos": vec(mounts[i].distal)})
+            sub(
+                body, "site", {"name": f"{mounts[i].prefix}distal_pin", "class": "marker", "pos": vec(mounts[i].distal)}
+            )
         for i in by_parent.get(name, []):
-            sub(body, "site", {"name": f"{mounts[i].prefix}proximal_pin", "class": "marker",
-                               "pos": vec(mounts[i].proximal)})
+            sub(
+                body,
+                "site",
+                {"name": f"{mounts[i].prefix}proximal_pin", "class": "marker", "pos": vec(mounts[i].proximal)},
+            )
             sea_body(body, kin, mounts[i], float(L0[i]), float(r0[i]), float(nut_ref[i]))
         if person is not None and name.rsplit("_", 1)[0] in CUFFS:
             cuff_body(body, kin, name, options.cuff)

@@ -16,10 +16,10 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 
-from ..signals import harmonic_grid as _harmonic_grid
 from ..design.plant import force_frf
 from ..rig.validate import phasors as _phasors
 from ..runtime import element_id
+from ..signals import harmonic_grid as _harmonic_grid
 from .builder import ExoModel, pose_qpos
 
 __all__ = ["locked_frf", "static_torque", "FRFCheck", "TorqueCheck", "lock_joint"]
@@ -30,7 +30,7 @@ def lock_joint(model, data, joint: str, q: float) -> int:
     eid = element_id(model, mujoco.mjtObj.mjOBJ_EQUALITY, "lock_" + joint, "the lock_<joint> equality of an exo joint")
     model.eq_data[eid, 0] = q
     data.eq_active[eid] = 1
-    model.eq_active0[eid] = 1      # rollout resets data from the model
+    model.eq_active0[eid] = 1  # rollout resets data from the model
     return eid
 
 
@@ -52,8 +52,16 @@ class FRFCheck:
         return float(np.abs(np.degrees(np.angle(self.frf / self.theory))).max())
 
 
-def locked_frf(model: mujoco.MjModel, exo: ExoModel, sea: str, q: float | None = None,
-               w=None, amplitude_N: float = 5.0, settle_s: float = 1.0, periods: int = 1) -> FRFCheck:
+def locked_frf(
+    model: mujoco.MjModel,
+    exo: ExoModel,
+    sea: str,
+    q: float | None = None,
+    w=None,
+    amplitude_N: float = 5.0,
+    settle_s: float = 1.0,
+    periods: int = 1,
+) -> FRFCheck:
     """F_l/F_m of SEA ``sea`` with its joint locked at ``q`` (default: mid-range), gravity off.
 
     Every exo joint is locked (the SEA's at ``q``, the others at 0): with only its own joint
@@ -103,8 +111,9 @@ class TorqueCheck:
         return abs(-self.tau_lock_Nm - self.r_m * self.F_l_N) / abs(self.r_m * self.F_l_N)
 
 
-def static_torque(model: mujoco.MjModel, exo: ExoModel, sea: str, q: float, F_m: float = 500.0,
-                  settle_s: float = 1.5) -> TorqueCheck:
+def static_torque(
+    model: mujoco.MjModel, exo: ExoModel, sea: str, q: float, F_m: float = 500.0, settle_s: float = 1.5
+) -> TorqueCheck:
     """Lock ``sea``'s joint at ``q``, push with a constant F_m, settle; compare the lock torque."""
     i = exo.names.index(sea)
     mount = exo.mounts[i]

@@ -37,8 +37,15 @@ from ..errors import check
 from ..runtime import element_ids, sensor_addresses
 from .builder import pose_qpos
 
-__all__ = ["MODES", "ExoController", "HumanDriver", "JointDisturbance", "gravity_torque",
-           "actuator_ids", "actuator_reference"]
+__all__ = [
+    "MODES",
+    "ExoController",
+    "HumanDriver",
+    "JointDisturbance",
+    "gravity_torque",
+    "actuator_ids",
+    "actuator_reference",
+]
 
 MODES = ("impedance", "zero_force", "unpowered", "sea_impedance")
 
@@ -57,8 +64,12 @@ def _per_joint(value, n: int, name: str) -> np.ndarray:
 def _table(value, n: int, name: str) -> np.ndarray:
     a = np.asarray(value, float)
     a = np.repeat(a[None], 1, 0) if a.ndim == 1 else a
-    check(a.ndim == 2 and a.shape[1] == n and len(a) >= 1 and bool(np.all(np.isfinite(a))), name, a.shape,
-          f"finite values of shape (n_samples, {n}) or ({n},)")
+    check(
+        a.ndim == 2 and a.shape[1] == n and len(a) >= 1 and bool(np.all(np.isfinite(a))),
+        name,
+        a.shape,
+        f"finite values of shape (n_samples, {n}) or ({n},)",
+    )
     return np.ascontiguousarray(a)
 
 
@@ -100,15 +111,35 @@ class ExoController:
 
     inputs = ("F_l",)
 
-    def __init__(self, model, data, exo, inner, stiffness, damping, q_ref, qd_ref=None, tau_ff=None,
-                 mode: str = "impedance", f_max=2600.0, world=None, log_sensors=(), n_log: int = 0, x_ref=None):
+    def __init__(
+        self,
+        model,
+        data,
+        exo,
+        inner,
+        stiffness,
+        damping,
+        q_ref,
+        qd_ref=None,
+        tau_ff=None,
+        mode: str = "impedance",
+        f_max=2600.0,
+        world=None,
+        log_sensors=(),
+        n_log: int = 0,
+        x_ref=None,
+    ):
         check(mode in MODES, "mode", mode, "one of " + ", ".join(MODES))
         n = len(exo.mounts)
         self.n, self.mode, self.exo, self.inner, self.world, self.data = n, mode, exo, inner, world, data
         sea = mode == "sea_impedance"
         want = ("x_ref", "x_l", "F_l") if sea else ("F_ref", "F_l")
-        check(tuple(getattr(inner, "inputs", ())) == want, "inner controller inputs",
-              getattr(inner, "inputs", None), str(want))
+        check(
+            tuple(getattr(inner, "inputs", ())) == want,
+            "inner controller inputs",
+            getattr(inner, "inputs", None),
+            str(want),
+        )
         check(not sea or x_ref is not None, "x_ref", None, "an actuator reference table for mode sea_impedance")
         # what the control loop measures for this controller: F_l (and x_l = <prefix>ee_pos)
         self.inputs = ("F_l", "x_l") if sea else ("F_l",)
@@ -158,7 +189,7 @@ class ExoController:
         L += self._c3
         L *= -2.0
         L += self._s
-        np.sqrt(L, out=L)                                # L(q)
+        np.sqrt(L, out=L)  # L(q)
         np.multiply(self._c13, sn, out=r)
         c *= self._c2
         r -= c
@@ -195,7 +226,7 @@ class ExoController:
             self.inner.update(self._iv, out)
         elif self.mode == "impedance":
             w1, row = self._w1, self._row
-            self.q_ref.take(k, axis=0, out=row, mode="clip")        # row k (the last one held after the end)
+            self.q_ref.take(k, axis=0, out=row, mode="clip")  # row k (the last one held after the end)
             np.subtract(row, q, out=tau)
             tau *= self.K
             self.qd_ref.take(k, axis=0, out=row, mode="clip")

@@ -30,16 +30,21 @@ def sea_energy(trace, sea: str, params) -> dict:
     t = trace.t
     v_m, v_l = trace[f"{sea}/v_m_m_per_s"], trace[f"{sea}/v_l_m_per_s"]
     F_m, F_l = trace[f"{sea}/F_m_N"], trace[f"{sea}/F_l_N"]
-    E_s = F_l ** 2 / (2.0 * params.k_s)
-    E_k = 0.5 * params.m_m * v_m ** 2
+    E_s = F_l**2 / (2.0 * params.k_s)
+    E_k = 0.5 * params.m_m * v_m**2
     W_m = _trapz(F_m * v_m, t)
-    D_m = _trapz(params.b_m * v_m ** 2, t)
+    D_m = _trapz(params.b_m * v_m**2, t)
     W_l = _trapz(F_l * v_l, t)
     dE = float(E_s[-1] + E_k[-1] - E_s[0] - E_k[0])
-    return {"motor_work_J": W_m, "motor_positive_work_J": _trapz(np.maximum(F_m * v_m, 0.0), t),
-            "motor_dissipation_J": D_m, "spring_energy_peak_J": float(E_s.max()),
-            "stored_energy_change_J": dE, "work_on_joint_J": W_l,
-            "residual_J": W_m - D_m - dE - W_l}
+    return {
+        "motor_work_J": W_m,
+        "motor_positive_work_J": _trapz(np.maximum(F_m * v_m, 0.0), t),
+        "motor_dissipation_J": D_m,
+        "spring_energy_peak_J": float(E_s.max()),
+        "stored_energy_change_J": dE,
+        "work_on_joint_J": W_l,
+        "residual_J": W_m - D_m - dE - W_l,
+    }
 
 
 def energy_balance(trace, names, params) -> dict:

@@ -31,8 +31,11 @@ FRAME_INERTIA = 1e-10
 
 def is_frame_link(link, joint) -> bool:
     """A link on a fixed joint with no mass or no inertia (merged into its parent)."""
-    return joint is not None and joint.type == "fixed" and (
-        link.mass <= 0 or float(np.abs(np.asarray(link.inertia)).max()) <= FRAME_INERTIA)
+    return (
+        joint is not None
+        and joint.type == "fixed"
+        and (link.mass <= 0 or float(np.abs(np.asarray(link.inertia)).max()) <= FRAME_INERTIA)
+    )
 
 
 def _shift(I, m, d) -> np.ndarray:
@@ -61,7 +64,7 @@ def merge_frame_links(kin, keep=()) -> tuple:
     links = dict(kin.links)
     joints = dict(kin.joints)
     merged = []
-    for jn in reversed(list(kin.joints)):            # deepest first (joints are in tree order)
+    for jn in reversed(list(kin.joints)):  # deepest first (joints are in tree order)
         j = joints[jn]
         child = links[j.child]
         if j.child in keep or not is_frame_link(child, j):
@@ -75,11 +78,19 @@ def merge_frame_links(kin, keep=()) -> tuple:
             geoms.append(dataclasses.replace(g, pos=tuple(float(x) for x in pos), quat=quat))
         frames = list(parent.frames) + [(child.name, tuple(float(x) for x in p), mat2quat(R))]
         for name, fpos, fquat in child.frames:
-            frames.append((name, tuple(float(x) for x in p + R @ np.asarray(fpos, float)),
-                           mat2quat(R @ _quat2mat(fquat))))
+            frames.append(
+                (name, tuple(float(x) for x in p + R @ np.asarray(fpos, float)), mat2quat(R @ _quat2mat(fquat)))
+            )
         mass, com, inertia = _combine(parent, child, p, R)
-        links[j.parent] = dataclasses.replace(parent, mass=mass, com=com, inertia=inertia, geoms=tuple(geoms),
-                                              frames=tuple(frames), has_inertial=parent.has_inertial or mass > 0)
+        links[j.parent] = dataclasses.replace(
+            parent,
+            mass=mass,
+            com=com,
+            inertia=inertia,
+            geoms=tuple(geoms),
+            frames=tuple(frames),
+            has_inertial=parent.has_inertial or mass > 0,
+        )
         for cn, cj in list(joints.items()):
             if cj.parent == j.child:
                 joints[cn] = dataclasses.replace(cj, parent=j.parent, pos=p + R @ cj.pos, rot=R @ cj.rot)

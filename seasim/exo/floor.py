@@ -37,9 +37,13 @@ def lowest_point(model: mujoco.MjModel, data: mujoco.MjData) -> tuple:
 def check_above_floor(model: mujoco.MjModel, data: mujoco.MjData, field: str = "--base-height") -> float:
     """Fail loudly (naming the geom and its depth) if any geom starts below the floor; returns the lowest z."""
     low, name = lowest_point(model, data)
-    check(low >= -FLOOR_TOLERANCE, field, round(float(data.xpos[1, 2]), 4) if model.nbody > 1 else None,
-          f"a base height at which every geom starts above the floor (geom {name!r} starts at z = {low:.4f} m); "
-          "give a larger --base-height, or leave it out to have it computed")
+    check(
+        low >= -FLOOR_TOLERANCE,
+        field,
+        round(float(data.xpos[1, 2]), 4) if model.nbody > 1 else None,
+        f"a base height at which every geom starts above the floor (geom {name!r} starts at z = {low:.4f} m); "
+        "give a larger --base-height, or leave it out to have it computed",
+    )
     return low
 
 
@@ -57,9 +61,8 @@ def floor_contacts(model: mujoco.MjModel, data: mujoco.MjData, floor: int, buf: 
         if floor not in (con.geom1, con.geom2):
             continue
         mujoco.mj_contactForce(model, data, c, f6)
-        f = con.frame.reshape(3, 3).T @ f6[:3]          # the force on geom2, world frame
+        f = con.frame.reshape(3, 3).T @ f6[:3]  # the force on geom2, world frame
         if con.geom1 == floor:
             yield con.geom2, f, con
         else:
             yield con.geom1, -f, con
-

@@ -61,7 +61,7 @@ class JointWaveform:
             elif order == 1:
                 out += -b.kappa * np.sin(x) * g
             else:
-                out += (b.kappa ** 2 * np.sin(x) ** 2 - b.kappa * np.cos(x)) * g
+                out += (b.kappa**2 * np.sin(x) ** 2 - b.kappa * np.cos(x)) * g
         return out
 
 
@@ -72,8 +72,7 @@ CPG_WAVEFORMS = {
     # knee: loading-response flexion at ~15 %, swing peak at ~72 % of the cycle
     "knee": JointWaveform(_D(5.0), (Bump(_D(12.0), 0.14, 18.0), Bump(_D(50.0), 0.72, 5.0))),
     # ankle: dorsiflexion rising through stance, plantarflexion at push-off (~62 %)
-    "ankle": JointWaveform(_D(0.0), (Bump(_D(10.0), 0.42, 6.0), Bump(_D(-18.0), 0.63, 14.0),
-                                     Bump(_D(3.0), 0.85, 6.0))),
+    "ankle": JointWaveform(_D(0.0), (Bump(_D(10.0), 0.42, 6.0), Bump(_D(-18.0), 0.63, 14.0), Bump(_D(3.0), 0.85, 6.0))),
 }
 """seasim's synthetic joint waveforms (design choices, see the module docstring)."""
 
@@ -90,8 +89,12 @@ class CPG:
     """Initial phase of the left leg, rad (the right starts at phase0 + pi)."""
 
     def validate(self) -> "CPG":
-        check(isinstance(self.period_s, (int, float)) and 0.4 <= self.period_s <= 10.0, "--period",
-              self.period_s, "a gait cycle period in [0.4, 10] s")
+        check(
+            isinstance(self.period_s, (int, float)) and 0.4 <= self.period_s <= 10.0,
+            "--period",
+            self.period_s,
+            "a gait cycle period in [0.4, 10] s",
+        )
         check(self.coupling >= 0, "CPG.coupling", self.coupling, "a gain >= 0 1/s")
         return self
 

@@ -29,17 +29,27 @@ import mujoco
 import numpy as np
 
 from ..atomic import write_bytes, write_json, write_text
+from ..drive.params_file import load_sea_joints
 from ..errors import SeasimError, check
 from .builder import ExoOptions, build, pose_qpos, scene_xml
 from .floor import check_above_floor, lowest_point
 from .meshes import MeshOptions, mesh_geom_count, plan_meshes
 from .mount import auto_mounts, check_on_links
-from ..drive.params_file import load_sea_joints
 from .tree import BASES
 from .urdf import load_urdf
 from .urdf_raw import expand_xacro, xacro_marker
 
-__all__ = ["import_urdf", "ImportResult", "ImportOptions", "prepare", "base_of", "home_qpos", "with_ranges", "GAIT_ROLES", "FORMAT"]
+__all__ = [
+    "import_urdf",
+    "ImportResult",
+    "ImportOptions",
+    "prepare",
+    "base_of",
+    "home_qpos",
+    "with_ranges",
+    "GAIT_ROLES",
+    "FORMAT",
+]
 
 GAIT_ROLES = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
 """The joints exo_gait drives, by role (``--role`` maps them to URDF joints)."""
@@ -81,19 +91,41 @@ class ImportOptions:
         check(len(self.sea) >= 1, "--sea", list(self.sea), "at least one joint name")
         check(len(set(self.sea)) == len(self.sea), "--sea", list(self.sea), "each joint once")
         for j, (lo, hi) in self.ranges.items():
-            check(all(isinstance(v, (int, float)) and math.isfinite(v) for v in (lo, hi)) and -360 <= lo < hi <= 360,
-                  f"--range {j}", f"{lo}:{hi}", "LO:HI in degrees, -360 <= LO < HI <= 360")
+            check(
+                all(isinstance(v, (int, float)) and math.isfinite(v) for v in (lo, hi)) and -360 <= lo < hi <= 360,
+                f"--range {j}",
+                f"{lo}:{hi}",
+                "LO:HI in degrees, -360 <= LO < HI <= 360",
+            )
         for j, geo in self.mounts.items():
-            check(len(geo) == 3 and all(isinstance(v, (int, float)) and math.isfinite(v) for v in geo)
-                  and 0.005 <= geo[0] <= 1.0 and 0.05 <= geo[1] <= 2.0 and abs(geo[2]) <= 1.0,
-                  f"--mount {j}", geo, "rho,housing,lateral in m: rho in [0.005, 1], housing in [0.05, 2], "
-                                       "|lateral| <= 1")
+            check(
+                len(geo) == 3
+                and all(isinstance(v, (int, float)) and math.isfinite(v) for v in geo)
+                and 0.005 <= geo[0] <= 1.0
+                and 0.05 <= geo[1] <= 2.0
+                and abs(geo[2]) <= 1.0,
+                f"--mount {j}",
+                geo,
+                "rho,housing,lateral in m: rho in [0.005, 1], housing in [0.05, 2], |lateral| <= 1",
+            )
         check(self.base is None or self.base in BASES, "--base", self.base, "one of " + ", ".join(BASES))
-        check(self.base_height is None or (isinstance(self.base_height, (int, float)) and math.isfinite(self.base_height)
-                                           and -3 <= self.base_height <= 3), "--base-height", self.base_height,
-              "metres in [-3, 3]")
-        check(isinstance(self.clearance, (int, float)) and 0 <= self.clearance <= 0.5, "--clearance", self.clearance,
-              "metres in [0, 0.5]")
+        check(
+            self.base_height is None
+            or (
+                isinstance(self.base_height, (int, float))
+                and math.isfinite(self.base_height)
+                and -3 <= self.base_height <= 3
+            ),
+            "--base-height",
+            self.base_height,
+            "metres in [-3, 3]",
+        )
+        check(
+            isinstance(self.clearance, (int, float)) and 0 <= self.clearance <= 0.5,
+            "--clearance",
+            self.clearance,
+            "metres in [0, 0.5]",
+        )
         for role, j in self.roles.items():
             check(role in GAIT_ROLES, "--role", role, "one of " + ", ".join(GAIT_ROLES))
             check(j in self.sea, f"--role {role}", j, "one of the --sea joints: " + ", ".join(self.sea))
@@ -118,8 +150,12 @@ def with_ranges(kin, ranges: dict):
     joints = dict(kin.joints)
     for name, (lo, hi) in ranges.items():
         check(name in joints, "--range joint", name, "a joint of the URDF: " + ", ".join(kin.movable()))
-        check(joints[name].type in ("revolute", "continuous"), f"--range {name} type", joints[name].type,
-              "a revolute or continuous joint")
+        check(
+            joints[name].type in ("revolute", "continuous"),
+            f"--range {name} type",
+            joints[name].type,
+            "a revolute or continuous joint",
+        )
         joints[name] = dataclasses.replace(joints[name], lower=math.radians(lo), upper=math.radians(hi))
     return dataclasses.replace(kin, joints=joints)
 
@@ -151,8 +187,9 @@ def _roles(opts: ImportOptions) -> dict:
 
 def _compile(exo, files: dict, label: str, home=None) -> mujoco.MjModel:
     try:
-        return mujoco.MjModel.from_xml_string(scene_xml("robot.xml", home_qpos=home),
-                                              {"robot.xml": exo.xml.encode(), **files})
+        return mujoco.MjModel.from_xml_string(
+            scene_xml("robot.xml", home_qpos=home), {"robot.xml": exo.xml.encode(), **files}
+        )
     except ValueError as exc:
         raise SeasimError("urdf", label, f"a robot MuJoCo compiles ({exc})") from None
 
@@ -183,12 +220,20 @@ def _settle_check(model, label: str) -> None:
     mujoco.mj_step(model, data, int(round(_CHECK_S / model.opt.timestep)))
     mujoco.mj_forward(model, data)
     bad = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
-    check(not bad and np.all(np.isfinite(data.qacc)), "urdf", label,
-          f"a robot that steps without MuJoCo warnings (got {bad})")
+    check(
+        not bad and np.all(np.isfinite(data.qacc)),
+        "urdf",
+        label,
+        f"a robot that steps without MuJoCo warnings (got {bad})",
+    )
     gain = float(data.energy.sum()) - e0
-    scale = float(model.body_mass.sum()) * 9.81 * 0.01      # 1 cm of the whole robot's weight
-    check(gain <= 0.01 * scale + 1e-3, "urdf", label,
-          f"a robot that does not gain energy unpowered (gained {gain:.4g} J in {_CHECK_S} s)")
+    scale = float(model.body_mass.sum()) * 9.81 * 0.01  # 1 cm of the whole robot's weight
+    check(
+        gain <= 0.01 * scale + 1e-3,
+        "urdf",
+        label,
+        f"a robot that does not gain energy unpowered (gained {gain:.4g} J in {_CHECK_S} s)",
+    )
     model.opt.enableflags = flags
 
 
@@ -205,12 +250,22 @@ def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, w
     kin, mounts = prepare(urdf_path, options)
     plan = plan_meshes(kin, MeshOptions(tuple(options.package_paths), True, options.allow_outside_package))
     base = base_of(kin, options)
-    check(base != "free" or kin.links[kin.root].mass > 0, "--base", base,
-          f"bws or fixed: the root link {kin.root!r} has no mass to float")
+    check(
+        base != "free" or kin.links[kin.root].mass > 0,
+        "--base",
+        base,
+        f"bws or fixed: the root link {kin.root!r} has no mass to float",
+    )
 
     def make(height: float):
-        exo = build(kin, mounts, ExoOptions(base_height=height, base=base, name=kin.name), plan.meshes, plan.assets,
-                    plan.primitives)
+        exo = build(
+            kin,
+            mounts,
+            ExoOptions(base_height=height, base=base, name=kin.name),
+            plan.meshes,
+            plan.assets,
+            plan.primitives,
+        )
         home = home_qpos(_compile(exo, plan.files, label), exo)
         model = _compile(exo, plan.files, label, home)
         data = mujoco.MjData(model)
@@ -221,7 +276,7 @@ def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, w
     height = options.base_height
     if height is None:
         height = 0.0
-        if kin.base_hint is None:           # a 'world' root placed the robot itself: keep that pose
+        if kin.base_hint is None:  # a 'world' root placed the robot itself: keep that pose
             _, model, data, _ = make(0.0)
             low, _ = lowest_point(model, data)
             height = float(-low + options.clearance) if math.isfinite(low) else 1.0
@@ -237,16 +292,32 @@ def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, w
     urdf_text = Path(urdf_path).read_text()
     if options.xacro and xacro_marker(urdf_text):
         urdf_text = expand_xacro(urdf_path)
-    meta = {"format": FORMAT, "name": kin.name, "urdf": "source.urdf", "robot": "robot.xml", "scene": "scene.xml",
-            "seas": list(options.sea), "ranges_deg": {j: list(v) for j, v in options.ranges.items()},
-            "mounts": [{"joint": m.joint, "proximal": list(m.proximal), "distal": list(m.distal),
-                        "params": m.params.to_dict()} for m in mounts],
-            "base": base, "base_height_m": height, "roles": _roles(options),
-            "mesh_geoms": len(plan.meshes), "stand_in_boxes": len(plan.missing)}
+    meta = {
+        "format": FORMAT,
+        "name": kin.name,
+        "urdf": "source.urdf",
+        "robot": "robot.xml",
+        "scene": "scene.xml",
+        "seas": list(options.sea),
+        "ranges_deg": {j: list(v) for j, v in options.ranges.items()},
+        "mounts": [
+            {"joint": m.joint, "proximal": list(m.proximal), "distal": list(m.distal), "params": m.params.to_dict()}
+            for m in mounts
+        ],
+        "base": base,
+        "base_height_m": height,
+        "roles": _roles(options),
+        "mesh_geoms": len(plan.meshes),
+        "stand_in_boxes": len(plan.missing),
+    }
     out = Path(out_dir)
     files = []
     for rel, data_bytes in sorted(plan.files.items()):
         files.append(write_bytes(out / rel, data_bytes))
-    files += [write_text(out / "source.urdf", urdf_text), write_text(out / "robot.xml", exo.xml),
-              write_text(out / "scene.xml", scene_xml("robot.xml", home_qpos=home)), write_json(out / "seasim.json", meta)]
+    files += [
+        write_text(out / "source.urdf", urdf_text),
+        write_text(out / "robot.xml", exo.xml),
+        write_text(out / "scene.xml", scene_xml("robot.xml", home_qpos=home)),
+        write_json(out / "seasim.json", meta),
+    ]
     return ImportResult(tuple(files), tuple(notes), model, len(plan.meshes), mesh_geom_count(kin))

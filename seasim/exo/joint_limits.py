@@ -16,7 +16,6 @@ Called after each ``mj_step``, the recorder sees the constraint forces of the st
 
 from __future__ import annotations
 
-
 import mujoco
 import numpy as np
 
@@ -66,12 +65,12 @@ class LimitRecorder:
             if self._slot is None:
                 self._bind(model)
         elif loop is not self.loop:
-            return                                   # only the first simulation
+            return  # only the first simulation
         self._record(data)
 
     def _record(self, data) -> None:
         self.samples += 1
-        rows = np.flatnonzero(data.efc_type[:data.nefc] == _LIMIT)
+        rows = np.flatnonzero(data.efc_type[: data.nefc] == _LIMIT)
         if rows.size == 0:
             return
         slot = self._slot[data.efc_id[rows]]
@@ -104,9 +103,15 @@ def limit_metrics(rec: LimitRecorder) -> dict:
         ``slide_limit_peak_force_N``, ``slide_limit_time_pct``, ``slide_limit_end`` per limited slide
         (SEA springs and nuts); ``limit_samples``, the number of samples they come from.
     """
-    out = {"joint_limit_peak_torque_Nm": {}, "joint_limit_time_pct": {}, "joint_limit_end": {},
-           "slide_limit_peak_force_N": {}, "slide_limit_time_pct": {}, "slide_limit_end": {},
-           "limit_samples": int(rec.samples)}
+    out = {
+        "joint_limit_peak_torque_Nm": {},
+        "joint_limit_time_pct": {},
+        "joint_limit_end": {},
+        "slide_limit_peak_force_N": {},
+        "slide_limit_time_pct": {},
+        "slide_limit_end": {},
+        "limit_samples": int(rec.samples),
+    }
     for i, name in enumerate(rec.names if rec._slot is not None else ()):
         pre = "joint_limit_" if rec.kind[name] == "hinge" else "slide_limit_"
         unit = "peak_torque_Nm" if rec.kind[name] == "hinge" else "peak_force_N"

@@ -22,8 +22,15 @@ from ..design.laws import force_law, impedance_law
 from ..errors import check
 from ..runtime import LinearController
 
-__all__ = ["INNER_KINDS", "WEIGHTS", "force_loops", "impedance_loops", "ConditionedForceLoop",
-           "GroupedController", "sea_groups"]
+__all__ = [
+    "INNER_KINDS",
+    "WEIGHTS",
+    "force_loops",
+    "impedance_loops",
+    "ConditionedForceLoop",
+    "GroupedController",
+    "sea_groups",
+]
 
 INNER_KINDS = ("hinf", "pid")
 WEIGHTS = ("tuned", "paper")
@@ -62,12 +69,20 @@ class ConditionedForceLoop:
 
     def __init__(self, ss, n: int, f_max):
         A, B, C, D = (np.asarray(x, float) for x in (ss.A, ss.B, ss.C, ss.D))
-        check(B.shape[1] == 2 and np.allclose(B[:, 1], -B[:, 0]) and np.isclose(D[0, 1], -D[0, 0])
-              and abs(D[0, 0]) > 0, "anti-windup", "on", "off (the law is not an error-driven one with feedthrough)")
+        check(
+            B.shape[1] == 2 and np.allclose(B[:, 1], -B[:, 0]) and np.isclose(D[0, 1], -D[0, 0]) and abs(D[0, 0]) > 0,
+            "anti-windup",
+            "on",
+            "off (the law is not an error-driven one with feedthrough)",
+        )
         self.A_T, self.b, self.c, self.d = A.T.copy(), B[:, 0].copy(), C[0].copy(), float(D[0, 0])
         zeros = np.linalg.eigvals(A - np.outer(self.b, self.c) / self.d) if len(A) else np.zeros(0)
-        check(bool(np.all(np.abs(zeros) < 1.0)), "anti-windup", "on",
-              f"off (the controller's zeros {np.round(np.abs(zeros), 4).tolist()} are not all stable)")
+        check(
+            bool(np.all(np.abs(zeros) < 1.0)),
+            "anti-windup",
+            "on",
+            f"off (the controller's zeros {np.round(np.abs(zeros), 4).tolist()} are not all stable)",
+        )
         self.n, self.nx, self.dt = n, A.shape[0], float(ss.dt)
         self.f_max = np.broadcast_to(np.asarray(f_max, float), (n,)).copy()
         self._neg_f_max = -self.f_max
@@ -103,7 +118,7 @@ class ConditionedForceLoop:
         u += cx
         np.minimum(u, self.f_max, out=u)
         np.maximum(u, self._neg_f_max, out=u)
-        np.subtract(u, cx, out=self._e_app)      # the error that gives the applied command
+        np.subtract(u, cx, out=self._e_app)  # the error that gives the applied command
         self._e_app /= self.d
         np.dot(self.z, self._M, out=self._x2)
         np.copyto(self.x, self._x2)
@@ -130,11 +145,14 @@ class GroupedController:
         allidx = np.sort(np.concatenate([idx for _, idx in parts]))
         check(np.array_equal(allidx, np.arange(n)), "controller groups", allidx.tolist(), f"each of 0..{n - 1} once")
         self.inputs = tuple(parts[0][0].inputs)
-        check(all(tuple(c.inputs) == self.inputs for c, _ in parts), "controller inputs",
-              [c.inputs for c, _ in parts], "the same inputs for every group")
+        check(
+            all(tuple(c.inputs) == self.inputs for c, _ in parts),
+            "controller inputs",
+            [c.inputs for c, _ in parts],
+            "the same inputs for every group",
+        )
         self.n = n
-        self.parts = [(c, idx, np.zeros(len(idx)), np.zeros((len(idx), max(c.n_states, 1))))
-                      for c, idx in parts]
+        self.parts = [(c, idx, np.zeros(len(idx)), np.zeros((len(idx), max(c.n_states, 1)))) for c, idx in parts]
         self.v = np.zeros((n, len(self.inputs)))
         self._nx = max(c.n_states for c, _ in parts)
 
@@ -166,8 +184,7 @@ def _combine(parts, n: int):
     return parts[0][0] if len(parts) == 1 else GroupedController(parts, n)
 
 
-def force_loops(exo, kind: str = "hinf", weights: str = "tuned", rate_hz: float = 10000.0,
-                anti_windup: bool = True):
+def force_loops(exo, kind: str = "hinf", weights: str = "tuned", rate_hz: float = 10000.0, anti_windup: bool = True):
     """The inner force loops of the SEAs of ``exo``: ``(controller, labels)``.
 
     One design per distinct :class:`~seasim.params.SEAParams` (the H-infinity design is for that

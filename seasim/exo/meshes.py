@@ -35,8 +35,15 @@ import numpy as np
 from ..errors import SeasimError, check
 from .urdf import GeomInfo
 
-__all__ = ["MeshOptions", "MeshPlan", "plan_meshes", "resolve_mesh", "package_root", "MAX_MESH_BYTES",
-           "mesh_geom_count"]
+__all__ = [
+    "MeshOptions",
+    "MeshPlan",
+    "plan_meshes",
+    "resolve_mesh",
+    "package_root",
+    "MAX_MESH_BYTES",
+    "mesh_geom_count",
+]
 
 MAX_MESH_BYTES = 64 * 2**20
 """Largest mesh file read, bytes."""
@@ -78,9 +85,11 @@ class MeshPlan:
             return None
         first = self.missing[0]
         files = sorted({m[2] for m in self.missing})
-        return (f"{len(self.missing)} mesh geom(s) ({len(files)} file(s)) not found or unreadable, replaced by "
-                f"boxes sized from the link inertia (5 cm when unknown); first: {first[2]!r} of link {first[1]!r} "
-                f"({first[3]}); give --package-path DIR or set ROS_PACKAGE_PATH")
+        return (
+            f"{len(self.missing)} mesh geom(s) ({len(files)} file(s)) not found or unreadable, replaced by "
+            f"boxes sized from the link inertia (5 cm when unknown); first: {first[2]!r} of link {first[1]!r} "
+            f"({first[3]}); give --package-path DIR or set ROS_PACKAGE_PATH"
+        )
 
 
 def package_root(urdf_dir: Path) -> Path:
@@ -101,7 +110,7 @@ def _env_dirs(opts: MeshOptions) -> list:
 
 def _find_package(name: str, urdf_dir: Path, opts: MeshOptions) -> Path | None:
     if not _PACKAGE_NAME.match(name):
-        return None                # "..", "." and other non-names are no package (and no way up)
+        return None  # "..", "." and other non-names are no package (and no way up)
     for d in _env_dirs(opts):
         for cand in (d if d.name == name else None, d / name):
             if cand is not None and cand.is_dir():
@@ -137,16 +146,20 @@ def resolve_mesh(filename: str, urdf_dir: Path | None, opts: MeshOptions = MeshO
             cands.append(pkg / m.group(2))
         cands.append(pkg_root / m.group(2))
     elif filename.startswith("file://"):
-        cands.append(Path(filename[len("file://"):]))
+        cands.append(Path(filename[len("file://") :]))
     else:
         p = Path(filename)
         cands.append(p if p.is_absolute() else urdf_dir / p)
     for cand in cands:
         if cand.is_file():
             real = cand.resolve()
-            check(opts.allow_outside or _inside(real, roots), "urdf mesh", filename,
-                  "a file inside the robot's package (the URDF's folder, the package root above it, declared "
-                  "--package-path folders); pass --allow-outside-package to read files elsewhere")
+            check(
+                opts.allow_outside or _inside(real, roots),
+                "urdf mesh",
+                filename,
+                "a file inside the robot's package (the URDF's folder, the package root above it, declared "
+                "--package-path folders); pass --allow-outside-package to read files elsewhere",
+            )
             return real
     return None
 
@@ -168,10 +181,11 @@ def _load_stl(data: bytes, suffix: str, scale) -> bytes:
 
     log = logging.getLogger("trimesh")
     level = log.level
-    log.setLevel(logging.CRITICAL)          # a texture it may not read is logged with a traceback
+    log.setLevel(logging.CRITICAL)  # a texture it may not read is logged with a traceback
     try:
-        loaded = trimesh.load(io.BytesIO(data), file_type=suffix.lstrip(".").lower(), force="mesh", process=False,
-                              resolver=_NoFiles())
+        loaded = trimesh.load(
+            io.BytesIO(data), file_type=suffix.lstrip(".").lower(), force="mesh", process=False, resolver=_NoFiles()
+        )
     finally:
         log.setLevel(level)
     check(isinstance(loaded, trimesh.Trimesh) and len(loaded.faces) > 0, "mesh", suffix, "a mesh with faces")
@@ -218,7 +232,12 @@ def plan_meshes(kin, opts: MeshOptions = MeshOptions()) -> MeshPlan:
                 if key not in by_key:
                     try:
                         size = path.stat().st_size
-                        check(size <= MAX_MESH_BYTES, "urdf mesh", g.mesh_file, f"a file of at most {MAX_MESH_BYTES} bytes")
+                        check(
+                            size <= MAX_MESH_BYTES,
+                            "urdf mesh",
+                            g.mesh_file,
+                            f"a file of at most {MAX_MESH_BYTES} bytes",
+                        )
                         stl = _load_stl(path.read_bytes(), path.suffix or ".stl", g.size)
                         name = _asset_name(path, set(plan.assets))
                         rel = f"meshes/{name}.stl"
@@ -243,4 +262,3 @@ def plan_meshes(kin, opts: MeshOptions = MeshOptions()) -> MeshPlan:
 def mesh_geom_count(kin) -> int:
     """Mesh geoms the URDF declares (after frame links were merged)."""
     return sum(1 for link in kin.links.values() for g in link.geoms if g.kind == "mesh")
-

@@ -27,14 +27,22 @@ __all__ = ["load_model_dir", "gait_seas"]
 
 def _meta(folder: Path) -> dict:
     path = folder / "seasim.json"
-    check(folder.is_dir() and path.is_file(), "--model", str(folder),
-          "a folder written by seasim import-urdf (with seasim.json)")
+    check(
+        folder.is_dir() and path.is_file(),
+        "--model",
+        str(folder),
+        "a folder written by seasim import-urdf (with seasim.json)",
+    )
     try:
         meta = json.loads(path.read_text())
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise SeasimError("--model", str(path), f"a readable seasim.json ({exc})") from None
-    check(isinstance(meta, dict) and meta.get("format") == FORMAT, "--model", str(path),
-          f"a seasim.json of format {FORMAT!r} (re-run import-urdf)")
+    check(
+        isinstance(meta, dict) and meta.get("format") == FORMAT,
+        "--model",
+        str(path),
+        f"a seasim.json of format {FORMAT!r} (re-run import-urdf)",
+    )
     return meta
 
 
@@ -49,11 +57,16 @@ def load_model_dir(folder, roles_order: bool = False):
     try:
         kin = load_urdf(folder / meta["urdf"])
         kin = with_ranges(kin, {j: tuple(v) for j, v in meta["ranges_deg"].items()})
-        mounts = {m["joint"]: SEAMount(m["joint"], tuple(m["proximal"]), tuple(m["distal"]),
-                                       SEAParams.from_dict(m["params"])) for m in meta["mounts"]}
+        mounts = {
+            m["joint"]: SEAMount(m["joint"], tuple(m["proximal"]), tuple(m["distal"]), SEAParams.from_dict(m["params"]))
+            for m in meta["mounts"]
+        }
         order = gait_seas(meta, folder) if roles_order else list(meta["seas"])
-        exo = build(kin, [mounts[j] for j in order], ExoOptions(base_height=float(meta["base_height_m"]),
-                                                                base=meta["base"], name=kin.name))
+        exo = build(
+            kin,
+            [mounts[j] for j in order],
+            ExoOptions(base_height=float(meta["base_height_m"]), base=meta["base"], name=kin.name),
+        )
     except (KeyError, TypeError, ValueError) as exc:
         if isinstance(exc, SeasimError):
             raise
@@ -71,7 +84,11 @@ def gait_seas(meta: dict, folder) -> list:
     """The SEA joints in gait-role order; one-line error naming the roles the import did not map."""
     roles = meta.get("roles", {})
     missing = [r for r in GAIT_ROLES if r not in roles]
-    check(not missing, "--model", str(folder),
-          f"an import whose SEAs cover the gait roles {', '.join(GAIT_ROLES)} (missing: {', '.join(missing)}); "
-          "give them with import-urdf --role ROLE=JOINT")
+    check(
+        not missing,
+        "--model",
+        str(folder),
+        f"an import whose SEAs cover the gait roles {', '.join(GAIT_ROLES)} (missing: {', '.join(missing)}); "
+        "give them with import-urdf --role ROLE=JOINT",
+    )
     return [roles[r] for r in GAIT_ROLES]

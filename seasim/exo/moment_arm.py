@@ -48,9 +48,12 @@ class MomentArm:
         """From (k, 3) arrays ``a``, ``b`` (m) and unit axes ``n`` in the proximal frame."""
         a, b, n = (np.atleast_2d(np.asarray(x, float)) for x in (a, b, n))
         n = n / np.linalg.norm(n, axis=1, keepdims=True)
-        return cls(np.einsum("ij,ij->i", a, b), np.einsum("ij,ij->i", a, np.cross(n, b)),
-                   np.einsum("ij,ij->i", a, n) * np.einsum("ij,ij->i", n, b),
-                   np.einsum("ij,ij->i", a, a) + np.einsum("ij,ij->i", b, b))
+        return cls(
+            np.einsum("ij,ij->i", a, b),
+            np.einsum("ij,ij->i", a, np.cross(n, b)),
+            np.einsum("ij,ij->i", a, n) * np.einsum("ij,ij->i", n, b),
+            np.einsum("ij,ij->i", a, a) + np.einsum("ij,ij->i", b, b),
+        )
 
     def length(self, q) -> np.ndarray:
         """Actuator length L(q) from pin A to pin B, m."""
@@ -68,16 +71,16 @@ class MomentArm:
         """:meth:`r` into ``out`` without allocation (``w1``, ``w2``: (n,) scratch arrays)."""
         np.cos(q, out=w1)
         np.sin(q, out=w2)
-        np.multiply(self.c13, w1, out=out)               # (c1 - c3) cos q
+        np.multiply(self.c13, w1, out=out)  # (c1 - c3) cos q
         out += self.c3
-        np.multiply(self.c2, w2, out=w1)                 # w1 = c2 sin q (cos q no longer needed)
+        np.multiply(self.c2, w2, out=w1)  # w1 = c2 sin q (cos q no longer needed)
         out += w1
         out *= -2.0
         out += self.s
-        np.sqrt(out, out=out)                            # out = L(q)
-        np.multiply(self.c13, w2, out=w2)                # (c1 - c3) sin q
+        np.sqrt(out, out=out)  # out = L(q)
+        np.multiply(self.c13, w2, out=w2)  # (c1 - c3) sin q
         np.cos(q, out=w1)
         w1 *= self.c2
-        w2 -= w1                                         # numerator
+        w2 -= w1  # numerator
         np.divide(w2, out, out=out)
         return out

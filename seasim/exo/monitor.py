@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..controllers.safety import SafetyLimits
-from .builder import CUFFS
 from ..runtime import sensor_addresses
+from .builder import CUFFS
 
 __all__ = ["ExoMonitor"]
 
@@ -45,10 +45,15 @@ class ExoMonitor:
         bad = (self.q < self.lo) | (self.q > self.hi)
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
-            return "joint range", self.names[i], {"q_rad": float(self.q[i]), "allowed_rad": [float(self.lo[i]),
-                                                                                           float(self.hi[i])]}
+            return (
+                "joint range",
+                self.names[i],
+                {"q_rad": float(self.q[i]), "allowed_rad": [float(self.lo[i]), float(self.hi[i])]},
+            )
         np.take(sd, self.cuff_adr, out=self.c)
-        f = np.hypot(self.k * self.c[:, 0, 0] + self.b * self.c[:, 0, 1], self.k * self.c[:, 1, 0] + self.b * self.c[:, 1, 1])
+        f = np.hypot(
+            self.k * self.c[:, 0, 0] + self.b * self.c[:, 0, 1], self.k * self.c[:, 1, 0] + self.b * self.c[:, 1, 1]
+        )
         if f.max() > self.limits.cuff_force_N:
             i = int(np.argmax(f))
             return "cuff interaction force", "cuff " + self.cuffs[i], {"cuff_force_N": float(f[i])}

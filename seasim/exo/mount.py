@@ -18,8 +18,17 @@ from ..params import PAPER_SEA, SEAParams
 from .moment_arm import MomentArm
 from .urdf import Kinematics
 
-__all__ = ["SEAMount", "EXO_MOUNTS", "EXO_SEA_NAMES", "mount_vectors", "moment_arms", "auto_mounts",
-           "default_geometry", "link_extent", "check_on_links"]
+__all__ = [
+    "SEAMount",
+    "EXO_MOUNTS",
+    "EXO_SEA_NAMES",
+    "mount_vectors",
+    "moment_arms",
+    "auto_mounts",
+    "default_geometry",
+    "link_extent",
+    "check_on_links",
+]
 
 
 @dataclass(frozen=True)
@@ -47,32 +56,53 @@ class SEAMount:
     def validate(self, kin: Kinematics) -> "SEAMount":
         """Check the mount against ``kin``: joint exists, is a hinge, pins coplanar, L > 0, r != 0."""
         self.params.validate()
-        check(self.joint in kin.joints, "mount joint", self.joint,
-              "a joint of the URDF: " + ", ".join(kin.joints))
+        check(self.joint in kin.joints, "mount joint", self.joint, "a joint of the URDF: " + ", ".join(kin.joints))
         j = kin.joints[self.joint]
-        check(j.type in ("revolute", "continuous"), f"mount {self.joint!r} joint type", j.type,
-              "revolute or continuous (the SEA turns a hinge)")
+        check(
+            j.type in ("revolute", "continuous"),
+            f"mount {self.joint!r} joint type",
+            j.type,
+            "revolute or continuous (the SEA turns a hinge)",
+        )
         for label, p in (("proximal", self.proximal), ("distal", self.distal)):
-            check(len(p) == 3 and all(isinstance(x, (int, float)) and math.isfinite(x) for x in p),
-                  f"mount {self.joint!r} {label}", p, "three finite coordinates in metres")
+            check(
+                len(p) == 3 and all(isinstance(x, (int, float)) and math.isfinite(x) for x in p),
+                f"mount {self.joint!r} {label}",
+                p,
+                "three finite coordinates in metres",
+            )
         a, b, n = mount_vectors(kin, self)
-        check(abs(float(np.dot(b - a, n))) < 1e-6, f"mount {self.joint!r} pins", (self.proximal, self.distal),
-              "pins A and B in one plane normal to the joint axis ((B - A) . axis = 0)")
+        check(
+            abs(float(np.dot(b - a, n))) < 1e-6,
+            f"mount {self.joint!r} pins",
+            (self.proximal, self.distal),
+            "pins A and B in one plane normal to the joint axis ((B - A) . axis = 0)",
+        )
         arm = MomentArm.from_vectors(a[None], b[None], n[None])
         lo, hi = (j.lower, j.upper) if j.lower is not None else (-math.pi, math.pi)
         q = np.linspace(lo, hi, 41)
         L = arm.length(q[:, None]).ravel()
         r = arm.r(q[:, None]).ravel()
-        rng = (f"over the joint range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg"
-               + (" (a continuous joint without a limit)" if j.lower is None else "")
-               + f"; narrow it with --range {self.joint}=LO:HI (deg) or move the pins with --mount")
+        rng = (
+            f"over the joint range [{math.degrees(lo):.1f}, {math.degrees(hi):.1f}] deg"
+            + (" (a continuous joint without a limit)" if j.lower is None else "")
+            + f"; narrow it with --range {self.joint}=LO:HI (deg) or move the pins with --mount"
+        )
         check(L.min() > 0.05, f"mount {self.joint!r} length", float(L.min()), "an actuator at least 0.05 m long " + rng)
-        check(np.all(np.abs(r) > 0.005) and (np.all(r > 0) or np.all(r < 0)), f"mount {self.joint!r} moment arm",
-              (float(r.min()), float(r.max())), "a moment arm of one sign, |r| > 5 mm, " + rng)
+        check(
+            np.all(np.abs(r) > 0.005) and (np.all(r > 0) or np.all(r < 0)),
+            f"mount {self.joint!r} moment arm",
+            (float(r.min()), float(r.max())),
+            "a moment arm of one sign, |r| > 5 mm, " + rng,
+        )
         qc = 0.5 * (lo + hi)
         dl = L - arm.length(np.array([qc]))[0]
-        check(np.abs(dl).max() < self.params.nut_travel, f"mount {self.joint!r} stroke", float(np.abs(dl).max()),
-              f"an actuator stroke within the nut travel +-{self.params.nut_travel} m " + rng)
+        check(
+            np.abs(dl).max() < self.params.nut_travel,
+            f"mount {self.joint!r} stroke",
+            float(np.abs(dl).max()),
+            f"an actuator stroke within the nut travel +-{self.params.nut_travel} m " + rng,
+        )
         return self
 
 
@@ -94,15 +124,17 @@ def moment_arms(kin: Kinematics, mounts) -> MomentArm:
 # Design rule (models/exo/README.md, step 3): the rod pin B sits rho = 6 cm from the joint
 # and is perpendicular to the actuator line at mid-range, the housing pin A 0.25-0.3 m away on
 # the proximal link, so that |r| stays within 2-6 cm and the stroke within +-0.06 m.
-_Y = 0.07          # SEAs run 7 cm lateral of each leg's axis (outside the person's leg)
-_HIP_Y = 0.085     # hip joint centre, m from the pelvis midline (exo.urdf)
+_Y = 0.07  # SEAs run 7 cm lateral of each leg's axis (outside the person's leg)
+_HIP_Y = 0.085  # hip joint centre, m from the pelvis midline (exo.urdf)
 
 
 def _leg(side: str, s: float) -> tuple:
     y = s * _Y
-    return (SEAMount(f"hip_{side}", (-0.02, s * (_HIP_Y + _Y), 0.25), (0.0564, y, -0.0206)),
-            SEAMount(f"knee_{side}", (-0.03, y, -0.129), (-0.030, y, -0.052)),
-            SEAMount(f"ankle_{side}", (-0.04, y, -0.131), (-0.059, y, -0.0104)))
+    return (
+        SEAMount(f"hip_{side}", (-0.02, s * (_HIP_Y + _Y), 0.25), (0.0564, y, -0.0206)),
+        SEAMount(f"knee_{side}", (-0.03, y, -0.129), (-0.030, y, -0.052)),
+        SEAMount(f"ankle_{side}", (-0.04, y, -0.131), (-0.059, y, -0.0104)),
+    )
 
 
 EXO_MOUNTS = _leg("l", 1.0) + _leg("r", -1.0)
@@ -117,9 +149,15 @@ def link_extent(kin: Kinematics, link: str) -> tuple:
     pts = [np.zeros(3), np.asarray(L.com, float)] + [np.asarray(j.pos, float) for j in kin.children(link)]
     for g in L.geoms:
         c = np.asarray(g.pos, float)
-        half = (np.asarray(g.size, float) / 2 if g.kind == "box" else
-                np.full(3, max(g.size[0], g.size[1] / 2)) if g.kind == "cylinder" else
-                np.full(3, g.size[0]) if g.kind == "sphere" else np.zeros(3))
+        half = (
+            np.asarray(g.size, float) / 2
+            if g.kind == "box"
+            else np.full(3, max(g.size[0], g.size[1] / 2))
+            if g.kind == "cylinder"
+            else np.full(3, g.size[0])
+            if g.kind == "sphere"
+            else np.zeros(3)
+        )
         pts += [c - half, c + half]
     pts = np.array(pts)
     return pts.min(axis=0), pts.max(axis=0)
@@ -139,9 +177,13 @@ def check_on_links(kin: Kinematics, mount: SEAMount, world_holds_root: bool = Tr
         lo, hi = link_extent(kin, link)
         margin = max(0.03, 0.25 * float(np.linalg.norm(hi - lo)))
         ok = np.all(np.asarray(p) >= lo - margin) and np.all(np.asarray(p) <= hi + margin)
-        check(bool(ok), f"mount {mount.joint!r} {label} pin", tuple(round(float(x), 4) for x in p),
-              f"a point on link {link!r} (within its extent {np.round(lo, 3).tolist()} .. {np.round(hi, 3).tolist()} m "
-              f"+ {margin:.3f} m); set the geometry with --mount {mount.joint}=rho,housing,lateral (m)")
+        check(
+            bool(ok),
+            f"mount {mount.joint!r} {label} pin",
+            tuple(round(float(x), 4) for x in p),
+            f"a point on link {link!r} (within its extent {np.round(lo, 3).tolist()} .. {np.round(hi, 3).tolist()} m "
+            f"+ {margin:.3f} m); set the geometry with --mount {mount.joint}=rho,housing,lateral (m)",
+        )
 
 
 def default_geometry(kin: Kinematics, joint: str) -> tuple:
@@ -160,8 +202,14 @@ def default_geometry(kin: Kinematics, joint: str) -> tuple:
     return 0.24 * housing, housing, 0.0
 
 
-def auto_mounts(kin: Kinematics, joints, params: SEAParams | dict = PAPER_SEA, geometry: dict | None = None,
-                rho: float | None = None, reach: float | None = None) -> tuple:
+def auto_mounts(
+    kin: Kinematics,
+    joints,
+    params: SEAParams | dict = PAPER_SEA,
+    geometry: dict | None = None,
+    rho: float | None = None,
+    reach: float | None = None,
+) -> tuple:
     """Mounts for a URDF seasim did not write, by the same design rule as the shipped exo.
 
     A is ``housing`` from the joint, perpendicular to the axis (towards the parent link's origin
@@ -184,14 +232,18 @@ def auto_mounts(kin: Kinematics, joints, params: SEAParams | dict = PAPER_SEA, g
     for name in joints:
         check(name in kin.joints, "--sea joint", name, "a joint of the URDF: " + ", ".join(kin.joints))
         j = kin.joints[name]
-        check(j.type in ("revolute", "continuous"), f"--sea joint {name!r} type", j.type,
-              "revolute or continuous (the SEA turns a hinge)")
+        check(
+            j.type in ("revolute", "continuous"),
+            f"--sea joint {name!r} type",
+            j.type,
+            "revolute or continuous (the SEA turns a hinge)",
+        )
         g_rho, g_housing, lateral = geometry.get(name) or default_geometry(kin, name)
         if name not in geometry:
             g_rho = rho if rho is not None else g_rho
             g_housing = reach if reach is not None else g_housing
         n = j.axis_parent
-        u = -j.pos.copy()                      # towards the parent link origin
+        u = -j.pos.copy()  # towards the parent link origin
         u -= np.dot(u, n) * n
         if np.linalg.norm(u) < 1e-6:
             trial = np.eye(3)[int(np.argmin(np.abs(n)))]
@@ -199,12 +251,12 @@ def auto_mounts(kin: Kinematics, joints, params: SEAParams | dict = PAPER_SEA, g
         u /= np.linalg.norm(u)
         lo, hi = (j.lower, j.upper) if j.lower is not None else (-1.0, 1.0)
         qc = 0.5 * (lo + hi)
-        c, s = math.cos(-qc), math.sin(-qc)    # rotate w back by -qc about n (Rodrigues)
+        c, s = math.cos(-qc), math.sin(-qc)  # rotate w back by -qc about n (Rodrigues)
         com = np.asarray(kin.links[j.child].com, float)
         best = None
-        for w in (np.cross(n, u), -np.cross(n, u)):   # perpendicular to the line at mid-range, on either side:
+        for w in (np.cross(n, u), -np.cross(n, u)):  # perpendicular to the line at mid-range, on either side:
             b = g_rho * (w * c + np.cross(n, w) * s + n * np.dot(n, w) * (1 - c)) + lateral * n
-            B = j.rot.T @ b                           # the side nearer the child link's COM (pin on the link)
+            B = j.rot.T @ b  # the side nearer the child link's COM (pin on the link)
             if best is None or np.linalg.norm(B - com) < np.linalg.norm(best - com) - 1e-12:
                 best = B
         B = best

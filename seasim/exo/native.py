@@ -30,30 +30,65 @@ from .loops import ConditionedForceLoop, GroupedController
 
 __all__ = ["EXO", "exo_update", "group_fields"]
 
-EXO = Struct("sl_exo", [
-    ("mode", "i8", "0 impedance, 1 zero_force, 2 unpowered, 3 sea_impedance"), ("n", "i8", "SEAs"),
-    ("q_adr", "pi8", "n: sensordata of the joint encoders"), ("qd_adr", "pi8", "n: of the tachometers"),
-    ("K", "pf8", "n: joint stiffness, N m/rad"), ("B", "pf8", "n: joint damping, N m s/rad"),
-    ("f_max", "pf8", "n: force reference limit, N"),
-    ("q_ref", "pf8", "rows x n, rad"), ("n_q_ref", "i8", "rows"), ("qd_ref", "pf8", "rows x n, rad/s"),
-    ("n_qd_ref", "i8", "rows"), ("tau_ff", "pf8", "rows x n, N m"), ("n_tau_ff", "i8", "rows"),
-    ("x_ref", "pf8", "rows x n, m (sea_impedance)"), ("n_x_ref", "i8", "rows"),
-    ("c13", "pf8", "n: c1 - c3, m^2"), ("c2", "pf8", "n, m^2"), ("c3", "pf8", "n, m^2"), ("s", "pf8", "n, m^2"),
-    ("q", "wf8", "n, rad"), ("qd", "wf8", "n, rad/s"), ("tau", "wf8", "n, N m"), ("F", "wf8", "n: F_ref, N"),
-    ("r", "wf8", "n: moment arm, m/rad"), ("Lq", "wf8", "n: actuator length, m"),
-    ("iv", "wf8", "n x ni: the inner loop's inputs"), ("ni", "i8", "inner inputs per SEA"),
-    ("groups", "ptr", "n_groups sl_group"), ("n_groups", "i8", "groups"),
-    ("n_log", "i8", "logged samples"), ("log_q", "wf8", "n_log x n"), ("log_qd", "wf8", "n_log x n"),
-    ("log_tau", "wf8", "n_log x n"), ("log_F", "wf8", "n_log x n"), ("n_lsens", "i8", "logged sensors"),
-    ("x_adr", "pi8", "their sensordata"), ("log_x", "wf8", "n_log x n_lsens"), ("k", "i8", "updates since reset"),
-    ("world", "i8", "0 none, 1 HumanDriver, 2 JointDisturbance"), ("h_n", "i8", "human servos"),
-    ("h_ids", "pi8", "their actuators"), ("h_q_ref", "pf8", "rows x h_n, rad (NULL: relaxed)"), ("h_rows", "i8", "rows"),
-    ("j_n", "i8", "disturbed joints"), ("j_sea", "pi8", "their SEA"), ("j_dofs", "pi8", "their dof"),
-    ("j_w", "pf8", "rows x j_n, N"), ("j_rows", "i8", "rows"), ("j_q", "wf8", "n scratch"), ("j_r", "wf8", "n scratch"),
-    ("j_tau", "wf8", "j_n: the torques applied, N m"),
-    ("log_s", "wf8", "n_log_s x n x ns_log: the inner loops' states per sample (NULL: not logged)"),
-    ("n_log_s", "i8", "rows of log_s"), ("ns_log", "i8", "states per SEA in log_s"),
-])
+EXO = Struct(
+    "sl_exo",
+    [
+        ("mode", "i8", "0 impedance, 1 zero_force, 2 unpowered, 3 sea_impedance"),
+        ("n", "i8", "SEAs"),
+        ("q_adr", "pi8", "n: sensordata of the joint encoders"),
+        ("qd_adr", "pi8", "n: of the tachometers"),
+        ("K", "pf8", "n: joint stiffness, N m/rad"),
+        ("B", "pf8", "n: joint damping, N m s/rad"),
+        ("f_max", "pf8", "n: force reference limit, N"),
+        ("q_ref", "pf8", "rows x n, rad"),
+        ("n_q_ref", "i8", "rows"),
+        ("qd_ref", "pf8", "rows x n, rad/s"),
+        ("n_qd_ref", "i8", "rows"),
+        ("tau_ff", "pf8", "rows x n, N m"),
+        ("n_tau_ff", "i8", "rows"),
+        ("x_ref", "pf8", "rows x n, m (sea_impedance)"),
+        ("n_x_ref", "i8", "rows"),
+        ("c13", "pf8", "n: c1 - c3, m^2"),
+        ("c2", "pf8", "n, m^2"),
+        ("c3", "pf8", "n, m^2"),
+        ("s", "pf8", "n, m^2"),
+        ("q", "wf8", "n, rad"),
+        ("qd", "wf8", "n, rad/s"),
+        ("tau", "wf8", "n, N m"),
+        ("F", "wf8", "n: F_ref, N"),
+        ("r", "wf8", "n: moment arm, m/rad"),
+        ("Lq", "wf8", "n: actuator length, m"),
+        ("iv", "wf8", "n x ni: the inner loop's inputs"),
+        ("ni", "i8", "inner inputs per SEA"),
+        ("groups", "ptr", "n_groups sl_group"),
+        ("n_groups", "i8", "groups"),
+        ("n_log", "i8", "logged samples"),
+        ("log_q", "wf8", "n_log x n"),
+        ("log_qd", "wf8", "n_log x n"),
+        ("log_tau", "wf8", "n_log x n"),
+        ("log_F", "wf8", "n_log x n"),
+        ("n_lsens", "i8", "logged sensors"),
+        ("x_adr", "pi8", "their sensordata"),
+        ("log_x", "wf8", "n_log x n_lsens"),
+        ("k", "i8", "updates since reset"),
+        ("world", "i8", "0 none, 1 HumanDriver, 2 JointDisturbance"),
+        ("h_n", "i8", "human servos"),
+        ("h_ids", "pi8", "their actuators"),
+        ("h_q_ref", "pf8", "rows x h_n, rad (NULL: relaxed)"),
+        ("h_rows", "i8", "rows"),
+        ("j_n", "i8", "disturbed joints"),
+        ("j_sea", "pi8", "their SEA"),
+        ("j_dofs", "pi8", "their dof"),
+        ("j_w", "pf8", "rows x j_n, N"),
+        ("j_rows", "i8", "rows"),
+        ("j_q", "wf8", "n scratch"),
+        ("j_r", "wf8", "n scratch"),
+        ("j_tau", "wf8", "j_n: the torques applied, N m"),
+        ("log_s", "wf8", "n_log_s x n x ns_log: the inner loops' states per sample (NULL: not logged)"),
+        ("n_log_s", "i8", "rows of log_s"),
+        ("ns_log", "i8", "states per SEA in log_s"),
+    ],
+)
 
 SOURCE = r"""
 #include <math.h>
@@ -177,8 +212,22 @@ void seasim_exo_update(void *ctx, mjData *d, int64_t k_loop, const double *v, do
 def group_fields(c, idx, out: np.ndarray | None = None):
     """The :data:`~seasim.native.loop_source.GROUP` fields of one inner controller, or None if not covered."""
     if type(c) is ConditionedForceLoop:
-        return dict(n=len(idx), idx=np.asarray(idx, np.int64), kind=1, nx=c.nx, ni=2, M=c._M, z=c.z, w=c._x2,
-                    vin=c.v, c_ext=c._c_ext, d=c.d, u_max=c.f_max, cx=c._cx, out=c._u)
+        return dict(
+            n=len(idx),
+            idx=np.asarray(idx, np.int64),
+            kind=1,
+            nx=c.nx,
+            ni=2,
+            M=c._M,
+            z=c.z,
+            w=c._x2,
+            vin=c.v,
+            c_ext=c._c_ext,
+            d=c.d,
+            u_max=c.f_max,
+            cx=c._cx,
+            out=c._u,
+        )
     return linear_group_fields(c, idx, out)
 
 
@@ -187,8 +236,11 @@ def exo_update(ctrl, world_kind: str | None, mode: int):
     reason why not; ``world_kind`` is ``None``, ``"human"`` (HumanDriver) or ``"disturbance"``
     (JointDisturbance), ``mode`` the index of ``ctrl.mode`` in :data:`~seasim.exo.control.MODES`."""
     inner = ctrl.inner
-    parts = ([(c, idx, o) for c, idx, o, _ in inner.parts] if type(inner) is GroupedController
-             else [(inner, np.arange(ctrl.n), None)])
+    parts = (
+        [(c, idx, o) for c, idx, o, _ in inner.parts]
+        if type(inner) is GroupedController
+        else [(inner, np.arange(ctrl.n), None)]
+    )
     if type(inner) is GroupedController and ctrl._iv is not inner.v:
         return "the grouped inner loop does not read the exo's input array"
     groups = []
@@ -202,14 +254,44 @@ def exo_update(ctrl, world_kind: str | None, mode: int):
     structs = [GROUP.make(keep, **f) for f in groups]
     garr = (GROUP.ctype * len(structs))(*structs)
     keep.append(garr)
-    vals = dict(mode=mode, n=ctrl.n, q_adr=ctrl.q_adr.astype(np.int64),
-                qd_adr=ctrl.qd_adr.astype(np.int64), K=ctrl.K, B=ctrl.B, f_max=ctrl.f_max,
-                q_ref=ctrl.q_ref, n_q_ref=len(ctrl.q_ref), qd_ref=ctrl.qd_ref, n_qd_ref=len(ctrl.qd_ref),
-                tau_ff=ctrl.tau_ff, n_tau_ff=len(ctrl.tau_ff), c13=ctrl._c13, c2=ctrl._c2, c3=ctrl._c3, s=ctrl._s,
-                q=ctrl.q, qd=ctrl.qd, tau=ctrl.tau, F=ctrl.F_ref, r=ctrl.r, Lq=ctrl._L, iv=ctrl._iv,
-                ni=ctrl._iv.shape[1], groups=ctypes.addressof(garr), n_groups=len(structs), n_log=ctrl.n_log,
-                log_q=ctrl.log_q, log_qd=ctrl.log_qd, log_tau=ctrl.log_tau, log_F=ctrl.log_F_ref,
-                n_lsens=len(ctrl.log_names), x_adr=ctrl.x_adr.astype(np.int64), log_x=ctrl.log_x, k=ctrl.k)
+    vals = dict(
+        mode=mode,
+        n=ctrl.n,
+        q_adr=ctrl.q_adr.astype(np.int64),
+        qd_adr=ctrl.qd_adr.astype(np.int64),
+        K=ctrl.K,
+        B=ctrl.B,
+        f_max=ctrl.f_max,
+        q_ref=ctrl.q_ref,
+        n_q_ref=len(ctrl.q_ref),
+        qd_ref=ctrl.qd_ref,
+        n_qd_ref=len(ctrl.qd_ref),
+        tau_ff=ctrl.tau_ff,
+        n_tau_ff=len(ctrl.tau_ff),
+        c13=ctrl._c13,
+        c2=ctrl._c2,
+        c3=ctrl._c3,
+        s=ctrl._s,
+        q=ctrl.q,
+        qd=ctrl.qd,
+        tau=ctrl.tau,
+        F=ctrl.F_ref,
+        r=ctrl.r,
+        Lq=ctrl._L,
+        iv=ctrl._iv,
+        ni=ctrl._iv.shape[1],
+        groups=ctypes.addressof(garr),
+        n_groups=len(structs),
+        n_log=ctrl.n_log,
+        log_q=ctrl.log_q,
+        log_qd=ctrl.log_qd,
+        log_tau=ctrl.log_tau,
+        log_F=ctrl.log_F_ref,
+        n_lsens=len(ctrl.log_names),
+        x_adr=ctrl.x_adr.astype(np.int64),
+        log_x=ctrl.log_x,
+        k=ctrl.k,
+    )
     if ctrl.x_ref is not None:
         vals.update(x_ref=ctrl.x_ref, n_x_ref=len(ctrl.x_ref))
     if world_kind == "human":
@@ -218,11 +300,21 @@ def exo_update(ctrl, world_kind: str | None, mode: int):
             vals.update(h_q_ref=world.q_ref, h_rows=len(world.q_ref))
     elif world_kind == "disturbance":
         a = world.exo.arms
-        if not all(np.array_equal(x, y) for x, y in ((a.c13, ctrl._c13), (a.c2, ctrl._c2), (a.c3, ctrl._c3),
-                                                       (a.s, ctrl._s))):
+        if not all(
+            np.array_equal(x, y) for x, y in ((a.c13, ctrl._c13), (a.c2, ctrl._c2), (a.c3, ctrl._c3), (a.s, ctrl._s))
+        ):
             return "the disturbance's moment arms differ from the controller's"
-        vals.update(world=2, j_n=len(world.sea), j_sea=world.sea.astype(np.int64), j_dofs=world.dofs.astype(np.int64),
-                    j_w=world.w, j_rows=len(world.w), j_q=world.q, j_r=world.r, j_tau=world.tau)
+        vals.update(
+            world=2,
+            j_n=len(world.sea),
+            j_sea=world.sea.astype(np.int64),
+            j_dofs=world.dofs.astype(np.int64),
+            j_w=world.w,
+            j_rows=len(world.w),
+            j_q=world.q,
+            j_r=world.r,
+            j_tau=world.tau,
+        )
         if not np.array_equal(world.q_adr, ctrl.q_adr):
             return "the disturbance reads other encoders than the controller"
     ex = EXO.make(keep, **vals)
@@ -242,5 +334,12 @@ def exo_update(ctrl, world_kind: str | None, mode: int):
         ex.log_s = log_x.ctypes.data if log_x.size else None
         ex.n_log_s, ex.ns_log = log_x.shape[0], log_x.shape[2]
 
-    return NativeUpdate({"seasim_exo.c": SOURCE.replace("@EXO@", EXO.c_typedef())}, "seasim_exo_update",
-                        lambda lib: ctypes.addressof(ex), push, pull, keep, log_states)
+    return NativeUpdate(
+        {"seasim_exo.c": SOURCE.replace("@EXO@", EXO.c_typedef())},
+        "seasim_exo_update",
+        lambda lib: ctypes.addressof(ex),
+        push,
+        pull,
+        keep,
+        log_states,
+    )

@@ -16,8 +16,18 @@ import numpy as np
 from ..errors import check
 from .mjcf import comment, mat2quat, num, sub, vec
 
-__all__ = ["HUMAN_SEGMENTS", "CUFFS", "check_layout", "human_tree", "cuff_body", "person_equalities",
-           "person_actuators", "person_sensors", "person_defaults", "cuff_point"]
+__all__ = [
+    "HUMAN_SEGMENTS",
+    "CUFFS",
+    "check_layout",
+    "human_tree",
+    "cuff_body",
+    "person_equalities",
+    "person_actuators",
+    "person_sensors",
+    "person_defaults",
+    "cuff_point",
+]
 
 HUMAN_SEGMENTS = {"thigh": "thigh", "shank": "leg", "foot": "foot"}
 """Exo link stem -> Winter segment."""
@@ -50,12 +60,18 @@ def human_tree(parent, kin, person, knee_misalignment=(0.0, 0.0)) -> None:
     person's shank cuff site and ankle are moved back by as much, so that at q = 0 they sit where
     the exo's are (the cuffs relaxed) and only flexion reveals the misalignment."""
     P = person
-    comment(parent, f"The person: Winter (2009) table 4.1 scaled to {P.mass} kg, {P.height} m. The pelvis "
-                    f"({P.pelvis_mass:.2f} kg) is strapped rigidly to the exo pelvis (harness).")
+    comment(
+        parent,
+        f"The person: Winter (2009) table 4.1 scaled to {P.mass} kg, {P.height} m. The pelvis "
+        f"({P.pelvis_mass:.2f} kg) is strapped rigidly to the exo pelvis (harness).",
+    )
     pelvis = sub(parent, "body", name="human_pelvis", childclass="human")
     sub(pelvis, "inertial", pos="0 0 0.05", mass=num(P.pelvis_mass), diaginertia="0.1 0.1 0.1")
-    sub(pelvis, "geom", {"name": "human_pelvis_geom", "class": "human", "type": "box", "size": "0.08 0.13 0.07",
-                         "pos": "0 0 0.05"})
+    sub(
+        pelvis,
+        "geom",
+        {"name": "human_pelvis_geom", "class": "human", "type": "box", "size": "0.08 0.13 0.07", "pos": "0 0 0.05"},
+    )
     for side in _SIDES:
         _human_leg(pelvis, kin, P, side, knee_misalignment)
 
@@ -63,26 +79,36 @@ def human_tree(parent, kin, person, knee_misalignment=(0.0, 0.0)) -> None:
 def _human_leg(parent, kin, P, side: str, knee_misalignment=(0.0, 0.0)) -> None:
     body = parent
     d_thigh = np.array([knee_misalignment[0], 0.0, knee_misalignment[1]], float)
-    d_shank = kin.joint_of_child(f"shank_{side}").rot.T @ d_thigh     # the same offset in the shank frame
+    d_shank = kin.joint_of_child(f"shank_{side}").rot.T @ d_thigh  # the same offset in the shank frame
     for stem in CUFFS:
         link = f"{stem}_{side}"
         j = kin.joint_of_child(link)
         seg = P.segment(HUMAN_SEGMENTS[stem])
         pos = np.asarray(j.pos, float) + (d_thigh if stem == "shank" else -d_shank if stem == "foot" else 0.0)
         if stem == "shank" and d_thigh.any():
-            comment(body, f"Knee axis misaligned by ({num(d_thigh[0])}, {num(d_thigh[2])}) m from the exo's (thigh frame).")
+            comment(
+                body, f"Knee axis misaligned by ({num(d_thigh[0])}, {num(d_thigh[2])}) m from the exo's (thigh frame)."
+            )
         body = sub(body, "body", name=f"human_{link}", pos=vec(pos), quat=vec(mat2quat(j.rot)))
         if stem == "foot":
             com = (seg.length * 0.5 - 0.06 * P.height / 1.75, 0.0, -0.6 * P.ankle_height)
             geom = {"type": "box", "size": vec((seg.length / 2, P.foot_width / 2, P.ankle_height / 3)), "pos": vec(com)}
-            inertia = (seg.inertia[2], seg.inertia[0], seg.inertia[1])   # long axis is x for the foot
+            inertia = (seg.inertia[2], seg.inertia[0], seg.inertia[1])  # long axis is x for the foot
         else:
             com = (0.0, 0.0, -seg.com)
             geom = {"type": "capsule", "size": "0.05", "fromto": f"0 0 -0.03 0 0 {num(-seg.length + 0.03)}"}
             inertia = seg.inertia
         sub(body, "inertial", pos=vec(com), mass=num(seg.mass), diaginertia=vec(inertia))
-        sub(body, "joint", {"name": f"human_{j.name}", "class": "human", "axis": vec(j.axis),
-                            "range": f"{num(j.lower - 0.2)} {num(j.upper + 0.2)}"})
+        sub(
+            body,
+            "joint",
+            {
+                "name": f"human_{j.name}",
+                "class": "human",
+                "axis": vec(j.axis),
+                "range": f"{num(j.lower - 0.2)} {num(j.upper + 0.2)}",
+            },
+        )
         sub(body, "geom", {"name": f"human_{link}_geom", "class": "human", **geom})
         site = np.asarray(cuff_point(kin, link), float) - (d_shank if stem == "shank" else 0.0)
         sub(body, "site", name=f"human_{link}_cuff", pos=vec(site))
@@ -98,8 +124,11 @@ def cuff_body(parent, kin, link: str, cuff) -> None:
     comment(body, "Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint.")
     sub(body, "joint", {"name": f"{cn}_y", "class": "cuff", "axis": "0 1 0"})
     if cuff.welded:
-        comment(body, f"Rotational compliance, {cuff.rot_stiffness} N m/rad about each axis: the bind is a weld, and "
-                      "each of its rotation rows holds one of these hinges (no redundant row).")
+        comment(
+            body,
+            f"Rotational compliance, {cuff.rot_stiffness} N m/rad about each axis: the bind is a weld, and "
+            "each of its rotation rows holds one of these hinges (no redundant row).",
+        )
         for ax, vec_ in (("ry", "0 1 0"), ("rx", "1 0 0"), ("rz", "0 0 1")):
             sub(body, "joint", {"name": f"{cn}_{ax}", "class": "cuff_rot", "axis": vec_})
     sub(body, "geom", {"name": f"{cn}_strap", "class": "cuff", "size": "0.06 0.012"})
@@ -123,8 +152,13 @@ def person_defaults(default, options) -> None:
     sub(cuff, "site", size="0.005", rgba="0.2 0.2 0.9 1", group="4")
     sub(cuff, "equality", solref=f"{num(2 * ts)} 1", solimp="0.9999 0.9999 0.001 0.5 2")
     if cp.welded:
-        sub(sub(cuff, "default", {"class": "cuff_rot"}), "joint", type="hinge", stiffness=num(cp.rot_stiffness),
-            damping=num(cp.rot_damping))
+        sub(
+            sub(cuff, "default", {"class": "cuff_rot"}),
+            "joint",
+            type="hinge",
+            stiffness=num(cp.rot_stiffness),
+            damping=num(cp.rot_damping),
+        )
 
 
 def person_equalities(equality, cuff=None) -> None:
@@ -132,8 +166,16 @@ def person_equalities(equality, cuff=None) -> None:
     kind = "weld" if cuff is not None and cuff.welded else "connect"
     for side in _SIDES:
         for stem in CUFFS:
-            sub(equality, kind, {"name": f"cuff_{stem}_{side}_bind", "class": "cuff",
-                                 "site1": f"cuff_{stem}_{side}_pin", "site2": f"human_{stem}_{side}_cuff"})
+            sub(
+                equality,
+                kind,
+                {
+                    "name": f"cuff_{stem}_{side}_bind",
+                    "class": "cuff",
+                    "site1": f"cuff_{stem}_{side}_pin",
+                    "site2": f"human_{stem}_{side}_cuff",
+                },
+            )
 
 
 def person_actuators(actuator) -> None:

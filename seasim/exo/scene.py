@@ -25,15 +25,34 @@ def scene_xml(robot_file: str, width: int = 1280, height: int = 720, home_qpos=N
     sub(visual, "global", offwidth=str(int(width)), offheight=str(int(height)), azimuth="-90", elevation="-10")
     sub(visual, "headlight", diffuse="0.6 0.6 0.6", ambient="0.3 0.3 0.3", specular="0 0 0")
     asset = sub(root, "asset")
-    sub(asset, "texture", name="groundplane", type="2d", builtin="checker", mark="edge", rgb1="0.2 0.3 0.4",
-        rgb2="0.1 0.2 0.3", markrgb="0.8 0.8 0.8", width="300", height="300")
-    sub(asset, "material", name="groundplane", texture="groundplane", texuniform="true", texrepeat="5 5",
-        reflectance="0.2")
+    sub(
+        asset,
+        "texture",
+        name="groundplane",
+        type="2d",
+        builtin="checker",
+        mark="edge",
+        rgb1="0.2 0.3 0.4",
+        rgb2="0.1 0.2 0.3",
+        markrgb="0.8 0.8 0.8",
+        width="300",
+        height="300",
+    )
+    sub(
+        asset,
+        "material",
+        name="groundplane",
+        texture="groundplane",
+        texuniform="true",
+        texrepeat="5 5",
+        reflectance="0.2",
+    )
     world = sub(root, "worldbody")
     sub(world, "light", name="key", pos="0 -2 3", dir="0 1 -1.5", directional="true")
     comment(world, "The floor: contype 1 / conaffinity 2, so only the soles (2 / 1) touch it.")
-    sub(world, "geom", name="floor", size="0 0 0.05", type="plane", material="groundplane", contype="1",
-        conaffinity="2")
+    sub(
+        world, "geom", name="floor", size="0 0 0.05", type="plane", material="groundplane", contype="1", conaffinity="2"
+    )
     sub(world, "camera", name="side", pos="0.2 -2.6 0.7", xyaxes="1 0 0 0 0.1 1")
     sub(world, "camera", name="front", pos="2.4 0 0.8", xyaxes="0 1 0 -0.2 0 1")
     if home_qpos is not None:

@@ -23,15 +23,32 @@ from ..drive.presets import drive_for_sea, resolve_sea
 from ..errors import check
 from . import load_exo
 from .builder import CUFFS, pose_qpos
-from .person_tree import cuff_point
 from .control import ExoController, actuator_reference
 from .loops import INNER_KINDS, WEIGHTS, force_loops, impedance_loops
 from .monitor import ExoMonitor
+from .person_tree import cuff_point
 
-__all__ = ["ExoControl", "EXO_RATE_HZ", "DEFAULT_STIFFNESS", "DEFAULT_DAMPING", "OUTER_KINDS", "EXO_SATURATION",
-           "EXO_SPRING_MARGIN", "EXO_NUT_SPEED", "exo_safety_limits", "per_joint", "lowest_sole", "build_exo",
-           "make_controller", "safety_annotate", "drive_of", "drive_summary", "cuff_forces", "cuff_torques",
-           "mujoco_warnings"]
+__all__ = [
+    "ExoControl",
+    "EXO_RATE_HZ",
+    "DEFAULT_STIFFNESS",
+    "DEFAULT_DAMPING",
+    "OUTER_KINDS",
+    "EXO_SATURATION",
+    "EXO_SPRING_MARGIN",
+    "EXO_NUT_SPEED",
+    "exo_safety_limits",
+    "per_joint",
+    "lowest_sole",
+    "build_exo",
+    "make_controller",
+    "safety_annotate",
+    "drive_of",
+    "drive_summary",
+    "cuff_forces",
+    "cuff_torques",
+    "mujoco_warnings",
+]
 
 DEFAULT_STIFFNESS = (400.0, 400.0, 200.0)
 """Desired joint stiffness of hip, knee, ankle, N m/rad (seasim's choice)."""
@@ -97,15 +114,23 @@ class ExoControl:
     terminal: str | None = None
 
     def validate(self) -> "ExoControl":
-        check(math.isfinite(self.rate_hz) and 100 <= self.rate_hz <= 1e5, "ExoControl.rate_hz", self.rate_hz,
-              "a control rate in [100, 100000] Hz")
+        check(
+            math.isfinite(self.rate_hz) and 100 <= self.rate_hz <= 1e5,
+            "ExoControl.rate_hz",
+            self.rate_hz,
+            "a control rate in [100, 100000] Hz",
+        )
         check(self.inner in INNER_KINDS, "ExoControl.inner", self.inner, "one of " + ", ".join(INNER_KINDS))
         check(self.weights in WEIGHTS, "ExoControl.weights", self.weights, "one of " + ", ".join(WEIGHTS))
         check(self.outer in OUTER_KINDS, "ExoControl.outer", self.outer, "one of " + ", ".join(OUTER_KINDS))
         per_joint(self.stiffness, "ExoControl.stiffness")
         per_joint(self.damping, "ExoControl.damping")
-        check(self.terminal is None or (self.drive and self.terminal in TERMINALS), "ExoControl.terminal",
-              self.terminal, "None or, with the drive on, one of " + ", ".join(TERMINALS))
+        check(
+            self.terminal is None or (self.drive and self.terminal in TERMINALS),
+            "ExoControl.terminal",
+            self.terminal,
+            "None or, with the drive on, one of " + ", ".join(TERMINALS),
+        )
         return self
 
 
@@ -115,18 +140,25 @@ def per_joint(values, name: str) -> np.ndarray:
         vals = [float(v) for v in values]
     except (TypeError, ValueError):
         vals = []
-    check(len(vals) == 3 and all(math.isfinite(v) and v >= 0 for v in vals), name, values,
-          "three numbers >= 0 for hip, knee, ankle, e.g. 400,400,200")
+    check(
+        len(vals) == 3 and all(math.isfinite(v) and v >= 0 for v in vals),
+        name,
+        values,
+        "three numbers >= 0 for hip, knee, ankle, e.g. 400,400,200",
+    )
     return np.array(vals * 2)
 
 
 def exo_safety_limits(exo) -> SafetyLimits:
     """The exo's safety limits: the tightest of its SEAs sets each scalar limit (margins above)."""
     ps = [m.params for m in exo.mounts]
-    return SafetyLimits(spring_deflection_m=EXO_SPRING_MARGIN * min(p.spring_travel for p in ps),
-                        nut_travel_m=0.9 * min(p.nut_travel for p in ps),
-                        nut_speed_m_s=EXO_NUT_SPEED * min(p.v_max for p in ps),
-                        f_max_N=min(p.f_max for p in ps), **EXO_SATURATION).validate()
+    return SafetyLimits(
+        spring_deflection_m=EXO_SPRING_MARGIN * min(p.spring_travel for p in ps),
+        nut_travel_m=0.9 * min(p.nut_travel for p in ps),
+        nut_speed_m_s=EXO_NUT_SPEED * min(p.v_max for p in ps),
+        f_max_N=min(p.f_max for p in ps),
+        **EXO_SATURATION,
+    ).validate()
 
 
 def lowest_sole(model, exo, q) -> float:
@@ -153,8 +185,19 @@ def build_exo(q_poses, clearance: float, sea=None, **options):
     return load_exo(person=True, sea=sea, base_height=float(base), **options)
 
 
-def make_controller(control: ExoControl, model, data, exo, channels, q_ref, qd_ref=None, tau_ff=None,
-                    mode="impedance", world=None, n_log=0):
+def make_controller(
+    control: ExoControl,
+    model,
+    data,
+    exo,
+    channels,
+    q_ref,
+    qd_ref=None,
+    tau_ff=None,
+    mode="impedance",
+    world=None,
+    n_log=0,
+):
     """The exo controller of ``control``, logging the cuffs and the person: ``(controller, law)``.
 
     ``control.inner`` picks the force loop (one design per distinct SEA,
@@ -178,18 +221,33 @@ def make_controller(control: ExoControl, model, data, exo, channels, q_ref, qd_r
         axes = ("x", "z", "ry") if exo.options.cuff.welded else ("x", "z")
         log = [f"cuff_{c}_{s}_{ax}_{kind}" for s in "lr" for c in CUFFS for ax in axes for kind in ("pos", "vel")]
         log += [f"human_{j}_pos" for j in exo.names]
-    ctrl = ExoController(model, data, exo, inner, K, B, q_ref, qd_ref, tau_ff, mode, channels.f_max, world, log,
-                         n_log, x_ref=x_ref)
+    ctrl = ExoController(
+        model, data, exo, inner, K, B, q_ref, qd_ref, tau_ff, mode, channels.f_max, world, log, n_log, x_ref=x_ref
+    )
     if control.safety:
         limits = exo_safety_limits(exo)
-        ctrl = SafeController(ctrl, limits, channels.spring_stiffness, 1.0 / control.rate_hz, channels.names,
-                              monitor=ExoMonitor(model, data, exo, limits), f_max=channels.f_max)
+        ctrl = SafeController(
+            ctrl,
+            limits,
+            channels.spring_stiffness,
+            1.0 / control.rate_hz,
+            channels.names,
+            monitor=ExoMonitor(model, data, exo, limits),
+            f_max=channels.f_max,
+        )
     if control.drive:
         drives = mount_drives(control.sea, exo)
         if control.terminal is not None:
             drives = [replace(d, terminal=control.terminal) for d in drives]
-        ctrl = DriveController(ctrl, drives, [m.params for m in exo.mounts],
-                               1.0 / control.rate_hz, channels.names, powered=mode != "unpowered", n_log=n_log)
+        ctrl = DriveController(
+            ctrl,
+            drives,
+            [m.params for m in exo.mounts],
+            1.0 / control.rate_hz,
+            channels.names,
+            powered=mode != "unpowered",
+            n_log=n_log,
+        )
     return ctrl, law
 
 
@@ -234,8 +292,11 @@ def cuff_forces(columns: dict, exo) -> dict:
         return out
     for s in "lr":
         for c in CUFFS:
-            f = [cp.stiffness * columns[f"sensor/cuff_{c}_{s}_{ax}_pos"] + cp.damping * columns[f"sensor/cuff_{c}_{s}_{ax}_vel"]
-                 for ax in "xz"]
+            f = [
+                cp.stiffness * columns[f"sensor/cuff_{c}_{s}_{ax}_pos"]
+                + cp.damping * columns[f"sensor/cuff_{c}_{s}_{ax}_vel"]
+                for ax in "xz"
+            ]
             out[f"{c}_{s}"] = np.hypot(*f)
     return out
 
@@ -260,14 +321,21 @@ def cuff_torques(columns: dict, exo) -> dict:
             axis = np.asarray(exo.kin.joint_of_child(link).axis, float)
             p0 = np.asarray(cuff_point(exo.kin, link), float)
             qx, qz = (columns[f"sensor/cuff_{c}_{s}_{ax}_pos"] for ax in "xz")
-            px, py, pz = p0[0] + qx, p0[1], p0[2] + qz                     # the strap's anchor, deflected
-            fx, fz = (-(cp.stiffness * columns[f"sensor/cuff_{c}_{s}_{ax}_pos"]
-                        + cp.damping * columns[f"sensor/cuff_{c}_{s}_{ax}_vel"]) for ax in "xz")
+            px, py, pz = p0[0] + qx, p0[1], p0[2] + qz  # the strap's anchor, deflected
+            fx, fz = (
+                -(
+                    cp.stiffness * columns[f"sensor/cuff_{c}_{s}_{ax}_pos"]
+                    + cp.damping * columns[f"sensor/cuff_{c}_{s}_{ax}_vel"]
+                )
+                for ax in "xz"
+            )
             # (p x F) with F = (fx, 0, fz): x = p_y fz, y = p_z fx - p_x fz, z = -p_y fx
             out[link] = axis[0] * py * fz + axis[1] * (pz * fx - px * fz) - axis[2] * py * fx
             if cp.welded:
-                out[link] = out[link] - axis[1] * (cp.rot_stiffness * columns[f"sensor/cuff_{c}_{s}_ry_pos"]
-                                                   + cp.rot_damping * columns[f"sensor/cuff_{c}_{s}_ry_vel"])
+                out[link] = out[link] - axis[1] * (
+                    cp.rot_stiffness * columns[f"sensor/cuff_{c}_{s}_ry_pos"]
+                    + cp.rot_damping * columns[f"sensor/cuff_{c}_{s}_ry_vel"]
+                )
     return out
 
 

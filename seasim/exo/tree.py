@@ -29,8 +29,13 @@ def _inertial(parent, mass, com, inertia) -> None:
     I = np.asarray(inertia, float)
     if not I.any():
         I = np.eye(3) * max(mass, 1e-6) * 1e-4
-    sub(parent, "inertial", pos=vec(com), mass=num(mass),
-        fullinertia=vec((I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])))
+    sub(
+        parent,
+        "inertial",
+        pos=vec(com),
+        mass=num(mass),
+        fullinertia=vec((I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])),
+    )
 
 
 def geom_attrs(g, mesh_asset: str | None = None) -> dict | None:
@@ -88,8 +93,12 @@ def kinematic_tree(worldbody, kin, options, meshes: dict, primitives: dict, extr
     stack = [(worldbody, kin.root, None, 1)]
     while stack:
         parent, name, joint, depth = stack.pop()
-        check(depth <= MAX_CHAIN, "urdf chain", f"{depth} links from {kin.root!r} to {name!r}",
-              f"at most {MAX_CHAIN} links in one chain (MuJoCo's XML reader nests at most 500 elements)")
+        check(
+            depth <= MAX_CHAIN,
+            "urdf chain",
+            f"{depth} links from {kin.root!r} to {name!r}",
+            f"at most {MAX_CHAIN} links in one chain (MuJoCo's XML reader nests at most 500 elements)",
+        )
         link = kin.links[name]
         if joint is None:
             body = _root_body(parent, kin, options)

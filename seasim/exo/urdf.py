@@ -29,8 +29,7 @@ from .fixed_links import merge_frame_links
 from .mjcf import mat2quat
 from .urdf_raw import JOINT_TYPES, check_raw, expand_xacro, mujoco_block, xacro_marker
 
-__all__ = ["LinkInfo", "JointInfo", "GeomInfo", "MimicInfo", "Kinematics", "load_urdf", "JOINT_TYPES",
-           "MAX_LINKS"]
+__all__ = ["LinkInfo", "JointInfo", "GeomInfo", "MimicInfo", "Kinematics", "load_urdf", "JOINT_TYPES", "MAX_LINKS"]
 
 MAX_LINKS = 5000
 """Most links a URDF may have (a bound on the work; a 1000-link chain builds)."""
@@ -202,12 +201,18 @@ def _geoms(link, used: set) -> list:
                 kind, size, mesh = "sphere", (float(g.sphere.radius),), None
             elif g.mesh is not None:
                 sc = g.mesh.scale if g.mesh.scale is not None else 1.0
-                kind, size, mesh = "mesh", tuple(float(x) for x in np.broadcast_to(np.asarray(sc, float), (3,))), \
-                    g.mesh.filename
+                kind, size, mesh = (
+                    "mesh",
+                    tuple(float(x) for x in np.broadcast_to(np.asarray(sc, float), (3,))),
+                    g.mesh.filename,
+                )
             else:
                 continue
-            geoms.append(GeomInfo(gname, kind, size, tuple(float(x) for x in origin[:3, 3]),
-                                  mat2quat(origin[:3, :3]), is_col, mesh))
+            geoms.append(
+                GeomInfo(
+                    gname, kind, size, tuple(float(x) for x in origin[:3, 3]), mat2quat(origin[:3, :3]), is_col, mesh
+                )
+            )
     return geoms
 
 
@@ -218,8 +223,9 @@ def _link(link, used: set) -> LinkInfo:
         origin = inertial.origin if inertial.origin is not None else np.eye(4)
         Rin = origin[:3, :3]
         I = np.asarray(inertial.inertia if inertial.inertia is not None else np.zeros((3, 3)), float)
-        return LinkInfo(link.name, float(inertial.mass), tuple(float(x) for x in origin[:3, 3]),
-                        Rin @ I @ Rin.T, geoms, True)
+        return LinkInfo(
+            link.name, float(inertial.mass), tuple(float(x) for x in origin[:3, 3]), Rin @ I @ Rin.T, geoms, True
+        )
     return LinkInfo(link.name, 0.0, (0.0, 0.0, 0.0), np.zeros((3, 3)), geoms, False)
 
 
@@ -233,32 +239,56 @@ def _joint(j) -> JointInfo:
     lower = upper = None
     lim = j.limit
     if j.type in ("revolute", "prismatic"):
-        check(lim is not None and lim.lower is not None and lim.upper is not None,
-              f"urdf joint {j.name!r} limit", None, "<limit lower=... upper=...> (revolute/prismatic)")
-    if j.type in ("revolute", "prismatic", "continuous") and lim is not None and lim.lower is not None \
-            and lim.upper is not None and (j.type != "continuous" or lim.lower < lim.upper):
+        check(
+            lim is not None and lim.lower is not None and lim.upper is not None,
+            f"urdf joint {j.name!r} limit",
+            None,
+            "<limit lower=... upper=...> (revolute/prismatic)",
+        )
+    if (
+        j.type in ("revolute", "prismatic", "continuous")
+        and lim is not None
+        and lim.lower is not None
+        and lim.upper is not None
+        and (j.type != "continuous" or lim.lower < lim.upper)
+    ):
         lower, upper = float(lim.lower), float(lim.upper)
         check(lower < upper, f"urdf joint {j.name!r} limit", (lower, upper), "lower < upper")
-    return JointInfo(j.name, j.type, j.parent, j.child, np.asarray(origin[:3, 3], float),
-                     np.asarray(origin[:3, :3], float), axis, lower, upper)
+    return JointInfo(
+        j.name,
+        j.type,
+        j.parent,
+        j.child,
+        np.asarray(origin[:3, 3], float),
+        np.asarray(origin[:3, :3], float),
+        axis,
+        lower,
+        upper,
+    )
 
 
 def _strip_world(root_name, links, joints, notes):
     """A ``world`` root (the ROS/Gazebo convention): its one joint gives the robot's pose and base."""
     world = links[root_name]
     out = [j for j in joints.values() if j.parent == root_name]
-    check(len(out) == 1 and out[0].type in ("fixed", "floating") and not world.geoms and world.mass == 0,
-          "urdf link 'world'", [f"{j.name} ({j.type})" for j in out],
-          "a massless 'world' root without geoms and with one fixed or floating joint to the robot")
+    check(
+        len(out) == 1 and out[0].type in ("fixed", "floating") and not world.geoms and world.mass == 0,
+        "urdf link 'world'",
+        [f"{j.name} ({j.type})" for j in out],
+        "a massless 'world' root without geoms and with one fixed or floating joint to the robot",
+    )
     j = out[0]
     del links[root_name], joints[j.name]
-    notes.append(f"root link 'world' is the world: the robot's root {j.child!r} is "
-                 f"{'welded to it' if j.type == 'fixed' else 'free (floating joint)'} at the joint's origin")
+    notes.append(
+        f"root link 'world' is the world: the robot's root {j.child!r} is "
+        f"{'welded to it' if j.type == 'fixed' else 'free (floating joint)'} at the joint's origin"
+    )
     return j.child, tuple(float(x) for x in j.pos), j.rot, ("fixed" if j.type == "fixed" else "free")
 
 
-def load_urdf(source: os.PathLike | str, text: str | None = None, xacro: bool = False,
-              merge_frames: bool = True) -> Kinematics:
+def load_urdf(
+    source: os.PathLike | str, text: str | None = None, xacro: bool = False, merge_frames: bool = True
+) -> Kinematics:
     """Load and validate a URDF file (or URDF ``text``, ``source`` then only names it).
 
     Parameters
@@ -284,8 +314,13 @@ def load_urdf(source: os.PathLike | str, text: str | None = None, xacro: bool = 
 
     label, text, source_dir = _read(source, text, xacro)
     marker = xacro_marker(text)
-    check(marker is None, "urdf", label, f"a plain URDF: this file has unexpanded xacro ({marker}); expand it with "
-                                         "`xacro FILE > robot.urdf` or pass --xacro (needs the xacro package)")
+    check(
+        marker is None,
+        "urdf",
+        label,
+        f"a plain URDF: this file has unexpanded xacro ({marker}); expand it with "
+        "`xacro FILE > robot.urdf` or pass --xacro (needs the xacro package)",
+    )
     try:
         root = ET.fromstring(text.encode() if isinstance(text, str) else text)
     except ET.ParseError as exc:
@@ -297,9 +332,13 @@ def load_urdf(source: os.PathLike | str, text: str | None = None, xacro: bool = 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            urdf = yourdfpy.URDF.load(io.BytesIO(text.encode() if isinstance(text, str) else text),
-                                      build_scene_graph=False, build_collision_scene_graph=False,
-                                      load_meshes=False, load_collision_meshes=False)
+            urdf = yourdfpy.URDF.load(
+                io.BytesIO(text.encode() if isinstance(text, str) else text),
+                build_scene_graph=False,
+                build_collision_scene_graph=False,
+                load_meshes=False,
+                load_collision_meshes=False,
+            )
     except RecursionError:
         raise SeasimError("urdf", label, "a URDF yourdfpy can read (it recursed too deep)") from None
     except Exception as exc:  # yourdfpy raises many types (lxml, ValueError, its URDFError)
@@ -309,8 +348,12 @@ def load_urdf(source: os.PathLike | str, text: str | None = None, xacro: bool = 
     links = {link.name: _link(link, used) for link in robot.links}
     joints, children = {}, {}
     for j in robot.joints:
-        check(j.child not in children, f"urdf link {j.child!r}", f"child of {children.get(j.child)!r} and {j.name!r}",
-              "a link with exactly one parent joint (a tree)")
+        check(
+            j.child not in children,
+            f"urdf link {j.child!r}",
+            f"child of {children.get(j.child)!r} and {j.name!r}",
+            "a link with exactly one parent joint (a tree)",
+        )
         children[j.child] = j.name
         joints[j.name] = _joint(j)
     roots = [n for n in links if n not in children]
@@ -319,8 +362,12 @@ def load_urdf(source: os.PathLike | str, text: str | None = None, xacro: bool = 
     if root_name == "world":
         root_name, root_pos, root_rot, base_hint = _strip_world(root_name, links, joints, notes)
     for j in joints.values():
-        check(j.type != "floating", f"urdf joint {j.name!r} type", j.type,
-              "floating only as the one joint from a 'world' root link (use --base free for a floating base)")
+        check(
+            j.type != "floating",
+            f"urdf joint {j.name!r} type",
+            j.type,
+            "floating only as the one joint from a 'world' root link (use --base free for a floating base)",
+        )
     # tree order (parents before children), without recursion
     by_parent: dict = {}
     for j in joints.values():
@@ -331,24 +378,52 @@ def load_urdf(source: os.PathLike | str, text: str | None = None, xacro: bool = 
             ordered[jn] = joints[jn]
             frontier.append(joints[jn].child)
         k += 1
-    check(len(ordered) == len(joints), "urdf joints", sorted(set(joints) - set(ordered)),
-          "joints reachable from the root link (no loops)")
+    check(
+        len(ordered) == len(joints),
+        "urdf joints",
+        sorted(set(joints) - set(ordered)),
+        "joints reachable from the root link (no loops)",
+    )
     mimics = []
     for j in robot.joints:
         if j.mimic is not None and j.name in ordered:
-            check(ordered[j.name].type != "fixed" and ordered.get(j.mimic.joint) is not None
-                  and ordered[j.mimic.joint].type != "fixed", f"urdf joint {j.name!r} mimic", j.mimic.joint,
-                  "a moving joint mimicking another moving joint")
-            mimics.append(MimicInfo(j.name, j.mimic.joint, float(j.mimic.multiplier if j.mimic.multiplier is not None
-                                                                  else 1.0),
-                                    float(j.mimic.offset if j.mimic.offset is not None else 0.0)))
-    kin = Kinematics(robot.name or "robot", root_name, links, ordered, source_dir, root_pos, root_rot,
-                     tuple(mimics), extra, base_hint, (), None if source_dir is None else str(Path(source).resolve()))
+            check(
+                ordered[j.name].type != "fixed"
+                and ordered.get(j.mimic.joint) is not None
+                and ordered[j.mimic.joint].type != "fixed",
+                f"urdf joint {j.name!r} mimic",
+                j.mimic.joint,
+                "a moving joint mimicking another moving joint",
+            )
+            mimics.append(
+                MimicInfo(
+                    j.name,
+                    j.mimic.joint,
+                    float(j.mimic.multiplier if j.mimic.multiplier is not None else 1.0),
+                    float(j.mimic.offset if j.mimic.offset is not None else 0.0),
+                )
+            )
+    kin = Kinematics(
+        robot.name or "robot",
+        root_name,
+        links,
+        ordered,
+        source_dir,
+        root_pos,
+        root_rot,
+        tuple(mimics),
+        extra,
+        base_hint,
+        (),
+        None if source_dir is None else str(Path(source).resolve()),
+    )
     if merge_frames:
         kin, merged = merge_frame_links(kin)
         if merged:
-            notes.append(f"{len(merged)} massless frame link(s) on fixed joints merged into their parents "
-                         f"(sites kept): {', '.join(merged[:8])}{' ...' if len(merged) > 8 else ''}")
+            notes.append(
+                f"{len(merged)} massless frame link(s) on fixed joints merged into their parents "
+                f"(sites kept): {', '.join(merged[:8])}{' ...' if len(merged) > 8 else ''}"
+            )
     _check_masses(kin)
     kin = _positive_inertias(kin, notes)
     return dataclasses.replace(kin, notes=tuple(notes))
@@ -370,8 +445,10 @@ def _positive_inertias(kin: Kinematics, notes: list) -> Kinematics:
             links[name] = dataclasses.replace(link, inertia=V @ np.diag(np.maximum(ev, floor)) @ V.T)
             fixed.append(name)
     if fixed:
-        notes.append(f"{len(fixed)} link(s) with a zero principal moment of inertia raised to {MIN_MOMENT_RATIO:g} of "
-                     f"their largest (MuJoCo needs positive moments): {', '.join(fixed[:8])}")
+        notes.append(
+            f"{len(fixed)} link(s) with a zero principal moment of inertia raised to {MIN_MOMENT_RATIO:g} of "
+            f"their largest (MuJoCo needs positive moments): {', '.join(fixed[:8])}"
+        )
     return dataclasses.replace(kin, links=links)
 
 
@@ -381,12 +458,21 @@ def _check_masses(kin: Kinematics) -> None:
         j = kin.joint_of_child(name)
         moving = j is not None and j.type != "fixed"
         if link.has_inertial or moving:
-            check(link.mass > 0 and np.isfinite(link.mass), f"urdf link {name!r} mass", link.mass,
-                  "a mass > 0 kg (every link that moves, or that declares an <inertial>, needs one)")
+            check(
+                link.mass > 0 and np.isfinite(link.mass),
+                f"urdf link {name!r} mass",
+                link.mass,
+                "a mass > 0 kg (every link that moves, or that declares an <inertial>, needs one)",
+            )
             if not moving and not link.inertia.any():
-                continue       # a point mass welded to its parent: MuJoCo accepts it
+                continue  # a point mass welded to its parent: MuJoCo accepts it
             ev = np.linalg.eigvalsh(0.5 * (link.inertia + link.inertia.T))
-            check(np.all(np.isfinite(ev)) and ev.min() >= -1e-12 * max(ev.max(), 1e-30) and ev.max() > 0 and
-                  ev.max() <= ev.sum() - ev.max() + 1e-9 * ev.max() + 1e-12,
-                  f"urdf link {name!r} inertia", tuple(float(x) for x in ev),
-                  "a positive semi-definite inertia whose principal moments satisfy the triangle inequality")
+            check(
+                np.all(np.isfinite(ev))
+                and ev.min() >= -1e-12 * max(ev.max(), 1e-30)
+                and ev.max() > 0
+                and ev.max() <= ev.sum() - ev.max() + 1e-9 * ev.max() + 1e-12,
+                f"urdf link {name!r} inertia",
+                tuple(float(x) for x in ev),
+                "a positive semi-definite inertia whose principal moments satisfy the triangle inequality",
+            )

@@ -57,8 +57,11 @@ def expand_xacro(path) -> str:
     try:
         import xacro
     except ImportError:
-        raise SeasimError("--xacro", str(path), "the xacro package installed (pip install xacro), or a URDF "
-                                                "expanded beforehand: xacro FILE > robot.urdf") from None
+        raise SeasimError(
+            "--xacro",
+            str(path),
+            "the xacro package installed (pip install xacro), or a URDF expanded beforehand: xacro FILE > robot.urdf",
+        ) from None
     try:
         return xacro.process_file(str(path)).toprettyxml(indent="  ")
     except Exception as exc:  # xacro raises its own XacroException and others
@@ -81,8 +84,9 @@ def _owner(parents: dict, el) -> str:
 def _check_numbers(root) -> None:
     parents = {c: p for p in root.iter() for c in p}
     for el in root.iter():
-        if el.tag in ("mujoco", "gazebo", "transmission") or any(a.tag in ("mujoco", "gazebo", "transmission")
-                                                               for a in _ancestors(parents, el)):
+        if el.tag in ("mujoco", "gazebo", "transmission") or any(
+            a.tag in ("mujoco", "gazebo", "transmission") for a in _ancestors(parents, el)
+        ):
             continue
         for attr, (lo, hi, what) in _BOUNDS.items():
             text = el.get(attr)
@@ -111,12 +115,20 @@ def check_raw(root, label: str) -> None:
     link_names = [e.get("name") for e in root.findall("link")]
     for n in link_names:
         check(_name_ok(n), "urdf link name", n, "a non-empty name without control characters")
-    check(len(set(link_names)) == len(link_names), "urdf links",
-          sorted({n for n in link_names if link_names.count(n) > 1}), "unique link names")
+    check(
+        len(set(link_names)) == len(link_names),
+        "urdf links",
+        sorted({n for n in link_names if link_names.count(n) > 1}),
+        "unique link names",
+    )
     check(len(link_names) >= 1, "urdf links", link_names, "at least one <link>")
     joint_names = [e.get("name") for e in root.findall("joint")]
-    check(len(set(joint_names)) == len(joint_names), "urdf joints",
-          sorted({n for n in joint_names if joint_names.count(n) > 1}), "unique joint names")
+    check(
+        len(set(joint_names)) == len(joint_names),
+        "urdf joints",
+        sorted({n for n in joint_names if joint_names.count(n) > 1}),
+        "unique joint names",
+    )
     names = set(link_names)
     for e in root.findall("joint"):
         jn = e.get("name")
@@ -129,8 +141,12 @@ def check_raw(root, label: str) -> None:
             check(ref in names, f"urdf joint {jn!r} {tag}", ref, "the name of a <link> in the file")
         mimic = e.find("mimic")
         if mimic is not None:
-            check(mimic.get("joint") in joint_names, f"urdf joint {jn!r} mimic", mimic.get("joint"),
-                  "the name of a <joint> in the file")
+            check(
+                mimic.get("joint") in joint_names,
+                f"urdf joint {jn!r} mimic",
+                mimic.get("joint"),
+                "the name of a <joint> in the file",
+            )
     _check_numbers(root)
 
 
@@ -140,13 +156,19 @@ def mujoco_block(root) -> tuple[tuple, tuple]:
     for block in root.findall("mujoco"):
         for child in block:
             if not isinstance(child.tag, str):
-                continue      # a comment
+                continue  # a comment
             if child.tag == "compiler":
-                notes.append(f"<mujoco><compiler {' '.join(sorted(child.attrib))}> is for MuJoCo's own URDF "
-                             "importer; seasim resolves meshes and inertias itself and does not need it")
+                notes.append(
+                    f"<mujoco><compiler {' '.join(sorted(child.attrib))}> is for MuJoCo's own URDF "
+                    "importer; seasim resolves meshes and inertias itself and does not need it"
+                )
                 continue
-            check(child.tag in PASSTHROUGH, "urdf <mujoco> child", f"<{child.tag}>",
-                  "compiler (not needed), or " + ", ".join(PASSTHROUGH) + " sections (copied into the MJCF)")
+            check(
+                child.tag in PASSTHROUGH,
+                "urdf <mujoco> child",
+                f"<{child.tag}>",
+                "compiler (not needed), or " + ", ".join(PASSTHROUGH) + " sections (copied into the MJCF)",
+            )
             files = [el.tag for el in child.iter() if "file" in el.attrib]
             check(not files, f"urdf <mujoco><{child.tag}>", files, "elements without a file attribute")
             extra.append(ET.tostring(child, encoding="unicode"))

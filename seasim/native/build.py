@@ -80,8 +80,16 @@ def cache_dir() -> Path:
     return Path(base) / "seasim" / "native"
 
 
-def build(sources: dict, name: str, kind: str = "shared", flags=(), include_dirs=(), libs=("-lm",),
-          cc: str | None = None, out_dir: os.PathLike | None = None) -> Path:
+def build(
+    sources: dict,
+    name: str,
+    kind: str = "shared",
+    flags=(),
+    include_dirs=(),
+    libs=("-lm",),
+    cc: str | None = None,
+    out_dir: os.PathLike | None = None,
+) -> Path:
     """Compile ``sources`` (``{file name: C text}``; headers are written beside, only ``.c`` compiled).
 
     Parameters
@@ -137,8 +145,10 @@ def build(sources: dict, name: str, kind: str = "shared", flags=(), include_dirs
         cmd = [cc, *all_flags, *c_files, "-o", tmp, *libs]
         res = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
         if res.returncode != 0:
-            raise CompileError(f"{os.path.basename(cc)} failed ({res.returncode}) on {', '.join(sorted(sources))}:\n"
-                               + (res.stderr or res.stdout).strip())
+            raise CompileError(
+                f"{os.path.basename(cc)} failed ({res.returncode}) on {', '.join(sorted(sources))}:\n"
+                + (res.stderr or res.stdout).strip()
+            )
         os.chmod(tmp, 0o755)
         os.replace(tmp, target)
     finally:

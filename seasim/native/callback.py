@@ -108,15 +108,22 @@ def load_library(extra: dict | None = None, include_dir: str | None = None) -> c
     (:class:`CompileError`) rather than loaded with another ``mjData`` layout.
     """
     srcs = sources(extra)
-    path = build(srcs, "libseasim_loop.so", "shared", flags=("-std=c99", "-Wall", "-Wextra", "-Werror"),
-                 include_dirs=(include_dir or mujoco_include(),))
+    path = build(
+        srcs,
+        "libseasim_loop.so",
+        "shared",
+        flags=("-std=c99", "-Wall", "-Wextra", "-Werror"),
+        include_dirs=(include_dir or mujoco_include(),),
+    )
     key = str(path)
     if key not in _LIBS:
         lib = ctypes.CDLL(key)
         compiled, running = lib.seasim_mujoco_header_version(), mujoco.mj_version()
         if compiled != running:
-            raise CompileError(f"{key} was compiled against MuJoCo headers {compiled}, this is MuJoCo "
-                               f"{running}: delete {path.parent} and run again")
+            raise CompileError(
+                f"{key} was compiled against MuJoCo headers {compiled}, this is MuJoCo "
+                f"{running}: delete {path.parent} and run again"
+            )
         lib.seasim_set_blas.argtypes = [ctypes.c_void_p] * 3
         lib.seasim_set_active.argtypes = [ctypes.c_void_p]
         blas = numpy_blas()
@@ -151,15 +158,17 @@ def attach(loop, mode: str):
         if not isinstance(update, NativeUpdate):
             return None, _note(f"native control loop: {update or 'no native law'}, this run uses the Python path")
         if loop.log_states and update.log_states is None:
-            return None, _note(f"native control loop: state logging of {type(ctrl).__name__} runs on "
-                               f"the Python path")
+            return None, _note(f"native control loop: state logging of {type(ctrl).__name__} runs on the Python path")
     elif loop.core.on_saturation is not None and getattr(loop.core, "native_anti_windup", None) is None:
-        return None, _note(f"native control loop: {type(ctrl).__name__}'s saturation handling has no "
-                           f"native form, this run uses the Python path")
+        return None, _note(
+            f"native control loop: {type(ctrl).__name__}'s saturation handling has no "
+            f"native form, this run uses the Python path"
+        )
     try:
         nat = NativeLoop(loop, update)
-        return nat, "native on" + ("" if nat.lib.seasim_blas else
-                                   " (numpy's BLAS not found: sums in plain loops, ulp-level differences)")
+        return nat, "native on" + (
+            "" if nat.lib.seasim_blas else " (numpy's BLAS not found: sums in plain loops, ulp-level differences)"
+        )
     except (CompileError, OSError) as exc:
         if mode == "on":
             raise
@@ -178,21 +187,49 @@ class NativeLoop:
         core = loop.core
         self.prev = np.zeros(n)
         vals = dict(
-            data=loop.data._address, tol=loop.tol, period=loop.period, rk4=int(loop.rk4), delay=loop.delay,
-            n=n, sens_lo=loop.sens_lo, ns=loop.ns, nxz=loop.nxz, nr=loop.nr, L=loop.row_len, n_log=loop.n_log,
-            table=loop.table, log_t=loop.log_t, scratch=loop._scratch, fused=int(core is not None),
-            ref_part=np.ascontiguousarray(loop.ref_part), n_ref_rows=len(loop.ref_part),
-            f_max=loop.f_max, limit=float(loop.f_max.min()), motor_ids=loop.motor_ids.astype(np.int64),
-            dist_ids=loop.dist_ids.astype(np.int64), w_table=np.ascontiguousarray(loop.w_table, float),
-            n_w_rows=len(loop.w_table), has_w=int(loop.has_disturbance), prev=self.prev, sat=np.zeros(n),
-            u_scr=np.zeros(2 * n), w_scr=np.zeros(max(loop.ns, 1)), o_scr=np.zeros(n + loop.nxz),
-            uses_refs=int(loop.uses_refs))
+            data=loop.data._address,
+            tol=loop.tol,
+            period=loop.period,
+            rk4=int(loop.rk4),
+            delay=loop.delay,
+            n=n,
+            sens_lo=loop.sens_lo,
+            ns=loop.ns,
+            nxz=loop.nxz,
+            nr=loop.nr,
+            L=loop.row_len,
+            n_log=loop.n_log,
+            table=loop.table,
+            log_t=loop.log_t,
+            scratch=loop._scratch,
+            fused=int(core is not None),
+            ref_part=np.ascontiguousarray(loop.ref_part),
+            n_ref_rows=len(loop.ref_part),
+            f_max=loop.f_max,
+            limit=float(loop.f_max.min()),
+            motor_ids=loop.motor_ids.astype(np.int64),
+            dist_ids=loop.dist_ids.astype(np.int64),
+            w_table=np.ascontiguousarray(loop.w_table, float),
+            n_w_rows=len(loop.w_table),
+            has_w=int(loop.has_disturbance),
+            prev=self.prev,
+            sat=np.zeros(n),
+            u_scr=np.zeros(2 * n),
+            w_scr=np.zeros(max(loop.ns, 1)),
+            o_scr=np.zeros(n + loop.nxz),
+            uses_refs=int(loop.uses_refs),
+        )
         if core is not None:
             aw = getattr(core, "native_anti_windup", None)
             vals.update(M_f=loop.M_f, core_limit=float(core.limit))
             if aw is not None:
-                vals.update(has_aw=1, aw_offset=int(aw["offset"]), aw_stride=int(aw["stride"]),
-                            aw_gain=float(aw["gain"]), aw_umax=np.asarray(aw["u_max"], float))
+                vals.update(
+                    has_aw=1,
+                    aw_offset=int(aw["offset"]),
+                    aw_stride=int(aw["stride"]),
+                    aw_gain=float(aw["gain"]),
+                    aw_umax=np.asarray(aw["u_max"], float),
+                )
         else:
             ni = loop.v.shape[1]
             cols = np.full(n * ni, -1, np.int64)
@@ -203,8 +240,14 @@ class NativeLoop:
                 if len(nz):
                     cols[r], gains[r] = nz[0], loop.G[r, nz[0]]
             fn = getattr(self.lib, update.symbol)
-            vals.update(ni=ni, g_col=cols, g_gain=gains, v=loop.v_flat, update=ctypes.cast(fn, ctypes.c_void_p).value,
-                        ctx=update.make_ctx(self.lib))
+            vals.update(
+                ni=ni,
+                g_col=cols,
+                g_gain=gains,
+                v=loop.v_flat,
+                update=ctypes.cast(fn, ctypes.c_void_p).value,
+                ctx=update.make_ctx(self.lib),
+            )
             if loop.log_states:
                 update.log_states(loop.log_x)
         self.struct = LOOP.make(self.keep, **vals)

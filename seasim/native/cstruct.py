@@ -17,9 +17,22 @@ import numpy as np
 
 __all__ = ["Struct", "pointer_to"]
 
-_CTYPES = {"f8": ctypes.c_double, "i8": ctypes.c_int64, "pf8": ctypes.c_void_p, "pi8": ctypes.c_void_p,
-           "wf8": ctypes.c_void_p, "ptr": ctypes.c_void_p}
-_CDECL = {"f8": "double %s", "i8": "int64_t %s", "pf8": "double *%s", "pi8": "int64_t *%s", "wf8": "double *%s", "ptr": "void *%s"}
+_CTYPES = {
+    "f8": ctypes.c_double,
+    "i8": ctypes.c_int64,
+    "pf8": ctypes.c_void_p,
+    "pi8": ctypes.c_void_p,
+    "wf8": ctypes.c_void_p,
+    "ptr": ctypes.c_void_p,
+}
+_CDECL = {
+    "f8": "double %s",
+    "i8": "int64_t %s",
+    "pf8": "double *%s",
+    "pi8": "int64_t *%s",
+    "wf8": "double *%s",
+    "ptr": "void *%s",
+}
 
 
 class Struct:
@@ -49,10 +62,13 @@ class Struct:
                 continue
             v = values[fname]
             if kind == "wf8":
-                if not (isinstance(v, np.ndarray) and v.dtype == np.float64 and v.flags.c_contiguous
-                        and v.flags.writeable):
-                    raise TypeError(f"{self.name}.{fname}: C writes here, so it needs a C-contiguous "
-                                    f"writable float64 array, not {type(v).__name__}")
+                if not (
+                    isinstance(v, np.ndarray) and v.dtype == np.float64 and v.flags.c_contiguous and v.flags.writeable
+                ):
+                    raise TypeError(
+                        f"{self.name}.{fname}: C writes here, so it needs a C-contiguous "
+                        f"writable float64 array, not {type(v).__name__}"
+                    )
                 keep.append(v)
                 v = v.ctypes.data if v.size else None
             elif kind in ("pf8", "pi8"):
@@ -66,6 +82,6 @@ def pointer_to(arr, dtype, keep: list) -> int | None:
     if arr is None:
         return None
     if not (isinstance(arr, np.ndarray) and arr.dtype == dtype and arr.flags.c_contiguous):
-        arr = np.ascontiguousarray(arr, dtype=dtype)     # a read-only input: a private copy is fine
+        arr = np.ascontiguousarray(arr, dtype=dtype)  # a read-only input: a private copy is fine
     keep.append(arr)
     return arr.ctypes.data if arr.size else None

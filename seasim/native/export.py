@@ -27,13 +27,14 @@ def write_module(files: dict, out_dir: os.PathLike) -> list:
     out = Path(out_dir)
     paths = [write_text(out / name, text) for name, text in files.items()]
     for p, text in zip(paths, files.values()):
-        if p.read_text() != text:                     # verified before anyone uses it
+        if p.read_text() != text:  # verified before anyone uses it
             raise OSError(f"{p} does not hold what was written")
     return paths
 
 
-def write_trace(path: os.PathLike, inputs: np.ndarray, names, expected: np.ndarray | None = None,
-                header: str = "") -> Path:
+def write_trace(
+    path: os.PathLike, inputs: np.ndarray, names, expected: np.ndarray | None = None, header: str = ""
+) -> Path:
     """A reference trace file the test program reads: one sample per line, 17 significant digits."""
     inputs = np.atleast_2d(np.asarray(inputs, float))
     cols = list(names) + (["F_m_cmd_python_N"] if expected is not None else [])
@@ -43,8 +44,9 @@ def write_trace(path: os.PathLike, inputs: np.ndarray, names, expected: np.ndarr
     return write_text(path, "\n".join(lines) + "\n")
 
 
-def run_test_program(law: CLaw, inputs: np.ndarray, prefix: str = "seasim_ctrl", real: str = "double",
-                     cc: str | None = None) -> np.ndarray:
+def run_test_program(
+    law: CLaw, inputs: np.ndarray, prefix: str = "seasim_ctrl", real: str = "double", cc: str | None = None
+) -> np.ndarray:
     """Compile ``law``'s module with the strict flags and replay ``inputs`` (n_samples, n_inputs).
 
     Returns ``(n_samples, 2)``: the saturated and the unsaturated command of each sample, N.

@@ -49,13 +49,31 @@ from .native_bench import NATIVE_KEYS, NATIVE_TARGETS, native_figures
 
 __all__ = ["KEYS", "NATIVE_KEYS", "TARGETS", "run_benchmark", "BENCH_RATE_HZ"]
 
-KEYS = ("bench_step_us", "bench_step_ctrl_us", "bench_overhead_ratio", "exo_step_us", "exo_step_ctrl_us",
-        "exo_overhead_ratio", "exo_realtime_factor", "ctrl_update_us_1", "ctrl_update_us_6", "design_s",
-        "sweep_runs_per_s_1", "sweep_runs_per_s_2", "sweep_efficiency_2", "render_fps_640x480")
+KEYS = (
+    "bench_step_us",
+    "bench_step_ctrl_us",
+    "bench_overhead_ratio",
+    "exo_step_us",
+    "exo_step_ctrl_us",
+    "exo_overhead_ratio",
+    "exo_realtime_factor",
+    "ctrl_update_us_1",
+    "ctrl_update_us_6",
+    "design_s",
+    "sweep_runs_per_s_1",
+    "sweep_runs_per_s_2",
+    "sweep_efficiency_2",
+    "render_fps_640x480",
+)
 """The figures ``seasim bench --json`` prints, in order."""
 
-TARGETS = {"exo_overhead_ratio": ("<=", 1.25), "bench_overhead_ratio": ("<=", 1.5),
-           "sweep_efficiency_2": (">=", 0.9), "design_s": ("<=", 0.5), **NATIVE_TARGETS}
+TARGETS = {
+    "exo_overhead_ratio": ("<=", 1.25),
+    "bench_overhead_ratio": ("<=", 1.5),
+    "sweep_efficiency_2": (">=", 0.9),
+    "design_s": ("<=", 0.5),
+    **NATIVE_TARGETS,
+}
 """Issue 7's and issue 16's targets (checked by ``seasim bench``, never by unit tests)."""
 
 BENCH_RATE_HZ = SCENARIO_RATE_HZ
@@ -109,7 +127,7 @@ def _step_pair(m, channels, make_controller, chunk: int, repeats: int, rate_hz: 
     from ..runtime import ControlLoop
 
     d_bare = mujoco.MjData(m)
-    d_bare.ctrl[channels.motor_ids] = STEP_N     # the commands held constant, as after a step
+    d_bare.ctrl[channels.motor_ids] = STEP_N  # the commands held constant, as after a step
     d = mujoco.MjData(m)
     controller, refs = make_controller(m, d)
     sps = round(1.0 / (rate_hz * m.opt.timestep))
@@ -117,7 +135,7 @@ def _step_pair(m, channels, make_controller, chunk: int, repeats: int, rate_hz: 
     loop = ControlLoop(m, d, controller, channels, rate_hz, refs, n_log=n_log)
     bare, ctrl, wall = [], [], []
     cpu, clock = time.thread_time, time.perf_counter
-    for r in range(repeats + 1):                 # the first pair warms up and is dropped
+    for r in range(repeats + 1):  # the first pair warms up and is dropped
         w, t = clock(), cpu()
         mujoco.mj_step(m, d_bare, chunk)
         tb, wb = cpu() - t, clock() - w
@@ -131,8 +149,11 @@ def _step_pair(m, channels, make_controller, chunk: int, repeats: int, rate_hz: 
             wall.append((wb / chunk * 1e6, wc / chunk * 1e6))
     check(loop.updates == (repeats + 1) * chunk // sps, "bench", loop.updates, "one update per control period")
     ratio = statistics.median(c / b for b, c in zip(bare, ctrl))
-    wall_fig = {"step_us": statistics.median(b for b, _ in wall), "step_ctrl_us": statistics.median(c for _, c in wall),
-                "overhead_ratio": statistics.median(c / b for b, c in wall)}
+    wall_fig = {
+        "step_us": statistics.median(b for b, _ in wall),
+        "step_ctrl_us": statistics.median(c for _, c in wall),
+        "overhead_ratio": statistics.median(c / b for b, c in wall),
+    }
     return statistics.median(bare), statistics.median(ctrl), ratio, wall_fig
 
 
@@ -179,13 +200,22 @@ def _design_s(notes: list, repeats: int, extra: dict):
         ti, di = timed(design_impedance)
         force.append(tf)
         imp.append(ti)
-        fixed.append(timed(design_force, order=df.k_discrete.nstates)[0]
-                     + timed(design_impedance, order=di.k_discrete.nstates)[0])
-    extra.update({"design_force_s": statistics.median(force), "design_impedance_s": statistics.median(imp),
-                  "design_fixed_order_s": statistics.median(fixed)})
-    notes.append("design_s: design_force + design_impedance (paper weights, 2 kHz, analyse=False: the "
-                 "controllers without their report), automatic order selection; design_fixed_order_s: the "
-                 "same with the order given (the order selection's re-analysis of each candidate is most of the time)")
+        fixed.append(
+            timed(design_force, order=df.k_discrete.nstates)[0]
+            + timed(design_impedance, order=di.k_discrete.nstates)[0]
+        )
+    extra.update(
+        {
+            "design_force_s": statistics.median(force),
+            "design_impedance_s": statistics.median(imp),
+            "design_fixed_order_s": statistics.median(fixed),
+        }
+    )
+    notes.append(
+        "design_s: design_force + design_impedance (paper weights, 2 kHz, analyse=False: the "
+        "controllers without their report), automatic order selection; design_fixed_order_s: the "
+        "same with the order given (the order selection's re-analysis of each candidate is most of the time)"
+    )
     return statistics.median(f + i for f, i in zip(force, imp))
 
 
@@ -203,17 +233,23 @@ def _sweep(samples: int, duration_s: float, notes: list, extra: dict, repeats: i
     controller = "pid"
     if hinf:
         from ..design.laws import force_law
-        force_law("hinf", "paper", BENCH_RATE_HZ)           # designed here, inherited by the workers
+
+        force_law("hinf", "paper", BENCH_RATE_HZ)  # designed here, inherited by the workers
         controller = "hinf"
     uniform = {"distribution": "uniform", "low": 0.5, "high": 1.5}
-    spec = parse_spec({"scenario": "step", "seed": 1, "samples": samples,
-                       "options": {"controller": controller, "duration_s": duration_s},
-                       "parameters": {"m": uniform, "b": uniform, "k": uniform}})
-    tasks = [(spec.scenario, {p: r[p] for p in spec.parameter_names}, spec.options, spec.metrics)
-             for r in spec.rows()]
-    run_row(tasks[0])                                 # imports and caches, before any fork
+    spec = parse_spec(
+        {
+            "scenario": "step",
+            "seed": 1,
+            "samples": samples,
+            "options": {"controller": controller, "duration_s": duration_s},
+            "parameters": {"m": uniform, "b": uniform, "k": uniform},
+        }
+    )
+    tasks = [(spec.scenario, {p: r[p] for p in spec.parameter_names}, spec.options, spec.metrics) for r in spec.rows()]
+    run_row(tasks[0])  # imports and caches, before any fork
     pairs, results, acct = [], [], {1: [], 2: []}
-    for _ in range(repeats):                          # interleaved (1 worker, 2 workers) pairs
+    for _ in range(repeats):  # interleaved (1 worker, 2 workers) pairs
         rates = []
         for workers in (1, 2):
             c0, t = _cpu_s(), time.perf_counter()
@@ -222,7 +258,7 @@ def _sweep(samples: int, duration_s: float, notes: list, extra: dict, repeats: i
             rates.append(len(tasks) / wall)
             acct[workers].append((cpu / (workers * wall), cpu / len(tasks)))
         pairs.append(rates)
-    for w in (1, 2):       # the share of its CPUs the sweep got, and the CPU seconds per run
+    for w in (1, 2):  # the share of its CPUs the sweep got, and the CPU seconds per run
         extra[f"sweep_cpu_share_{w}"] = statistics.median(a for a, _ in acct[w])
         extra[f"sweep_cpu_s_per_run_{w}"] = statistics.median(b for _, b in acct[w])
     if any(_rows_differ(results[0], r) for r in results[1:]):
@@ -230,15 +266,20 @@ def _sweep(samples: int, duration_s: float, notes: list, extra: dict, repeats: i
     cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
     if (cpus or 1) < 2:
         notes.append(f"sweep: this process may use {cpus} CPU: 2 workers cannot run in parallel")
-    notes.append(f"sweep: {samples} runs of {duration_s:g} s simulated, step study with the "
-                 f"{'H-infinity law' if controller == 'hinf' else 'PID'}, m, b, k uniform in [0.5, 1.5]; "
-                 "extra.sweep_cpu_share_W is the share of its W CPUs the sweep's processes got (below 1: other "
-                 "processes had the cores), extra.sweep_cpu_s_per_run_W the CPU seconds per run; "
-                 "efficiency ~ (share_2 / share_1) * (cpu_per_run_1 / cpu_per_run_2)")
+    notes.append(
+        f"sweep: {samples} runs of {duration_s:g} s simulated, step study with the "
+        f"{'H-infinity law' if controller == 'hinf' else 'PID'}, m, b, k uniform in [0.5, 1.5]; "
+        "extra.sweep_cpu_share_W is the share of its W CPUs the sweep's processes got (below 1: other "
+        "processes had the cores), extra.sweep_cpu_s_per_run_W the CPU seconds per run; "
+        "efficiency ~ (share_2 / share_1) * (cpu_per_run_1 / cpu_per_run_2)"
+    )
     if repeats > 1:
         notes.append(f"sweep: medians of {repeats} interleaved (1 worker, 2 workers) pairs")
-    return (statistics.median(p[0] for p in pairs), statistics.median(p[1] for p in pairs),
-            statistics.median(p[1] / p[0] / 2 for p in pairs))
+    return (
+        statistics.median(p[0] for p in pairs),
+        statistics.median(p[1] for p in pairs),
+        statistics.median(p[1] / p[0] / 2 for p in pairs),
+    )
 
 
 def _rows_differ(a: list, b: list) -> bool:
@@ -257,13 +298,15 @@ def _render_fps(frames: int, notes: list):
         r = OffscreenRenderer(m, 640, 480)
         render = r.render
     except Exception as exc:
-        notes.append(f"render_fps_640x480: null: no off-screen OpenGL here ({type(exc).__name__}: {exc}; "
-                     f"MUJOCO_GL={os.environ.get('MUJOCO_GL')})")
+        notes.append(
+            f"render_fps_640x480: null: no off-screen OpenGL here ({type(exc).__name__}: {exc}; "
+            f"MUJOCO_GL={os.environ.get('MUJOCO_GL')})"
+        )
         return None
     try:
         d.ctrl[0] = STEP_N
         mujoco.mj_forward(m, d)
-        render(d)                                      # first frame: context warm-up
+        render(d)  # first frame: context warm-up
         t = time.perf_counter()
         for _ in range(frames):
             mujoco.mj_step(m, d, 10)
@@ -296,10 +339,13 @@ def run_benchmark(quick: bool = False, progress=None) -> dict:
 
     wall = {}
     out["bench_step_us"], out["bench_step_ctrl_us"], out["bench_overhead_ratio"], wall["bench"] = _step_pair(
-        m, ch, bench_ctrl, chunk, repeats, rate)
-    notes.append(f"bench: fixed-load SEA bench, dt = {m.opt.timestep:g} s, "
-                 f"{mujoco.mjtIntegrator(m.opt.integrator).name.removeprefix('mjINT_')}, "
-                 f"{labels['bench']} at {rate:g} Hz, 10 N step")
+        m, ch, bench_ctrl, chunk, repeats, rate
+    )
+    notes.append(
+        f"bench: fixed-load SEA bench, dt = {m.opt.timestep:g} s, "
+        f"{mujoco.mjtIntegrator(m.opt.integrator).name.removeprefix('mjINT_')}, "
+        f"{labels['bench']} at {rate:g} Hz, 10 N step"
+    )
     ctrl1, _ = _force_controller(ch.n, ch.f_max, rate, notes)
     # at rest with F_ref = 0: the common, unsaturated path (frozen physics with an error would wind up)
     out["ctrl_update_us_1"] = _update_us(m, ch, ctrl1, {"F_ref": np.zeros(1)}, rate, 300 if quick else 20000)
@@ -313,13 +359,15 @@ def run_benchmark(quick: bool = False, progress=None) -> dict:
 
     ex_chunk, ex_rep = (200, 2) if quick else (2000, 11)
     out["exo_step_us"], out["exo_step_ctrl_us"], out["exo_overhead_ratio"], wall["exo"] = _step_pair(
-        m6, ch6, exo_ctrl, ex_chunk, ex_rep, rate)
+        m6, ch6, exo_ctrl, ex_chunk, ex_rep, rate
+    )
     out["exo_realtime_factor"] = m6.opt.timestep / (out["exo_step_ctrl_us"] * 1e-6)
-    notes.append(f"exo: the shipped exo with the default person, {m6.nq} qpos, dt = {m6.opt.timestep:g} s, "
-                 f"{labels['exo']} at {rate:g} Hz")
+    notes.append(
+        f"exo: the shipped exo with the default person, {m6.nq} qpos, dt = {m6.opt.timestep:g} s, "
+        f"{labels['exo']} at {rate:g} Hz"
+    )
     ctrl6, _ = _force_controller(ch6.n, ch6.f_max, rate, notes)
-    out["ctrl_update_us_6"] = _update_us(m6, ch6, ctrl6, {"F_ref": np.zeros(1)}, rate,
-                                         300 if quick else 20000)
+    out["ctrl_update_us_6"] = _update_us(m6, ch6, ctrl6, {"F_ref": np.zeros(1)}, rate, 300 if quick else 20000)
 
     say("native: bare, Python and C control callbacks, interleaved")
     out.update(native_figures((m, ch), (m6, ch6, exo), _force_controller, _exo_controller, quick, notes))
@@ -330,7 +378,8 @@ def run_benchmark(quick: bool = False, progress=None) -> dict:
 
     say("sweep: 1 and 2 workers")
     out["sweep_runs_per_s_1"], out["sweep_runs_per_s_2"], out["sweep_efficiency_2"] = _sweep(
-        4 if quick else 64, 0.05 if quick else 0.4, notes, extra, 1 if quick else 5, hinf=not quick)
+        4 if quick else 64, 0.05 if quick else 0.4, notes, extra, 1 if quick else 5, hinf=not quick
+    )
 
     say("render")
     out["render_fps_640x480"] = _render_fps(3 if quick else 60, notes)
@@ -346,6 +395,11 @@ def run_benchmark(quick: bool = False, progress=None) -> dict:
     out["load_average"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None
     out["notes"] = notes
     out["quick"] = quick
-    out["machine"] = {"python": platform.python_version(), "mujoco": mujoco.__version__, "numpy": np.__version__,
-                      "cpus": os.cpu_count(), "platform": platform.platform()}
+    out["machine"] = {
+        "python": platform.python_version(),
+        "mujoco": mujoco.__version__,
+        "numpy": np.__version__,
+        "cpus": os.cpu_count(),
+        "platform": platform.platform(),
+    }
     return out

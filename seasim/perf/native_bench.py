@@ -27,13 +27,24 @@ import numpy as np
 
 __all__ = ["NATIVE_KEYS", "NATIVE_TARGETS", "native_figures", "trace_max_rel_diff"]
 
-NATIVE_KEYS = ("native_bench_step_ctrl_us", "native_bench_overhead_ratio", "bench_overhead_ratio_10khz",
-               "native_bench_overhead_ratio_10khz", "native_exo_step_ctrl_us", "native_exo_overhead_ratio",
-               "exo_overhead_ratio_10khz", "native_exo_overhead_ratio_10khz", "native_exo_realtime_factor_10khz",
-               "native_trace_max_rel_diff")
+NATIVE_KEYS = (
+    "native_bench_step_ctrl_us",
+    "native_bench_overhead_ratio",
+    "bench_overhead_ratio_10khz",
+    "native_bench_overhead_ratio_10khz",
+    "native_exo_step_ctrl_us",
+    "native_exo_overhead_ratio",
+    "exo_overhead_ratio_10khz",
+    "native_exo_overhead_ratio_10khz",
+    "native_exo_realtime_factor_10khz",
+    "native_trace_max_rel_diff",
+)
 
-NATIVE_TARGETS = {"native_bench_overhead_ratio": ("<=", 1.05), "native_exo_overhead_ratio_10khz": ("<=", 1.10),
-                  "native_trace_max_rel_diff": ("<=", 1e-12)}
+NATIVE_TARGETS = {
+    "native_bench_overhead_ratio": ("<=", 1.05),
+    "native_exo_overhead_ratio_10khz": ("<=", 1.10),
+    "native_trace_max_rel_diff": ("<=", 1e-12),
+}
 """Issue 16's targets."""
 
 
@@ -48,13 +59,14 @@ def step_triples(m, channels, make_controller, chunk: int, repeats: int, rate_hz
     for native in ("off", "on"):
         d = mujoco.MjData(m)
         controller, refs = make_controller(m, d)
-        loops[native] = ControlLoop(m, d, controller, channels, rate_hz, refs,
-                                    n_log=(repeats + 1) * chunk // sps + 2, native=native)
+        loops[native] = ControlLoop(
+            m, d, controller, channels, rate_hz, refs, n_log=(repeats + 1) * chunk // sps + 2, native=native
+        )
     if loops["on"].native is None:
         raise RuntimeError(loops["on"].native_note)
     cpu = time.thread_time
     times = {"bare": [], "off": [], "on": []}
-    for r in range(repeats + 1):                 # the first triple warms up and is dropped
+    for r in range(repeats + 1):  # the first triple warms up and is dropped
         t = cpu()
         mujoco.mj_step(m, d_bare, chunk)
         tb = cpu() - t
@@ -69,8 +81,10 @@ def step_triples(m, channels, make_controller, chunk: int, repeats: int, rate_hz
                 times[key].append(value / chunk * 1e6)
     for loop in loops.values():
         assert loop.updates == (repeats + 1) * chunk // sps, (loop.updates, loop.native_note)
-    return {v: (statistics.median(times[v]), statistics.median(c / b for b, c in zip(times["bare"], times[v])))
-            for v in ("bare", "off", "on")}
+    return {
+        v: (statistics.median(times[v]), statistics.median(c / b for b, c in zip(times["bare"], times[v])))
+        for v in ("bare", "off", "on")
+    }
 
 
 def trace_max_rel_diff(a, b) -> float:
@@ -98,6 +112,7 @@ def native_figures(rig, exo_setup, force_controller, exo_controller, quick: bool
     m, ch = rig
     chunk, repeats = (500, 2) if quick else (5000, 15)
     for rate, suffix in ((2000.0, ""), (10000.0, "_10khz")):
+
         def bench_ctrl(model, data, rate=rate):
             return force_controller(ch.n, ch.f_max, rate, notes)[0], {"F_ref": np.full(1, 10.0)}
 
@@ -107,13 +122,18 @@ def native_figures(rig, exo_setup, force_controller, exo_controller, quick: bool
         else:
             out["native_bench_step_ctrl_us"], out["native_bench_overhead_ratio"] = r["on"]
     ref = np.r_[np.zeros(10), np.full(390, 10.0)]
-    pair = [simulate(m, force_controller(ch.n, ch.f_max, 2000.0, notes)[0], 0.2, 2000.0, {"F_ref": ref},
-                     channels=ch, native=nat) for nat in ("off", "on")]
+    pair = [
+        simulate(
+            m, force_controller(ch.n, ch.f_max, 2000.0, notes)[0], 0.2, 2000.0, {"F_ref": ref}, channels=ch, native=nat
+        )
+        for nat in ("off", "on")
+    ]
     worst = trace_max_rel_diff(*pair)
     if exo_setup is not None:
         m6, ch6, exo = exo_setup
         ex_chunk, ex_rep = (200, 2) if quick else (2000, 11)
         for rate, suffix in ((2000.0, ""), (10000.0, "_10khz")):
+
             def exo_ctrl(model, data, rate=rate):
                 c, refs, _ = exo_controller(model, data, exo, ch6, rate, notes)
                 return c, refs
@@ -130,9 +150,13 @@ def native_figures(rig, exo_setup, force_controller, exo_controller, quick: bool
             c, refs, _ = exo_controller(m6, d, exo, ch6, 10000.0, notes)
             traces.append(simulate(m6, c, 0.05, 10000.0, refs, channels=ch6, data=d, native=nat))
         worst = max(worst, trace_max_rel_diff(*traces))
-        notes.append("native: interleaved (bare, Python, native) chunks; the exo at 2 kHz and 10 kHz with the "
-                     "joint impedance + force-loop cascade of exo_* ")
+        notes.append(
+            "native: interleaved (bare, Python, native) chunks; the exo at 2 kHz and 10 kHz with the "
+            "joint impedance + force-loop cascade of exo_* "
+        )
     out["native_trace_max_rel_diff"] = worst
-    notes.append("native_trace_max_rel_diff: rig H-infinity force run (0.2 s, 2 kHz) and exo run (0.05 s, 10 kHz), "
-                 "Python vs native callback, max over columns of max|diff| / max|python|")
+    notes.append(
+        "native_trace_max_rel_diff: rig H-infinity force run (0.2 s, 2 kHz) and exo run (0.05 s, 10 kHz), "
+        "Python vs native callback, max over columns of max|diff| / max|python|"
+    )
     return out

@@ -18,11 +18,37 @@ from ..sweep.engine import run_many
 
 __all__ = ["FORCE_SUMMARY_KEYS", "IMPEDANCE_SUMMARY_KEYS", "design_report_for_reproduce", "mu_verdict"]
 
-FORCE_SUMMARY_KEYS = ("gamma", "gamma_mixsyn", "order", "order_reduced", "rate_hz", "hinf_norm_S", "hinf_norm_KS",
-                      "weights_met", "bandwidth_rad_s", "gain_margin_db", "phase_margin_deg", "overshoot_pct",
-                      "rise_time_s", "disturbance_peak_N", "corners_all_stable")
-IMPEDANCE_SUMMARY_KEYS = ("gamma", "order", "order_reduced", "rate_hz", "hinf_norm_S", "hinf_norm_KS", "weights_met",
-                          "bandwidth_rad_s", "gain_margin_db", "phase_margin_deg", "z_fit_rad_s", "corners_stable")
+FORCE_SUMMARY_KEYS = (
+    "gamma",
+    "gamma_mixsyn",
+    "order",
+    "order_reduced",
+    "rate_hz",
+    "hinf_norm_S",
+    "hinf_norm_KS",
+    "weights_met",
+    "bandwidth_rad_s",
+    "gain_margin_db",
+    "phase_margin_deg",
+    "overshoot_pct",
+    "rise_time_s",
+    "disturbance_peak_N",
+    "corners_all_stable",
+)
+IMPEDANCE_SUMMARY_KEYS = (
+    "gamma",
+    "order",
+    "order_reduced",
+    "rate_hz",
+    "hinf_norm_S",
+    "hinf_norm_KS",
+    "weights_met",
+    "bandwidth_rad_s",
+    "gain_margin_db",
+    "phase_margin_deg",
+    "z_fit_rad_s",
+    "corners_stable",
+)
 
 
 def mu_verdict(r: dict) -> bool:
@@ -39,8 +65,16 @@ def mu_verdict(r: dict) -> bool:
 
 
 def _mu_summary(r: dict) -> dict:
-    keys = ("mu_rs_upper", "mu_rs_upper_complex", "mu_rs_lower", "km_lower", "km_upper", "mu_rp_upper",
-            "worst_params", "nominal_stable")
+    keys = (
+        "mu_rs_upper",
+        "mu_rs_upper_complex",
+        "mu_rs_lower",
+        "km_lower",
+        "km_upper",
+        "mu_rp_upper",
+        "worst_params",
+        "nominal_stable",
+    )
     out = {k: r.get(k) for k in keys}
     ph = r.get("physics") or {}
     out["margin_crosscheck_passes"] = ph.get("margin", {}).get("passes")
@@ -50,9 +84,14 @@ def _mu_summary(r: dict) -> dict:
     return out
 
 
-def design_report_for_reproduce(weights: str, rate_hz=DESIGN_RATE_HZ, figures_dir=None,
-                                params: SEAParams = PAPER_SEA, mc_n: int = 1000,
-                                n_omega: int = 40) -> tuple[dict, list]:
+def design_report_for_reproduce(
+    weights: str,
+    rate_hz=DESIGN_RATE_HZ,
+    figures_dir=None,
+    params: SEAParams = PAPER_SEA,
+    mc_n: int = 1000,
+    n_omega: int = 40,
+) -> tuple[dict, list]:
     """Force and impedance designs of weight set ``weights`` for ``seasim reproduce``.
 
     Returns ``(summary, paths)``: ``summary`` has flat ``force_*``, ``pid_*`` and ``impedance_*``
@@ -66,11 +105,16 @@ def design_report_for_reproduce(weights: str, rate_hz=DESIGN_RATE_HZ, figures_di
     rf, ri = f.report, i.report
     out = {f"force_{k}": rf.get(k) for k in FORCE_SUMMARY_KEYS}
     out.update({f"pid_{k}": rf["pid"].get(k) for k in FORCE_SUMMARY_KEYS if k in rf["pid"]})
-    out.update({"force_min_order": rf["implementation"]["min_order"],
-                "force_min_rate_hz": rf["implementation"]["min_rate_hz"]})
+    out.update(
+        {"force_min_order": rf["implementation"]["min_order"], "force_min_rate_hz": rf["implementation"]["min_rate_hz"]}
+    )
     out.update({f"impedance_{k}": ri.get(k) for k in IMPEDANCE_SUMMARY_KEYS})
-    out.update({"impedance_min_order": ri["implementation"]["min_order"],
-                "impedance_min_rate_hz": ri["implementation"]["min_rate_hz"]})
+    out.update(
+        {
+            "impedance_min_order": ri["implementation"]["min_order"],
+            "impedance_min_rate_hz": ri["implementation"]["min_rate_hz"],
+        }
+    )
     for name, c in list(rf["paper_claims"].items()) + list(ri["paper_claims"].items()):
         out[f"claim_{name}"] = c["holds"]
     # robust stability is decided by mu (+ MuJoCo cross-checks), not by the corners (issue 15)

@@ -15,13 +15,13 @@ import math
 
 import numpy as np
 
+from ..controllers.faults import FAULT_PRESETS
 from ..design.analysis import corner_scales
 from ..design.laws import force_law
 from ..errors import SimulationDiverged, check
-from ..controllers.faults import FAULT_PRESETS
-from ..rig.force_run import resolve_faults, run_force, step_task
 from ..metrics import peak, rms
 from ..params import PAPER_SEA, SEAParams
+from ..rig.force_run import resolve_faults, run_force, step_task
 from ..signals import PAPER_FORCE_TRAPEZOID, GaussianSine, trapezoid
 from ..sweep import run_many
 
@@ -31,8 +31,9 @@ CORNERS = corner_scales()
 KINDS = ("hinf", "pid")
 
 
-def disturbance_task(kind: str, weights: str | None, rate_hz: float, faults=None, duration: float = 12.0,
-                     sea: SEAParams | None = None) -> dict:
+def disturbance_task(
+    kind: str, weights: str | None, rate_hz: float, faults=None, duration: float = 12.0, sea: SEAParams | None = None
+) -> dict:
     """One ``force_disturbance`` run (paper Figures 10-11) with ``faults``: peak and RMS error in the window,
     on SEA ``sea`` (None: the paper's) with the controller designed for it."""
     dist = GaussianSine(50.0, 2.0).validate()
@@ -41,8 +42,9 @@ def disturbance_task(kind: str, weights: str | None, rate_hz: float, faults=None
     sea = PAPER_SEA if sea is None else sea
     law = force_law(kind, weights, rate_hz, sea)
     try:
-        tr = run_force(law, sea, trapezoid(t, PAPER_FORCE_TRAPEZOID), dist(t), predict_lti=False,
-                       faults=resolve_faults(faults))
+        tr = run_force(
+            law, sea, trapezoid(t, PAPER_FORCE_TRAPEZOID), dist(t), predict_lti=False, faults=resolve_faults(faults)
+        )
     except SimulationDiverged as exc:
         return {"peak_error_N": math.nan, "rms_error_N": math.nan, "diverged": str(exc)}
     e = tr["sea/F_ref_N"] - tr["sea/F_l_N"]
@@ -59,16 +61,27 @@ def fault_task(task: tuple) -> dict:
         try:
             r = step_task(kind, weights, rate, scale, duration, 10.0, False, faults, sea=sea)
         except SimulationDiverged as exc:
-            return {"stable": False, "rise_time_s": math.nan, "overshoot_pct": math.nan,
-                    "settling_time_s": math.nan, "diverged": str(exc)}
+            return {
+                "stable": False,
+                "rise_time_s": math.nan,
+                "overshoot_pct": math.nan,
+                "settling_time_s": math.nan,
+                "diverged": str(exc),
+            }
         r["diverged"] = None
         return r
     _, kind, weights, rate, faults, duration, sea = (tuple(task) + (None,))[:7]
     return disturbance_task(kind, weights, rate, faults, duration, sea)
 
 
-def fault_table(weights: str, rate_hz: float, quick: bool = True, workers: int | None = None,
-                presets=None, sea: SEAParams | None = None) -> dict:
+def fault_table(
+    weights: str,
+    rate_hz: float,
+    quick: bool = True,
+    workers: int | None = None,
+    presets=None,
+    sea: SEAParams | None = None,
+) -> dict:
     """Step and disturbance metrics of both controllers with each fault preset on.
 
     Parameters
@@ -123,24 +136,40 @@ def fault_table(weights: str, rate_hz: float, quick: bool = True, workers: int |
             steps, dist = rows[name][kind]["steps"], rows[name][kind]["dist"]
             nom, corners = steps[0], steps[1:]
             diverged = [r["diverged"] for r in steps + [dist] if r.get("diverged")]
-            table[name][kind] = {"rise_time_s": float(nom["rise_time_s"]), "overshoot_pct": float(nom["overshoot_pct"]),
-                                 "settling_time_s": float(nom["settling_time_s"]), "stable": bool(nom["stable"]),
-                                 "corners_stable": bool(all(c["stable"] for c in corners)),
-                                 "corners_stable_count": int(sum(bool(c["stable"]) for c in corners)),
-                                 "peak_error_N": float(dist["peak_error_N"]), "rms_error_N": float(dist["rms_error_N"]),
-                                 "diverged": diverged}
-    return {"weights": weights, "rate_hz": float(rate_hz), "quick": bool(quick),
-            "step_duration_s": step_s, "disturbance_duration_s": dist_s,
-            "faults": {name: FAULT_PRESETS[name].to_dict() for name in names}, "rows": table}
+            table[name][kind] = {
+                "rise_time_s": float(nom["rise_time_s"]),
+                "overshoot_pct": float(nom["overshoot_pct"]),
+                "settling_time_s": float(nom["settling_time_s"]),
+                "stable": bool(nom["stable"]),
+                "corners_stable": bool(all(c["stable"] for c in corners)),
+                "corners_stable_count": int(sum(bool(c["stable"]) for c in corners)),
+                "peak_error_N": float(dist["peak_error_N"]),
+                "rms_error_N": float(dist["rms_error_N"]),
+                "diverged": diverged,
+            }
+    return {
+        "weights": weights,
+        "rate_hz": float(rate_hz),
+        "quick": bool(quick),
+        "step_duration_s": step_s,
+        "disturbance_duration_s": dist_s,
+        "faults": {name: FAULT_PRESETS[name].to_dict() for name in names},
+        "rows": table,
+    }
 
 
 def format_table(result: dict) -> str:
     """The table of :func:`fault_table` as Markdown (one row per fault and controller)."""
-    lines = ["| fault | controller | rise [ms] | overshoot [%] | settling [ms] | stable | corners stable "
-             "| disturbance peak err [N] | RMS err [N] |", "|" + "---|" * 9]
+    lines = [
+        "| fault | controller | rise [ms] | overshoot [%] | settling [ms] | stable | corners stable "
+        "| disturbance peak err [N] | RMS err [N] |",
+        "|" + "---|" * 9,
+    ]
     for name, by_kind in result["rows"].items():
         for kind, r in by_kind.items():
-            lines.append(f"| {name} | {kind} | {1e3 * r['rise_time_s']:.2f} | {r['overshoot_pct']:.1f} | "
-                         f"{1e3 * r['settling_time_s']:.1f} | {r['stable']} | {r['corners_stable_count']}/8 | "
-                         f"{r['peak_error_N']:.3f} | {r['rms_error_N']:.3f} |")
+            lines.append(
+                f"| {name} | {kind} | {1e3 * r['rise_time_s']:.2f} | {r['overshoot_pct']:.1f} | "
+                f"{1e3 * r['settling_time_s']:.1f} | {r['stable']} | {r['corners_stable_count']}/8 | "
+                f"{r['peak_error_N']:.3f} | {r['rms_error_N']:.3f} |"
+            )
     return "\n".join(lines) + "\n"

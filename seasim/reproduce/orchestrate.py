@@ -27,13 +27,12 @@ from tqdm import tqdm
 
 from .. import __version__
 from ..atomic import write_json, write_text
-from .claims import THRESHOLDS, judge
 from ..design.weights import WEIGHT_SETS
+from ..errors import check
+from ..scenarios import closed_loop_bode, force_disturbance, impedance_trapezoid, impedance_zero_ref, step_uncertainty
+from .claims import THRESHOLDS, judge
 from .design_summary import design_report_for_reproduce
 from .fault_table import fault_table
-from ..errors import check
-from ..scenarios import (closed_loop_bode, force_disturbance, impedance_trapezoid, impedance_zero_ref,
-                         step_uncertainty)
 
 __all__ = ["reproduce", "parse_weights", "QUICK", "FULL", "REPRODUCE_RATE_HZ"]
 
@@ -45,8 +44,12 @@ def parse_weights(text: str) -> list[str]:
     names = [w.strip() for w in text.split(",") if w.strip()]
     for w in names:
         check(w in WEIGHT_SETS, "--weights", text, "a comma-separated list of " + ", ".join(WEIGHT_SETS))
-    check(len(names) > 0 and len(set(names)) == len(names), "--weights", text,
-          "a non-empty comma-separated list without repeats of " + ", ".join(WEIGHT_SETS))
+    check(
+        len(names) > 0 and len(set(names)) == len(names),
+        "--weights",
+        text,
+        "a non-empty comma-separated list without repeats of " + ", ".join(WEIGHT_SETS),
+    )
     return names
 
 
@@ -66,8 +69,14 @@ loop (with its one-sample delay) stays within 5 % of the continuous design for b
 the tuned force design does not (docs/design.md, section 5)."""
 
 
-def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int | None = None,
-              rate_hz: float = REPRODUCE_RATE_HZ, sea_params: Path | None = None) -> dict:
+def reproduce(
+    out: Path,
+    weights: list[str],
+    quick: bool = False,
+    workers: int | None = None,
+    rate_hz: float = REPRODUCE_RATE_HZ,
+    sea_params: Path | None = None,
+) -> dict:
     """Run everything; returns the metrics dict that is also written to ``out/metrics.json``.
 
     ``sea_params`` is an SEA parameter file (as ``examples/sea/paper.toml``; checked with one-line
@@ -82,10 +91,15 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
     figures.mkdir(parents=True, exist_ok=True)
     traces.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
-    metrics: dict = {"seasim_version": __version__, "quick": quick, "rate_hz": rate_hz,
-                     "thresholds": THRESHOLDS, "python": platform.python_version(),
-                     "sea": {"source": "paper" if sea_params is None else label, **sea.to_dict()}}
-    extra = {} if sea_params is None else {"sea_params": Path(sea_params)}     # the scenarios' --sea-params
+    metrics: dict = {
+        "seasim_version": __version__,
+        "quick": quick,
+        "rate_hz": rate_hz,
+        "thresholds": THRESHOLDS,
+        "python": platform.python_version(),
+        "sea": {"source": "paper" if sea_params is None else label, **sea.to_dict()},
+    }
+    extra = {} if sea_params is None else {"sea_params": Path(sea_params)}  # the scenarios' --sea-params
     names = ["design", "step", "bandwidth", "disturbance", "impedance_trapezoid", "impedance_zero_ref"]
     if not quick:
         names.append("faults")
@@ -96,34 +110,47 @@ def reproduce(out: Path, weights: list[str], quick: bool = False, workers: int |
         bar.set_postfix_str(f"{W}: {stage}")
         mW = metrics.setdefault(W, {"agreement": {}})
         if stage == "design":
-            rep, paths = design_report_for_reproduce(W, int(rate_hz), figures, params=sea, mc_n=50 if quick else 1000,
-                                                      n_omega=12 if quick else 40)
+            rep, paths = design_report_for_reproduce(
+                W, int(rate_hz), figures, params=sea, mc_n=50 if quick else 1000, n_omega=12 if quick else 40
+            )
             mW["design"] = rep
             figs[W] += paths
         elif stage == "step":
-            res = step_uncertainty.run(step_uncertainty.StepUncertaintyOptions(
-                weights=W, rate=rate_hz, samples=cfg["samples"], workers=workers, **extra), figures)
+            res = step_uncertainty.run(
+                step_uncertainty.StepUncertaintyOptions(
+                    weights=W, rate=rate_hz, samples=cfg["samples"], workers=workers, **extra
+                ),
+                figures,
+            )
             _save_traces(res, traces, W)
             mW["step"] = {c: res.metrics[c] for c in ("hinf", "pid")}
-            mW["agreement"]["step_uncertainty"] = max(res.metrics["hinf"]["agreement_pct"],
-                                                      res.metrics["pid"]["agreement_pct"])
+            mW["agreement"]["step_uncertainty"] = max(
+                res.metrics["hinf"]["agreement_pct"], res.metrics["pid"]["agreement_pct"]
+            )
             figs[W] += res.figures
         elif stage == "bandwidth":
-            res = closed_loop_bode.run(closed_loop_bode.ClosedLoopBodeOptions(
-                weights=W, rate=rate_hz, frequencies=cfg["frequencies"], **extra), figures)
+            res = closed_loop_bode.run(
+                closed_loop_bode.ClosedLoopBodeOptions(
+                    weights=W, rate=rate_hz, frequencies=cfg["frequencies"], **extra
+                ),
+                figures,
+            )
             _save_traces(res, traces, W)
             mW["bandwidth"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["closed_loop_bode_db"] = max(res.metrics[c]["max_err_db"] for c in ("hinf", "pid"))
             figs[W] += res.figures
         elif stage == "disturbance":
-            res = force_disturbance.run(force_disturbance.ForceDisturbanceOptions(weights=W, rate=rate_hz, **extra), figures)
+            res = force_disturbance.run(
+                force_disturbance.ForceDisturbanceOptions(weights=W, rate=rate_hz, **extra), figures
+            )
             _save_traces(res, traces, W)
             mW["disturbance"] = {c: res.metrics[c] for c in ("hinf", "pid")}
             mW["agreement"]["force_disturbance"] = max(res.metrics[c]["agreement_pct"] for c in ("hinf", "pid"))
             figs[W] += res.figures
         elif stage == "faults":
-            mW["faults"] = fault_table(W, rate_hz, quick=False, workers=workers,
-                                       sea=None if sea_params is None else sea)
+            mW["faults"] = fault_table(
+                W, rate_hz, quick=False, workers=workers, sea=None if sea_params is None else sea
+            )
         else:
             case = stage.removeprefix("impedance_")
             module = IMPEDANCE[stage]

@@ -59,55 +59,87 @@ ROWS = [
 
 def render(metrics: dict, weights: list[str], figures: dict[str, list[str]]) -> str:
     """The report as Markdown; ``figures[W]`` are paths relative to the report."""
-    lines = ["# seasim reproduce: Robust force and impedance control of series elastic actuators", "",
-             f"seasim {metrics['seasim_version']}, {'quick' if metrics['quick'] else 'full'} run, control rate "
-             f"{metrics['rate_hz']:g} Hz, wall time {metrics.get('wall_time_s', float('nan')):.1f} s. Every number below "
-             "was measured in MuJoCo with the controllers in the control callback; every verdict is computed from "
-             "`metrics.json` by `seasim.reproduce.claims`.", ""]
+    lines = [
+        "# seasim reproduce: Robust force and impedance control of series elastic actuators",
+        "",
+        f"seasim {metrics['seasim_version']}, {'quick' if metrics['quick'] else 'full'} run, control rate "
+        f"{metrics['rate_hz']:g} Hz, wall time {metrics.get('wall_time_s', float('nan')):.1f} s. Every number below "
+        "was measured in MuJoCo with the controllers in the control callback; every verdict is computed from "
+        "`metrics.json` by `seasim.reproduce.claims`.",
+        "",
+    ]
     src = metrics.get("sea", {}).get("source", "paper")
     if src != "paper":
         sea = metrics["sea"]
-        lines += [f"**SEA: `{src}`** (`--sea-params`), not the paper's: m_m = {sea['m_m']:g} kg, K_s = "
-                  f"{sea['k_s']:g} N/m, b_m = {sea['b_m']:g} N/(m/s), F_max = {sea['f_max']:g} N. Every test "
-                  "ran on this SEA with controllers designed for it, so every verdict below concerns this SEA; "
-                  "the PID keeps the paper's gains.", ""]
+        lines += [
+            f"**SEA: `{src}`** (`--sea-params`), not the paper's: m_m = {sea['m_m']:g} kg, K_s = "
+            f"{sea['k_s']:g} N/m, b_m = {sea['b_m']:g} N/(m/s), F_max = {sea['f_max']:g} N. Every test "
+            "ran on this SEA with controllers designed for it, so every verdict below concerns this SEA; "
+            "the PID keeps the paper's gains.",
+            "",
+        ]
     lines += ["## Claims", "", "| weights | claim | verdict | evidence |", "| --- | --- | --- | --- |"]
     for c in metrics["claims"]:
-        lines.append(f"| {c['weights']} | {c['text']} | **{'holds' if c['holds'] else 'does not hold'}** | "
-                     f"{c['evidence']} |")
+        lines.append(
+            f"| {c['weights']} | {c['text']} | **{'holds' if c['holds'] else 'does not hold'}** | {c['evidence']} |"
+        )
     lines.append("")
     if "paper" in weights:
-        lines += ["`paper` is Table 1 literally. `tuned` is seasim's weight set (see `docs/design.md`); its results "
-                  "are seasim's, not the paper's.", ""]
+        lines += [
+            "`paper` is Table 1 literally. `tuned` is seasim's weight set (see `docs/design.md`); its results "
+            "are seasim's, not the paper's.",
+            "",
+        ]
     for W in weights:
         mW = metrics[W]
         lines += [f"## Weight set `{W}`", "", "| metric | H-infinity | PID |", "| --- | --- | --- |"]
         for test, label, key, scale in ROWS:
             if test in mW:
-                lines.append(f"| {label} | {_f(mW[test]['hinf'].get(key), scale)} | {_f(mW[test]['pid'].get(key), scale)} |")
+                lines.append(
+                    f"| {label} | {_f(mW[test]['hinf'].get(key), scale)} | {_f(mW[test]['pid'].get(key), scale)} |"
+                )
         for case, c in mW.get("impedance", {}).items():
             pid = c.get("pid", {})
-            lines.append(f"| impedance {case} (disturbance at the {c.get('disturbance_at', '?')}): RMS / peak error of "
-                         f"x_l against x_ref + sigma Z(s) F_l (mm) | {_f(c['rms_error_mm'])} / {_f(c['peak_error_mm'])} | "
-                         f"{_f(pid.get('rms_error_mm'))} / {_f(pid.get('peak_error_mm'))} |")
+            lines.append(
+                f"| impedance {case} (disturbance at the {c.get('disturbance_at', '?')}): RMS / peak error of "
+                f"x_l against x_ref + sigma Z(s) F_l (mm) | {_f(c['rms_error_mm'])} / {_f(c['peak_error_mm'])} | "
+                f"{_f(pid.get('rms_error_mm'))} / {_f(pid.get('peak_error_mm'))} |"
+            )
         d = mW.get("design", {})
         if d:
             keys = [k for k in d if not isinstance(d[k], (dict, list))]
-            lines += ["", f"Design (`seasim design force|impedance --weights {W} --rate {metrics['rate_hz']:g}`): "
-                      + ", ".join(f"{k} = {_f(d[k]) if not isinstance(d[k], str) else d[k]}" for k in keys) + "."]
+            lines += [
+                "",
+                f"Design (`seasim design force|impedance --weights {W} --rate {metrics['rate_hz']:g}`): "
+                + ", ".join(f"{k} = {_f(d[k]) if not isinstance(d[k], str) else d[k]}" for k in keys)
+                + ".",
+            ]
         if "faults" in mW:
-            lines += ["", "### With real-device faults (nominal step, 8 corners, disturbance test)", "",
-                      "Fault presets of `seasim.controllers.faults.FAULT_PRESETS`: " + ", ".join(
-                          f"`{k}`" for k in mW["faults"]["rows"]) + " (`docs/reliability.md`).", "",
-                      format_table(mW["faults"])]
+            lines += [
+                "",
+                "### With real-device faults (nominal step, 8 corners, disturbance test)",
+                "",
+                "Fault presets of `seasim.controllers.faults.FAULT_PRESETS`: "
+                + ", ".join(f"`{k}`" for k in mW["faults"]["rows"])
+                + " (`docs/reliability.md`).",
+                "",
+                format_table(mW["faults"]),
+            ]
         elif metrics.get("quick"):
             lines += ["", "Real-device faults: not run in `--quick` mode (the full run has the fault table)."]
         lines += ["", "### Figures", ""]
         lines += [f"![{p}]({p})" for p in figures.get(W, [])]
-        lines += ["", "### Physics against theory", "",
-                  "RMS difference between the MuJoCo trace and the LTI prediction of the same sampled loop "
-                  "(eq. 5 plant, or the free-load plant for impedance), % of the reference amplitude "
-                  "(for the Bode test: max magnitude error, dB):", "", "| scenario | agreement |", "| --- | --- |"]
+        lines += [
+            "",
+            "### Physics against theory",
+            "",
+            "RMS difference between the MuJoCo trace and the LTI prediction of the same sampled loop "
+            "(eq. 5 plant, or the free-load plant for impedance), % of the reference amplitude "
+            "(for the Bode test: max magnitude error, dB):",
+            "",
+            "| scenario | agreement |",
+            "| --- | --- |",
+        ]
         lines += [f"| {k} | {_f(v)} |" for k, v in mW["agreement"].items()]
         lines.append("")
     lines += ["## Assumptions where the paper is silent", ""] + [f"- {a}" for a in ASSUMPTIONS] + [""]

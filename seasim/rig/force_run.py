@@ -10,16 +10,16 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..controllers.faults import FaultyController, SensorFaults, parse_faults
 from ..controllers.laws import ForceLaw
+from ..controllers.safety import SafeController, SafetyLimits
 from ..design.laws import force_law
 from ..design.prediction import predict, sampled_force_loop
 from ..metrics import step_metrics
-from .model import RigOptions, load_rig
 from ..params import PAPER_SEA, SEAParams
-from ..controllers.faults import FaultyController, SensorFaults, parse_faults
 from ..runtime import SEAChannels, simulate
-from ..controllers.safety import SafeController, SafetyLimits
 from ..trace import Trace
+from .model import RigOptions, load_rig
 
 __all__ = ["run_force", "run_step", "step_task", "agreement_pct", "max_power", "resolve_faults"]
 
@@ -35,10 +35,20 @@ def max_power(p: SEAParams, w: np.ndarray | None = None) -> float:
     return (p.f_max + w_max) * p.v_max
 
 
-def run_force(law: ForceLaw, p: SEAParams, F_ref: np.ndarray, w: np.ndarray | None = None,
-              delay: int = 1, observers=(), meta: dict | None = None, predict_lti: bool = True,
-              integrator: str = "implicitfast", faults: SensorFaults | None = None,
-              safety: SafetyLimits | None = None, log_states: bool = False) -> Trace:
+def run_force(
+    law: ForceLaw,
+    p: SEAParams,
+    F_ref: np.ndarray,
+    w: np.ndarray | None = None,
+    delay: int = 1,
+    observers=(),
+    meta: dict | None = None,
+    predict_lti: bool = True,
+    integrator: str = "implicitfast",
+    faults: SensorFaults | None = None,
+    safety: SafetyLimits | None = None,
+    log_states: bool = False,
+) -> Trace:
     """Simulate ``law`` on the fixed-load bench with true parameters ``p``.
 
     ``F_ref`` and ``w`` are sampled at the control rate; the run lasts ``len(F_ref)`` samples. With ``predict_lti`` the trace gains
@@ -54,8 +64,7 @@ def run_force(law: ForceLaw, p: SEAParams, F_ref: np.ndarray, w: np.ndarray | No
     """
     model = load_rig(p, RigOptions(integrator=integrator))
     channels = SEAChannels.from_model(model)
-    meta = {"controller": law.label, "kind": law.kind, "weights": law.weights, "params": p.to_dict(),
-            **(meta or {})}
+    meta = {"controller": law.label, "kind": law.kind, "weights": law.weights, "params": p.to_dict(), **(meta or {})}
     duration = len(F_ref) / law.rate_hz
     ctrl = law.runtime(channels.n, channels.f_max)
     dt = 1.0 / law.rate_hz
@@ -65,9 +74,20 @@ def run_force(law: ForceLaw, p: SEAParams, F_ref: np.ndarray, w: np.ndarray | No
     safe = None
     if safety is not None:
         ctrl = safe = SafeController(ctrl, safety, channels.spring_stiffness, dt, channels.names)
-    trace = simulate(model, ctrl, duration, law.rate_hz, {"F_ref": F_ref},
-                     disturbance=w, channels=channels, delay_samples=delay, meta=meta, observers=observers,
-                     max_power_W=max_power(p, w), log_states=log_states)
+    trace = simulate(
+        model,
+        ctrl,
+        duration,
+        law.rate_hz,
+        {"F_ref": F_ref},
+        disturbance=w,
+        channels=channels,
+        delay_samples=delay,
+        meta=meta,
+        observers=observers,
+        max_power_W=max_power(p, w),
+        log_states=log_states,
+    )
     if safe is not None:
         safe.annotate(trace)
     if predict_lti:
@@ -100,13 +120,21 @@ def run_step(law: ForceLaw, p: SEAParams, step: float, duration: float, **run) -
     """
     n = int(round(duration * law.rate_hz))
     tr = run_force(law, p, np.full(n, float(step)), **run)
-    return tr, {**step_metrics(tr.t, tr["sea/F_l_N"], step),
-                "peak_motor_force_N": float(np.abs(tr["sea/F_m_N"]).max())}
+    return tr, {**step_metrics(tr.t, tr["sea/F_l_N"], step), "peak_motor_force_N": float(np.abs(tr["sea/F_m_N"]).max())}
 
 
-def step_task(kind: str, weights: str | None, rate_hz: float, scale: tuple[float, float, float],
-              duration: float = 0.5, step: float = 10.0, keep_trace: bool = False, faults=None,
-              safety: SafetyLimits | None = None, sea: SEAParams | None = None):
+def step_task(
+    kind: str,
+    weights: str | None,
+    rate_hz: float,
+    scale: tuple[float, float, float],
+    duration: float = 0.5,
+    step: float = 10.0,
+    keep_trace: bool = False,
+    faults=None,
+    safety: SafetyLimits | None = None,
+    sea: SEAParams | None = None,
+):
     """One step run with m_m, b_m, K_s of ``sea`` scaled by ``scale`` (the controller stays the nominal
     design for ``sea``; ``sea`` None is the paper's SEA).
 
@@ -119,8 +147,9 @@ def step_task(kind: str, weights: str | None, rate_hz: float, scale: tuple[float
     p = nominal.scaled(*scale)
     if safety is True:
         safety = SafetyLimits.for_sea(p)
-    tr, metrics = run_step(law, p, step, duration, predict_lti=keep_trace, faults=resolve_faults(faults),
-                           safety=safety or None)
+    tr, metrics = run_step(
+        law, p, step, duration, predict_lti=keep_trace, faults=resolve_faults(faults), safety=safety or None
+    )
     out = {"scale_m": scale[0], "scale_b": scale[1], "scale_k": scale[2], **metrics}
     if safety:
         out["safety_trip"] = tr.meta["safety_trip"]

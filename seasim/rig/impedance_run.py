@@ -21,18 +21,26 @@ from ..controllers.laws import ImpedanceLaw
 from ..design.impedance import impedance_closed_loop, impedance_tf
 from ..errors import check
 from ..metrics import peak, rms
-from .model import RigOptions, load_rig
 from ..params import PAPER_SEA, SEAParams
 from ..runtime import SEAChannels, simulate
 from ..trace import Trace
+from .model import RigOptions, load_rig
 
 __all__ = ["run_impedance", "impedance_metrics", "DISTURBANCE_AT"]
 
 DISTURBANCE_AT = {"input": "disturbance", "load": "load_force"}
 
 
-def run_impedance(law: ImpedanceLaw, x_ref: np.ndarray, w: np.ndarray | None = None, at: str = "input",
-                  p: SEAParams = PAPER_SEA, delay: int = 1, observers=(), meta: dict | None = None) -> Trace:
+def run_impedance(
+    law: ImpedanceLaw,
+    x_ref: np.ndarray,
+    w: np.ndarray | None = None,
+    at: str = "input",
+    p: SEAParams = PAPER_SEA,
+    delay: int = 1,
+    observers=(),
+    meta: dict | None = None,
+) -> Trace:
     """Simulate ``law`` on the free-load bench; ``x_ref`` [m] and ``w`` [N] sampled at the control rate.
 
     The trace gains ``sea/x_d_m`` (desired trajectory from the measured F_l) and ``sea/x_l_lti_m``,
@@ -42,11 +50,28 @@ def run_impedance(law: ImpedanceLaw, x_ref: np.ndarray, w: np.ndarray | None = N
     model = load_rig(p, RigOptions(load="free"))
     channels = SEAChannels.from_model(model, disturbance=DISTURBANCE_AT[at])
     dt = 1.0 / law.rate_hz
-    meta = {"controller": law.label, "kind": law.kind, "weights": law.weights, "disturbance_at": at,
-            "params": p.to_dict(), "spec": law.spec.to_dict(), **(meta or {})}
-    trace = simulate(model, law.runtime(channels.n), len(x_ref) * dt, law.rate_hz, {"x_ref": x_ref},
-                     disturbance=w, channels=channels, delay_samples=delay, meta=meta, observers=observers,
-                     log_states=bool(observers))
+    meta = {
+        "controller": law.label,
+        "kind": law.kind,
+        "weights": law.weights,
+        "disturbance_at": at,
+        "params": p.to_dict(),
+        "spec": law.spec.to_dict(),
+        **(meta or {}),
+    }
+    trace = simulate(
+        model,
+        law.runtime(channels.n),
+        len(x_ref) * dt,
+        law.rate_hz,
+        {"x_ref": x_ref},
+        disturbance=w,
+        channels=channels,
+        delay_samples=delay,
+        meta=meta,
+        observers=observers,
+        log_states=bool(observers),
+    )
     assert len(trace) == len(x_ref)
     t = np.arange(len(trace)) * dt
     zd = control.c2d(control.ss(impedance_tf(law.spec)), dt, "tustin")
@@ -73,9 +98,13 @@ def impedance_metrics(trace: Trace, window: tuple[float, float] | None = None) -
     sel = np.ones(len(trace), bool) if window is None else (trace.t >= window[0]) & (trace.t <= window[1])
     e = (trace["sea/x_l_m"] - trace["sea/x_d_m"])[sel]
     scale = max(peak(trace["sea/x_d_m"]), peak(trace["sea/x_ref_m"]), 1e-12)
-    return {"peak_error_mm": 1e3 * peak(e), "rms_error_mm": 1e3 * rms(e),
-            "desired_peak_mm": 1e3 * peak(trace["sea/x_d_m"][sel]),
-            "rms_error_pct": 100 * rms(e) / scale,
-            "peak_F_l_N": peak(trace["sea/F_l_N"]), "peak_motor_force_N": peak(trace["sea/F_m_N"]),
-            "agreement_pct": 100 * rms(trace["sea/x_l_m"] - trace["sea/x_l_lti_m"]) / scale,
-            "window_s": None if window is None else list(window)}
+    return {
+        "peak_error_mm": 1e3 * peak(e),
+        "rms_error_mm": 1e3 * rms(e),
+        "desired_peak_mm": 1e3 * peak(trace["sea/x_d_m"][sel]),
+        "rms_error_pct": 100 * rms(e) / scale,
+        "peak_F_l_N": peak(trace["sea/F_l_N"]),
+        "peak_motor_force_N": peak(trace["sea/F_m_N"]),
+        "agreement_pct": 100 * rms(trace["sea/x_l_m"] - trace["sea/x_l_lti_m"]) / scale,
+        "window_s": None if window is None else list(window),
+    }

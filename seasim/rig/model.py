@@ -29,8 +29,7 @@ from ..atomic import write_text
 from ..errors import SeasimError, check
 from ..params import PAPER_SEA, SEAParams
 
-__all__ = ["RigOptions", "rig_xml", "scene_xml", "load_rig", "MODELS_DIR", "LOADS",
-           "INTEGRATORS", "DEFAULT_TIMESTEP"]
+__all__ = ["RigOptions", "rig_xml", "scene_xml", "load_rig", "MODELS_DIR", "LOADS", "INTEGRATORS", "DEFAULT_TIMESTEP"]
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 """The repository's ``models/`` folder (Menagerie layout, one folder per model)."""
@@ -55,10 +54,13 @@ class RigOptions:
 
     def validate(self) -> "RigOptions":
         check(self.load in LOADS, "load", self.load, "one of " + ", ".join(LOADS))
-        check(self.integrator in INTEGRATORS, "integrator", self.integrator,
-              "one of " + ", ".join(INTEGRATORS))
-        check(isinstance(self.timestep, float) and 1e-6 <= self.timestep <= 2e-3, "timestep",
-              self.timestep, "a number of seconds in [1e-6, 2e-3]")
+        check(self.integrator in INTEGRATORS, "integrator", self.integrator, "one of " + ", ".join(INTEGRATORS))
+        check(
+            isinstance(self.timestep, float) and 1e-6 <= self.timestep <= 2e-3,
+            "timestep",
+            self.timestep,
+            "a number of seconds in [1e-6, 2e-3]",
+        )
         return self
 
 
@@ -268,8 +270,9 @@ def scene_xml(robot_file: str = "sea_bench.xml", width: int = 1280, height: int 
 """
 
 
-def load_rig(p: SEAParams = PAPER_SEA, opts: RigOptions = RigOptions(),
-               width: int = 1280, height: int = 720) -> mujoco.MjModel:
+def load_rig(
+    p: SEAParams = PAPER_SEA, opts: RigOptions = RigOptions(), width: int = 1280, height: int = 720
+) -> mujoco.MjModel:
     """Compile the bench scene for ``p`` and ``opts``; MuJoCo errors become :class:`SeasimError`."""
     assets = {"sea_bench.xml": rig_xml(p, opts).encode()}
     try:

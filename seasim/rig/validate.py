@@ -17,7 +17,7 @@ exactly so that what remains is the error of the simulated physics itself.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, asdict
+from dataclasses import asdict, dataclass
 
 import mujoco
 import mujoco.rollout
@@ -25,9 +25,9 @@ import numpy as np
 
 from ..design.plant import force_frf
 from ..errors import check
-from .model import RigOptions, load_rig
 from ..params import PAPER_SEA, SEAParams
 from ..signals import harmonic_grid, multisine
+from .model import RigOptions, load_rig
 
 __all__ = ["FRFResult", "measure_frf", "phasors", "DEFAULT_FREQS"]
 
@@ -71,9 +71,15 @@ def phasors(t: np.ndarray, y: np.ndarray, w: np.ndarray) -> np.ndarray:
     return a - 1j * b
 
 
-def measure_frf(p: SEAParams = PAPER_SEA, opts: RigOptions = RigOptions(),
-                w: np.ndarray = DEFAULT_FREQS, amplitude_N: float = 3.0, settle_s: float = 2.0,
-                periods: int = 2, band_rad_s: float = 500.0) -> FRFResult:
+def measure_frf(
+    p: SEAParams = PAPER_SEA,
+    opts: RigOptions = RigOptions(),  # noqa: B008 (frozen)
+    w: np.ndarray = DEFAULT_FREQS,
+    amplitude_N: float = 3.0,
+    settle_s: float = 2.0,
+    periods: int = 2,
+    band_rad_s: float = 500.0,
+) -> FRFResult:
     """Excite the fixed-load bench and measure F_l/F_m and X_m/F_m (see module doc)."""
     check(opts.load == "fixed", "load", opts.load, "'fixed' (eq. 5 assumes x_l = 0)")
     w = np.asarray(w, float)
@@ -109,10 +115,25 @@ def measure_frf(p: SEAParams = PAPER_SEA, opts: RigOptions = RigOptions(),
     Z = U / X_m
     wb, Zb = w[band], Z[band]
     scale = 1.0 / np.abs(Zb)
-    rows = np.vstack([np.column_stack([np.ones_like(wb), -wb**2, 0 * wb]) * scale[:, None],
-                      np.column_stack([0 * wb, 0 * wb, wb]) * scale[:, None]])
-    (k_id, m_id, b_id), *_ = np.linalg.lstsq(rows, np.concatenate([Zb.real, Zb.imag]) * np.tile(scale, 2),
-                                             rcond=None)
-    return FRFResult(w, frf, theory, float(err_db[band].max()), float(err_deg[band].max()),
-                     float(err_db.max()), float(err_deg.max()), band_rad_s, float(m_id), float(b_id),
-                     float(k_id), h, opts.integrator)
+    rows = np.vstack(
+        [
+            np.column_stack([np.ones_like(wb), -(wb**2), 0 * wb]) * scale[:, None],
+            np.column_stack([0 * wb, 0 * wb, wb]) * scale[:, None],
+        ]
+    )
+    (k_id, m_id, b_id), *_ = np.linalg.lstsq(rows, np.concatenate([Zb.real, Zb.imag]) * np.tile(scale, 2), rcond=None)
+    return FRFResult(
+        w,
+        frf,
+        theory,
+        float(err_db[band].max()),
+        float(err_deg[band].max()),
+        float(err_db.max()),
+        float(err_deg.max()),
+        band_rad_s,
+        float(m_id),
+        float(b_id),
+        float(k_id),
+        h,
+        opts.integrator,
+    )

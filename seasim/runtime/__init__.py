@@ -9,9 +9,22 @@ sample instant, zero-order hold, computation delay, committed states under RK4),
 from .channels import MEASUREMENTS, REF_UNITS, SEAChannels, element_id, element_ids, sensor_addresses
 from .divergence import diagnose, mechanical_energy
 from .linear import LinearController, LinearCore
-from .loop import ControlLoop, ControllerError
+from .loop import ControllerError, ControlLoop
 from .simulate import native_default, simulate
 
-__all__ = ["MEASUREMENTS", "REF_UNITS", "SEAChannels", "element_id", "element_ids", "sensor_addresses", "LinearCore",
-           "LinearController", "ControlLoop", "ControllerError", "diagnose", "mechanical_energy", "simulate",
-           "native_default"]
+__all__ = [
+    "MEASUREMENTS",
+    "REF_UNITS",
+    "SEAChannels",
+    "element_id",
+    "element_ids",
+    "sensor_addresses",
+    "LinearCore",
+    "LinearController",
+    "ControlLoop",
+    "ControllerError",
+    "diagnose",
+    "mechanical_energy",
+    "simulate",
+    "native_default",
+]

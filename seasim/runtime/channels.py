@@ -18,7 +18,7 @@ __all__ = ["MEASUREMENTS", "REF_UNITS", "SEAChannels", "element_id", "element_id
 
 MEASUREMENTS = {
     # name: (sensor suffix, gain from sensor to signal, unit)
-    "F_l": ("spring_pos", None, "N"),       # gain -K_s, filled per model from the calibrated spring
+    "F_l": ("spring_pos", None, "N"),  # gain -K_s, filled per model from the calibrated spring
     "x_l": ("ee_pos", 1.0, "m"),
     "v_l": ("ee_vel", 1.0, "m_per_s"),
     "x_m": ("nut_pos", 1.0, "m"),
@@ -46,12 +46,17 @@ class SEAChannels:
     f_max: np.ndarray
 
     @classmethod
-    def from_model(cls, model: mujoco.MjModel, names=("sea",), prefixes=("",),
-                   disturbance: str = "disturbance") -> "SEAChannels":
+    def from_model(
+        cls, model: mujoco.MjModel, names=("sea",), prefixes=("",), disturbance: str = "disturbance"
+    ) -> "SEAChannels":
         """Find the SEAs; ``disturbance`` names the actuator the disturbance w drives: ``"disturbance"``
         (a force at the plant input, on the nut) or, on the bench, ``"load_force"`` (on the load)."""
-        check(disturbance in ("disturbance", "load_force"), "disturbance", disturbance,
-              "'disturbance' (at the plant input) or 'load_force' (on the load)")
+        check(
+            disturbance in ("disturbance", "load_force"),
+            "disturbance",
+            disturbance,
+            "'disturbance' (at the plant input) or 'load_force' (on the load)",
+        )
         motors, dists, ks, fmax = [], [], [], []
         for prefix in prefixes:
             motor = element_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + "motor")
@@ -60,8 +65,7 @@ class SEAChannels:
             spring = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + "spring")
             ks.append(model.jnt_stiffness[spring])
             fmax.append(model.actuator_ctrlrange[motor, 1])
-        return cls(tuple(names), tuple(prefixes), np.array(motors), np.array(dists),
-                   np.array(ks), np.array(fmax))
+        return cls(tuple(names), tuple(prefixes), np.array(motors), np.array(dists), np.array(ks), np.array(fmax))
 
     @property
     def n(self) -> int:
@@ -72,7 +76,9 @@ class SEAChannels:
         return sensor_addresses(model, [p + suffix for p in self.prefixes])
 
 
-def element_id(model, kind, name: str, allowed: str = "an element the SEA model defines (is this an SEA model?)") -> int:
+def element_id(
+    model, kind, name: str, allowed: str = "an element the SEA model defines (is this an SEA model?)"
+) -> int:
     """Id of the element ``name`` of type ``kind``; our error naming it when the model has none."""
     i = mujoco.mj_name2id(model, kind, name)
     if i < 0:

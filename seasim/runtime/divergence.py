@@ -61,8 +61,11 @@ def diagnose(m, d, channels: SEAChannels | None = None) -> tuple[str, str, str |
             elif name in _ACTUATOR_WARNINGS and 0 <= w.lastinfo < m.nu:
                 sea = _sea_of_actuator(m, channels, int(w.lastinfo))
                 where = f", actuator {mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_ACTUATOR, int(w.lastinfo))!r}"
-            return (f"MuJoCo warning {name} (count {w.number}, info {w.lastinfo}{where})",
-                    f"mujoco warning {name}", sea)
+            return (
+                f"MuJoCo warning {name} (count {w.number}, info {w.lastinfo}{where})",
+                f"mujoco warning {name}",
+                sea,
+            )
     for name in ("qpos", "qvel", "qacc"):
         arr = getattr(d, name)
         if not np.isfinite(arr).all():

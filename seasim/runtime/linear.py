@@ -13,6 +13,7 @@ from ..errors import check
 
 __all__ = ["LinearCore", "LinearController"]
 
+
 @dataclass(frozen=True)
 class LinearCore:
     """The linear part of a controller's update, which :class:`ControlLoop` fuses into its own.
@@ -53,24 +54,31 @@ class LinearController:
     """
 
     def __init__(self, ss: control.StateSpace, inputs: tuple[str, ...], n: int = 1):
-        check(ss.dt not in (None, 0) and ss.dt is not True, "controller.dt", ss.dt,
-              "a discrete controller with a sample time in seconds")
-        check(ss.ninputs == len(inputs), "controller.inputs", inputs,
-              f"{ss.ninputs} names, one per controller input")
+        check(
+            ss.dt not in (None, 0) and ss.dt is not True,
+            "controller.dt",
+            ss.dt,
+            "a discrete controller with a sample time in seconds",
+        )
+        check(ss.ninputs == len(inputs), "controller.inputs", inputs, f"{ss.ninputs} names, one per controller input")
         check(ss.noutputs == 1, "controller.outputs", ss.noutputs, "exactly 1 (the motor force)")
         self.inputs, self.n, self.dt = tuple(inputs), n, float(ss.dt)
         A, B, C, D = (np.asarray(x, float) for x in (ss.A, ss.B, ss.C, ss.D))
         self.nx, ni = A.shape[0], len(inputs)
         # z = [x (n*nx); v (n*ni), SEA-major] -> w = [x' (n*nx); u (n)]
-        top = np.hstack([block_diag(*[A] * n) if self.nx else np.zeros((0, 0)),
-                         block_diag(*[B] * n) if self.nx else np.zeros((0, n * ni))])
+        top = np.hstack(
+            [
+                block_diag(*[A] * n) if self.nx else np.zeros((0, 0)),
+                block_diag(*[B] * n) if self.nx else np.zeros((0, n * ni)),
+            ]
+        )
         bottom = np.hstack([block_diag(*[C] * n) if self.nx else np.zeros((n, 0)), block_diag(*[D] * n)])
         self.M = np.ascontiguousarray(np.vstack([top, bottom]))
         self.z = np.zeros(n * (self.nx + ni))
         self.w = np.zeros(n * self.nx + n)
         self.x = self.z[: n * self.nx]
-        self._w_x, self._w_u = self.w[: n * self.nx], self.w[n * self.nx:]
-        self.v = self.z[n * self.nx:].reshape(n, ni)   # the runtime writes its inputs here
+        self._w_x, self._w_u = self.w[: n * self.nx], self.w[n * self.nx :]
+        self.v = self.z[n * self.nx :].reshape(n, ni)  # the runtime writes its inputs here
         self.ss = ss
 
     @property

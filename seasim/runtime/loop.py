@@ -90,19 +90,34 @@ class ControlLoop:
     sample instant: the steps in between run in MuJoCo's C loop without entering Python.
     """
 
-    def __init__(self, model, data, controller, channels: SEAChannels, rate_hz: float,
-                 references: dict, disturbance=None, delay_samples: int = 1, n_log: int = 0,
-                 log_states: bool = False, native: str = "off"):
+    def __init__(
+        self,
+        model,
+        data,
+        controller,
+        channels: SEAChannels,
+        rate_hz: float,
+        references: dict,
+        disturbance=None,
+        delay_samples: int = 1,
+        n_log: int = 0,
+        log_states: bool = False,
+        native: str = "off",
+    ):
         h = model.opt.timestep
         sps = round(1.0 / (rate_hz * h))
-        check(rate_hz > 0 and sps >= 1 and abs(sps * h * rate_hz - 1.0) < 1e-9, "rate_hz", rate_hz,
-              f"a control rate whose period is a whole number of physics steps ({h:g} s), "
-              f"e.g. {', '.join(f'{1 / (k * h):g}' for k in (1, 2, 4, 5, 10, 20))} Hz")
+        check(
+            rate_hz > 0 and sps >= 1 and abs(sps * h * rate_hz - 1.0) < 1e-9,
+            "rate_hz",
+            rate_hz,
+            f"a control rate whose period is a whole number of physics steps ({h:g} s), "
+            f"e.g. {', '.join(f'{1 / (k * h):g}' for k in (1, 2, 4, 5, 10, 20))} Hz",
+        )
         check(delay_samples in (0, 1), "delay_samples", delay_samples, "0 or 1")
         self.model, self.data, self.ctrl, self.ch = model, data, controller, channels
         self.rate_hz, self.h, self.sps, self.delay = float(rate_hz), h, sps, delay_samples
         self.period = sps * h
-        self.tol = 1e-3 * h          # |d.time - t_k| below this is "at the sample instant t_k"
+        self.tol = 1e-3 * h  # |d.time - t_k| below this is "at the sample instant t_k"
         self.rk4 = model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4
         n = channels.n
 
@@ -116,7 +131,7 @@ class ControlLoop:
         meas_idx = np.concatenate(adr)
         self.meas_gain = np.concatenate(gain).astype(float)
         self.sens_lo, self.sens_hi = int(meas_idx.min()), int(meas_idx.max()) + 1
-        self.meas_col = meas_idx - self.sens_lo       # column of each measurement in the window
+        self.meas_col = meas_idx - self.sens_lo  # column of each measurement in the window
         ns = self.sens_hi - self.sens_lo
 
         # references: a table (n_samples, n_ref * n) in the same signal-major layout
@@ -127,34 +142,46 @@ class ControlLoop:
         for name in self.ref_names:
             r = np.asarray(references[name], float)
             r = np.repeat(r[:, None], n, axis=1) if r.ndim == 1 else r
-            check(r.ndim == 2 and r.shape[1] == n and len(r) >= 1, f"references[{name!r}]", r.shape,
-                  f"an array of shape (n_samples,) or (n_samples, {n})")
+            check(
+                r.ndim == 2 and r.shape[1] == n and len(r) >= 1,
+                f"references[{name!r}]",
+                r.shape,
+                f"an array of shape (n_samples,) or (n_samples, {n})",
+            )
             cols.append(r)
         n_ref_rows = max([len(r) for r in cols] + [1])
         self.ref_table = np.zeros((n_ref_rows, len(cols) * n))
         for j, r in enumerate(cols):
-            self.ref_table[:, j * n:(j + 1) * n] = np.concatenate([r, np.repeat(r[-1:], n_ref_rows - len(r), 0)])
+            self.ref_table[:, j * n : (j + 1) * n] = np.concatenate([r, np.repeat(r[-1:], n_ref_rows - len(r), 0)])
         if disturbance is None:
             self.w_table = np.zeros((1, n))
         else:
             w = np.asarray(disturbance, float)
             self.w_table = np.repeat(w[:, None], n, axis=1) if w.ndim == 1 else w
-            check(self.w_table.ndim == 2 and self.w_table.shape[1] == n, "disturbance", w.shape,
-                  f"an array of shape (n_samples,) or (n_samples, {n})")
+            check(
+                self.w_table.ndim == 2 and self.w_table.shape[1] == n,
+                "disturbance",
+                w.shape,
+                f"an array of shape (n_samples,) or (n_samples, {n})",
+            )
         self.has_disturbance = disturbance is not None
 
         # controller inputs v (n, n_inputs), SEA-major: v = G @ window + ref_part[k]
         self.sig_names = self.ref_names + self.meas_names
         self.n_ref = len(self.ref_names) * n
         for name in controller.inputs:
-            check(name in self.sig_names, "controller input", name,
-                  "a reference given to the loop or a measurement: " + ", ".join(self.sig_names))
+            check(
+                name in self.sig_names,
+                "controller input",
+                name,
+                "a reference given to the loop or a measurement: " + ", ".join(self.sig_names),
+            )
         ni = len(controller.inputs)
         v = getattr(controller, "v", None)
         if not (isinstance(v, np.ndarray) and v.shape == (n, ni) and v.flags.c_contiguous and v.dtype == float):
             v = np.zeros((n, ni))
         self.v, self.v_flat = v, v.reshape(-1)
-        self.G = np.zeros((n * ni, ns))      # one nonzero per row: the product is exactly gain * sensor
+        self.G = np.zeros((n * ni, ns))  # one nonzero per row: the product is exactly gain * sensor
         self.ref_part = np.zeros((n_ref_rows, n * ni))
         for i in range(n):
             for j, name in enumerate(controller.inputs):
@@ -177,7 +204,7 @@ class ControlLoop:
             nxz = core.x.size
             M_x, M_v = core.M[:, :nxz], core.M[:, nxz:]
             fused = np.hstack([M_x, M_v @ self.G] + ([M_v] if nr else []))
-            self.M_f = np.ascontiguousarray(np.vstack([fused[nxz:], fused[:nxz]]))   # rows [u; x']
+            self.M_f = np.ascontiguousarray(np.vstack([fused[nxz:], fused[:nxz]]))  # rows [u; x']
         else:
             nxz = 0
         self.nxz, self.ns, self.nr = nxz, ns, nr
@@ -189,14 +216,13 @@ class ControlLoop:
         self.table = np.zeros((self.n_log + 1, L))
         if nr:
             k_rows = np.minimum(np.arange(self.n_log + 1), n_ref_rows - 1)
-            self.table[:, nxz + ns:nxz + ns + nr] = self.ref_part[k_rows]
+            self.table[:, nxz + ns : nxz + ns + nr] = self.ref_part[k_rows]
         self.log_states = log_states and controller.n_states > 0
-        self.log_x = np.zeros((self.n_log if self.log_states and core is None else 0, n,
-                               max(controller.n_states, 1)))
-        self._state = [0.0, 0, 0, False, 0.0, np.zeros(n)]   # see reset()
+        self.log_x = np.zeros((self.n_log if self.log_states and core is None else 0, n, max(controller.n_states, 1)))
+        self._state = [0.0, 0, 0, False, 0.0, np.zeros(n)]  # see reset()
         self._callback = self._build_callback()
         self._installed = False
-        self.native, self.native_note = attach(self, native)   # the C callback, or None
+        self.native, self.native_note = attach(self, native)  # the C callback, or None
         self.reset()
 
     # ------------------------------------------------------------------ state
@@ -204,12 +230,12 @@ class ControlLoop:
         """Forget all controller and loop state; the next callback is sample 0."""
         self.ctrl.reset()
         if self.core is not None:
-            self.table[0, :self.nxz] = self.core.x
+            self.table[0, : self.nxz] = self.core.x
         t0 = float(self.data.time)
         # [next sample instant - tol, k_next, updates, rk4 armed, t0, command applied after the delay]
         self._state[:] = [t0 - self.tol, 0, 0, False, t0, np.zeros(self.ch.n)]
         self.error: ControllerError | None = None
-        if getattr(self, "native", None) is not None:   # (None while __init__ runs)
+        if getattr(self, "native", None) is not None:  # (None while __init__ runs)
             self.native.push()
 
     @property
@@ -231,7 +257,7 @@ class ControlLoop:
         """Write the fused loop's controller state back into the controller object."""
         if self.core is not None:
             k = self.k_next
-            self.core.x[:] = self.table[k, :self.nxz] if k <= self.n_log else self._scratch[k & 1, :self.nxz]
+            self.core.x[:] = self.table[k, : self.nxz] if k <= self.n_log else self._scratch[k & 1, : self.nxz]
 
     def __enter__(self) -> "ControlLoop":
         if mujoco.get_mjcb_control() is not None:
@@ -264,13 +290,13 @@ class ControlLoop:
         if not self._installed:
             raise RuntimeError("ControlLoop.step() runs inside the loop's with block")
         if self.native is not None:
-            return self.native.step(nstep)            # C callback: it returns at once between samples
+            return self.native.step(nstep)  # C callback: it returns at once between samples
         if self.sps == 1:
             return mujoco.mj_step(m, d, nstep)
         cb, h, tol, rk4 = self._callback, self.h, self.tol, self.rk4
         step, set_cb = mujoco.mj_step, mujoco.set_mjcb_control
         while nstep > 0:
-            gap = int((st[0] + tol - d.time) / h + 0.5)   # whole steps to the next sample instant
+            gap = int((st[0] + tol - d.time) / h + 0.5)  # whole steps to the next sample instant
             if gap > 0:
                 gap = gap if gap < nstep else nstep
                 set_cb(None)
@@ -281,7 +307,7 @@ class ControlLoop:
                 nstep -= gap
             else:
                 if rk4 and st[1]:
-                    st[3] = True     # RK4's last stage at this instant ran without the callback
+                    st[3] = True  # RK4's last stage at this instant ran without the callback
                 step(m, d, 1)
                 nstep -= 1
 
@@ -290,19 +316,20 @@ class ControlLoop:
         """The control callback: a closure over preallocated arrays (no attribute look-ups)."""
         st = self._state
         data, tol, period, rk4, delay = self.data, self.tol, self.period, self.rk4, self.delay
-        window = data.sensordata[self.sens_lo:self.sens_hi]          # a view, valid while data lives
+        window = data.sensordata[self.sens_lo : self.sens_hi]  # a view, valid while data lives
         ctrl_view, ctrl_ids = _view_or_ids(data.ctrl, self.motor_ids)
         dist_view, dist_ids = _view_or_ids(data.ctrl, self.dist_ids)
         n, nxz, ns, nr, L, n_log = self.ch.n, self.nxz, self.ns, self.nr, self.row_len, self.n_log
         T, log_t = self.table, self.log_t
-        W = T[:, nxz:nxz + ns]                               # W[k]: sensor window of sample k
-        U = T[:, L - n:]                                     # U[k]: command of sample k
-        X = T[:, :nxz]                                       # X[k]: controller state before sample k
-        Z = T[:, :nxz + ns + nr]                             # Z[k]: input of sample k (fused)
+        W = T[:, nxz : nxz + ns]  # W[k]: sensor window of sample k
+        U = T[:, L - n :]  # U[k]: command of sample k
+        X = T[:, :nxz]  # X[k]: controller state before sample k
+        Z = T[:, : nxz + ns + nr]  # Z[k]: input of sample k (fused)
         flat = T.reshape(-1)
-        O = np.lib.stride_tricks.as_strided(flat[L - n:], shape=(n_log, n + nxz),
-                                            strides=(L * flat.itemsize, flat.itemsize))   # O[k] = [u_k, x_k+1]
-        self._scratch = S = np.zeros((2, L))                 # rows past the log, alternating
+        O = np.lib.stride_tricks.as_strided(
+            flat[L - n :], shape=(n_log, n + nxz), strides=(L * flat.itemsize, flat.itemsize)
+        )  # O[k] = [u_k, x_k+1]
+        self._scratch = S = np.zeros((2, L))  # rows past the log, alternating
         o_scr, w_scr, u_scr = np.zeros(n + nxz), np.zeros(ns), np.zeros((2, n))
         sat_scr = np.zeros((2, n))
         core, G, v, v_flat, update = self.core, self.G, self.v, self.v_flat, self.ctrl.update
@@ -314,7 +341,7 @@ class ControlLoop:
         has_w, w_table, n_w_rows = self.has_disturbance, self.w_table, len(self.w_table)
         log_states, log_x, state_vector = self.log_states and not fused, self.log_x, self.ctrl.state_vector
         lo, hi = -self.f_max, self.f_max
-        limit = float(self.f_max.min())     # no command beyond it: nothing to clip
+        limit = float(self.f_max.min())  # no command beyond it: nothing to clip
         dot, add, copyto, maximum, minimum = np.dot, np.add, np.copyto, np.maximum, np.minimum
         tol2 = 2 * tol
 
@@ -323,11 +350,11 @@ class ControlLoop:
             row, nxt = S[k & 1], S[(k + 1) & 1]
             if k == n_log:
                 row[:nxz] = X[n_log]
-            row[nxz:nxz + ns] = window
+            row[nxz : nxz + ns] = window
             if nr:
-                row[nxz + ns:nxz + ns + nr] = ref_part[k if k < n_ref_rows else n_ref_rows - 1]
-            dot(M_f, row[:nxz + ns + nr], out=o_scr)
-            u = row[L - n:]
+                row[nxz + ns : nxz + ns + nr] = ref_part[k if k < n_ref_rows else n_ref_rows - 1]
+            dot(M_f, row[: nxz + ns + nr], out=o_scr)
+            u = row[L - n :]
             u[:] = o_scr[:n]
             nxt[:nxz] = o_scr[n:]
             return u, nxt[:nxz]
@@ -335,15 +362,15 @@ class ControlLoop:
         def callback(m, d):
             t = d.time
             if t < st[0] or d is not data:
-                return                                   # between sample instants (or another MjData)
+                return  # between sample instants (or another MjData)
             k = st[1]
-            if t > st[0] + tol2:                         # not the expected instant: which one, if any?
+            if t > st[0] + tol2:  # not the expected instant: which one, if any?
                 x = (t - st[4]) / period
                 k = int(x + 0.5)
                 if abs(x - k) * period > tol or k < st[1]:
-                    return                               # not a sample instant (e.g. RK4 half step)
+                    return  # not a sample instant (e.g. RK4 half step)
             if rk4 and k and not st[3]:
-                st[3] = True                             # RK4's last stage: intermediate state, skip
+                st[3] = True  # RK4's last stage: intermediate state, skip
                 return
             st[3] = False
             try:
@@ -358,7 +385,7 @@ class ControlLoop:
                     us = u.tolist()
                     u_hi, u_lo = max(us), min(us)
                     if u_hi > core_limit or u_lo < -core_limit:
-                        on_sat(X[k + 1] if k < n_log else x_next, u)     # e.g. the PID's anti-windup
+                        on_sat(X[k + 1] if k < n_log else x_next, u)  # e.g. the PID's anti-windup
                 else:
                     if k < n_log:
                         w_row, u = W[k], U[k]
@@ -395,7 +422,7 @@ class ControlLoop:
             except Exception as exc:
                 self.error = ControllerError(t, exc)
                 self.error.__cause__ = exc
-                raise self.error
+                raise self.error from exc
             st[0] = st[4] + (k + 1) * period - tol
             st[1] = k + 1
             st[2] += 1
@@ -414,7 +441,7 @@ class ControlLoop:
         if n_ref:
             sig[:n_ref] = self.ref_table[np.minimum(np.arange(k), len(self.ref_table) - 1)].T
         np.multiply(T[:k, nxz + self.meas_col].T, self.meas_gain[:, None], out=sig[n_ref:])
-        u[:] = T[:k, self.row_len - n:].T
+        u[:] = T[:k, self.row_len - n :].T
         sat = np.minimum(np.maximum(u, -self.f_max[:, None]), self.f_max[:, None])
         if self.delay and k:
             applied[:, 1:], applied[:, 0] = sat[:, :-1], 0.0
@@ -422,7 +449,7 @@ class ControlLoop:
             applied[:] = sat
         w[:] = self.w_table[np.minimum(np.arange(k), len(self.w_table) - 1)].T
         if self.log_states:
-            states = (T[1:k + 1, :nxz].reshape(k, n, -1) if self.core is not None else self.log_x[:k])
+            states = T[1 : k + 1, :nxz].reshape(k, n, -1) if self.core is not None else self.log_x[:k]
         cols = {"t_s": self.log_t[:k].copy()}
         for i, sea in enumerate(self.ch.names):
             for j, name in enumerate(self.sig_names):
@@ -434,9 +461,14 @@ class ControlLoop:
             if self.log_states:
                 for s in range(self.ctrl.n_states):
                     cols[f"{sea}/ctrl_x{s}"] = states[:, i, s].copy()
-        info = {"rate_hz": self.rate_hz, "timestep_s": self.h, "delay_samples": self.delay,
-                "integrator": mujoco.mjtIntegrator(self.model.opt.integrator).name.removeprefix("mjINT_"),
-                "updates": self.updates, "native": self.native_note}
+        info = {
+            "rate_hz": self.rate_hz,
+            "timestep_s": self.h,
+            "delay_samples": self.delay,
+            "integrator": mujoco.mjtIntegrator(self.model.opt.integrator).name.removeprefix("mjINT_"),
+            "updates": self.updates,
+            "native": self.native_note,
+        }
         info.update(meta or {})
         return Trace(cols, info)
 
@@ -446,5 +478,5 @@ def _view_or_ids(arr: np.ndarray, ids: np.ndarray):
     ids = np.asarray(ids, int)
     if ids.size == 1 or (ids.size > 1 and np.all(np.diff(ids) == ids[1] - ids[0]) and ids[1] > ids[0]):
         stepv = int(ids[1] - ids[0]) if ids.size > 1 else 1
-        return arr[ids[0]:ids[-1] + 1:stepv], None
+        return arr[ids[0] : ids[-1] + 1 : stepv], None
     return None, ids

@@ -40,7 +40,7 @@ def _warning(message: str) -> None:
             return
         with open(target, "a", encoding="utf-8") as f:
             f.write(f"WARNING {time.ctime()}: {text}\n")
-    except (OSError, ValueError):   # a warning must never break the run
+    except (OSError, ValueError):  # a warning must never break the run
         pass
 
 

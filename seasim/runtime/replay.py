@@ -41,9 +41,18 @@ def replay_law(n: int, rate_hz: float) -> LinearController:
     return LinearController(ss, ("F_ref",), n)
 
 
-def replay(model, state0: np.ndarray, trace: Trace, channels: SEAChannels, seconds: float,
-           check_s: float = 0.05, max_power_W: float | None = None, energy_slack_J: float = 1.0,
-           native: str | None = None, observers=()) -> dict:
+def replay(
+    model,
+    state0: np.ndarray,
+    trace: Trace,
+    channels: SEAChannels,
+    seconds: float,
+    check_s: float = 0.05,
+    max_power_W: float | None = None,
+    energy_slack_J: float = 1.0,
+    native: str | None = None,
+    observers=(),
+) -> dict:
     """Run :func:`simulate` from ``state0`` (``mjSTATE_FULLPHYSICS``) with ``trace``'s applied commands.
 
     Parameters
@@ -91,10 +100,22 @@ def replay(model, state0: np.ndarray, trace: Trace, channels: SEAChannels, secon
     law = replay_law(channels.n, rate)
     # the applied command goes out at its own sample (delay 0): the recorded run's delayed command
     wall, cpu = time.perf_counter(), time.thread_time()
-    again = simulate(model, law, n_samples * sps * h, rate, {"F_ref": applied},
-                     disturbance=w if np.any(w) else None, channels=channels, delay_samples=0, data=data,
-                     check_s=check_s, max_power_W=max_power_W, energy_slack_J=energy_slack_J, native=native,
-                     observers=observers)
+    again = simulate(
+        model,
+        law,
+        n_samples * sps * h,
+        rate,
+        {"F_ref": applied},
+        disturbance=w if np.any(w) else None,
+        channels=channels,
+        delay_samples=0,
+        data=data,
+        check_s=check_s,
+        max_power_W=max_power_W,
+        energy_slack_J=energy_slack_J,
+        native=native,
+        observers=observers,
+    )
     wall, cpu = time.perf_counter() - wall, time.thread_time() - cpu
     span = n_samples * sps * h
     k = min(len(again), n_samples)
@@ -105,6 +126,13 @@ def replay(model, state0: np.ndarray, trace: Trace, channels: SEAChannels, secon
             col = f"{sea}/{name}_{unit}"
             if col in trace.columns:
                 meas = max(meas, float(np.max(np.abs(again[col][:k] - trace[col][:k]))))
-    return {"seconds": span, "wall_s": wall, "cpu_s": cpu, "real_time_factor": span / wall,
-            "real_time_factor_cpu": span / cpu if cpu > 0 else None, "native": again.meta.get("native"),
-            "max_force_deviation_N": force, "max_measurement_deviation": meas}
+    return {
+        "seconds": span,
+        "wall_s": wall,
+        "cpu_s": cpu,
+        "real_time_factor": span / wall,
+        "real_time_factor_cpu": span / cpu if cpu > 0 else None,
+        "native": again.meta.get("native"),
+        "max_force_deviation_N": force,
+        "max_measurement_deviation": meas,
+    }

@@ -31,11 +31,25 @@ def native_default(mode: str):
         _NATIVE.reset(token)
 
 
-def simulate(model, controller, duration: float, rate_hz: float, references: dict,
-             disturbance=None, channels: SEAChannels | None = None, delay_samples: int = 1,
-             data=None, keyframe: str | None = None, meta: dict | None = None, check_s: float = 0.05,
-             log_states: bool = False, observers=(), max_power_W: float | None = None,
-             energy_slack_J: float = 1.0, native: str | None = None) -> Trace:
+def simulate(
+    model,
+    controller,
+    duration: float,
+    rate_hz: float,
+    references: dict,
+    disturbance=None,
+    channels: SEAChannels | None = None,
+    delay_samples: int = 1,
+    data=None,
+    keyframe: str | None = None,
+    meta: dict | None = None,
+    check_s: float = 0.05,
+    log_states: bool = False,
+    observers=(),
+    max_power_W: float | None = None,
+    energy_slack_J: float = 1.0,
+    native: str | None = None,
+) -> Trace:
     """Run ``model`` for ``duration`` s with ``controller`` in the control callback.
 
     Returns the trace sampled at the control rate. Every ``check_s`` of simulated time (between
@@ -73,15 +87,25 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
     h = model.opt.timestep
     n_steps = int(round(duration / h))
     sps = max(1, round(1 / (rate_hz * h)))
-    loop = ControlLoop(model, data, controller, channels, rate_hz, references, disturbance,
-                       delay_samples, n_log=-(-n_steps // sps), log_states=log_states,
-                       native=_NATIVE.get() if native is None else native)
+    loop = ControlLoop(
+        model,
+        data,
+        controller,
+        channels,
+        rate_hz,
+        references,
+        disturbance,
+        delay_samples,
+        n_log=-(-n_steps // sps),
+        log_states=log_states,
+        native=_NATIVE.get() if native is None else native,
+    )
     # event schedule in whole steps: divergence checks and observers
     periods = [max(1, int(round(check_s / h)))] + [max(1, int(round(o.period_s / h))) for o in observers]
     due = list(periods)
     meta = dict(meta or {})
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    good = np.zeros(mujoco.mj_stateSize(model, spec))    # state at the last check that passed
+    good = np.zeros(mujoco.mj_stateSize(model, spec))  # state at the last check that passed
     mujoco.mj_getState(model, data, good, spec)
     good_t = float(data.time)
     t0 = float(data.time)
@@ -107,16 +131,36 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
                         e = mechanical_energy(model, data)
                         bound = max_power_W * (data.time - t0) + energy_slack_J
                         if not (e - e0 <= bound):
-                            why = (f"mechanical energy grew by {e - e0:.6g} J since t0, more than the "
-                                   f"{bound:.6g} J the actuators can supply ({max_power_W:g} W)",
-                                   "mechanical energy", channels.names[0] if channels.n == 1 else None)
+                            why = (
+                                f"mechanical energy grew by {e - e0:.6g} J since t0, more than the "
+                                f"{bound:.6g} J the actuators can supply ({max_power_W:g} W)",
+                                "mechanical energy",
+                                channels.names[0] if channels.n == 1 else None,
+                            )
                     if why:
                         message, quantity, sea = why
-                        trace = loop.trace({**meta, "complete": False, "stop_reason": message,
-                                            "diverged": {"time_s": float(data.time), "sea": sea,
-                                                         "quantity": quantity, "last_good_time_s": good_t}})
-                        raise SimulationDiverged(message, float(data.time), trace, sea=sea, quantity=quantity,
-                                                 last_state=good.copy(), last_good_time=good_t)
+                        trace = loop.trace(
+                            {
+                                **meta,
+                                "complete": False,
+                                "stop_reason": message,
+                                "diverged": {
+                                    "time_s": float(data.time),
+                                    "sea": sea,
+                                    "quantity": quantity,
+                                    "last_good_time_s": good_t,
+                                },
+                            }
+                        )
+                        raise SimulationDiverged(
+                            message,
+                            float(data.time),
+                            trace,
+                            sea=sea,
+                            quantity=quantity,
+                            last_state=good.copy(),
+                            last_good_time=good_t,
+                        )
                     mujoco.mj_getState(model, data, good, spec)
                     good_t = float(data.time)
                 for i, o in enumerate(observers, start=1):
@@ -126,7 +170,8 @@ def simulate(model, controller, duration: float, rate_hz: float, references: dic
                     while due[i] <= done:
                         due[i] += periods[i]
         except KeyboardInterrupt as exc:
-            exc.trace = loop.trace({**meta, "complete": False, "stop_reason": "interrupted",
-                                    "interrupted_at_s": float(data.time)})
+            exc.trace = loop.trace(
+                {**meta, "complete": False, "stop_reason": "interrupted", "interrupted_at_s": float(data.time)}
+            )
             raise
     return loop.trace({**meta, "complete": True})

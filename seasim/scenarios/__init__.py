@@ -18,8 +18,8 @@ from __future__ import annotations
 
 import argparse
 import sys
-from fnmatch import fnmatchcase
 from dataclasses import replace
+from fnmatch import fnmatchcase
 from pathlib import Path
 
 from ..atomic import make_out_folder, write_json, write_text
@@ -30,18 +30,56 @@ from ..viz import render
 from ..viz.plotting import figure_format
 from ..viz.progress import progress_observers
 from ..viz.viewer import LiveViewer
-from . import (closed_loop_bode, exo_disturbance, exo_gait, exo_transparency, exo_walk, force_disturbance,
-               impedance_trapezoid, impedance_zero_ref, pid_step, step_uncertainty)
+from . import (
+    closed_loop_bode,
+    exo_disturbance,
+    exo_gait,
+    exo_transparency,
+    exo_walk,
+    force_disturbance,
+    impedance_trapezoid,
+    impedance_zero_ref,
+    pid_step,
+    step_uncertainty,
+)
 from .base import Scenario, ScenarioOptions, ScenarioResult
 from .cli_options import add_arguments, from_namespace
 
-__all__ = ["Scenario", "ScenarioOptions", "ScenarioResult", "SCENARIOS", "SCENARIO_MODULES", "get", "names",
-           "run", "run_scenario", "parser_for", "parse_options", "main", "run_cli", "save_partial", "headline",
-           "headline_misses", "scalar_metrics"]
+__all__ = [
+    "Scenario",
+    "ScenarioOptions",
+    "ScenarioResult",
+    "SCENARIOS",
+    "SCENARIO_MODULES",
+    "get",
+    "names",
+    "run",
+    "run_scenario",
+    "parser_for",
+    "parse_options",
+    "main",
+    "run_cli",
+    "save_partial",
+    "headline",
+    "headline_misses",
+    "scalar_metrics",
+]
 
-SCENARIOS: dict[str, Scenario] = {m.SCENARIO.name: m.SCENARIO for m in (
-    pid_step, step_uncertainty, closed_loop_bode, force_disturbance, impedance_trapezoid, impedance_zero_ref,
-    exo_gait, exo_disturbance, exo_transparency, exo_walk)}
+SCENARIOS: dict[str, Scenario] = {
+    m.SCENARIO.name: m.SCENARIO
+    for m in (
+        pid_step,
+        step_uncertainty,
+        closed_loop_bode,
+        force_disturbance,
+        impedance_trapezoid,
+        impedance_zero_ref,
+        exo_gait,
+        exo_disturbance,
+        exo_transparency,
+        exo_walk,
+    )
+}
 """Name -> :class:`Scenario`, in listing order."""
 
 SCENARIO_MODULES = tuple(SCENARIOS)
@@ -89,8 +127,7 @@ def run_scenario(name: str, options: ScenarioOptions | None = None, out=None, ob
         make_out_folder(out)
         try:
             with log_into(out), native_default(options.native), figure_format(options.figure_format):
-                result = scenario.run(options, out, [*observers, *vis.observers, *([viewer] if viewer else []),
-                                                     *bars])
+                result = scenario.run(options, out, [*observers, *vis.observers, *([viewer] if viewer else []), *bars])
         except (SimulationDiverged, KeyboardInterrupt) as exc:
             save_partial(name, exc, out, options.trace_format)
             raise
@@ -114,7 +151,6 @@ run = run_scenario
 """``run(name, options=None, out=None, observers=())``: :func:`run_scenario`."""
 
 
-
 def save_partial(name: str, exc: BaseException, out: Path, fmt: str = "npz") -> Path | None:
     """Save the partial trace of a diverged or interrupted run as ``<name>_incomplete.<fmt>``.
 
@@ -128,8 +164,11 @@ def save_partial(name: str, exc: BaseException, out: Path, fmt: str = "npz") -> 
         return None
     trace.meta["complete"] = False
     path = trace.save(Path(out) / f"{name}_incomplete.{fmt}")
-    info = exc.diagnosis() if isinstance(exc, SimulationDiverged) else {
-        "stop_reason": "interrupted", "time_s": trace.meta.get("interrupted_at_s")}
+    info = (
+        exc.diagnosis()
+        if isinstance(exc, SimulationDiverged)
+        else {"stop_reason": "interrupted", "time_s": trace.meta.get("interrupted_at_s")}
+    )
     write_json(Path(out) / "incomplete.json", {"scenario": name, "complete": False, "trace": path.name, **info})
     exc.partial_path = path
     return path
@@ -188,6 +227,7 @@ def headline(metrics: dict, keys=(), limit: int = HEADLINE_LINES) -> list[str]:
     patterns on the dotted keys: ``*`` also matches dots); without it, the first ``limit`` scalars.
     The last line counts the scalars not shown.
     """
+
     def show(v):
         return f"{v:.6g}" if isinstance(v, float) else str(v)
 

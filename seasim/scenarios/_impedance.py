@@ -7,8 +7,8 @@ import numpy as np
 from ..design.laws import impedance_law
 from ..errors import check
 from ..rig.impedance_run import DISTURBANCE_AT, impedance_metrics, run_impedance
-from ..viz.plotting import plt, save_figure
 from ..signals import GaussianSine, trapezoid
+from ..viz.plotting import plt, save_figure
 from .base import ScenarioResult, check_samples
 from .cli_options import check_finite, opt, options_class
 from .force_options import ForceOptions
@@ -36,9 +36,13 @@ class ImpedanceOptions(ForceOptions):
 
     def validate(self):
         super().validate()
-        check_finite(self, "duration")          # amplitude: GaussianSine.validate
-        check(self.disturbance_at in DISTURBANCE_AT, "--disturbance-at", self.disturbance_at,
-              "one of " + ", ".join(DISTURBANCE_AT))
+        check_finite(self, "duration")  # amplitude: GaussianSine.validate
+        check(
+            self.disturbance_at in DISTURBANCE_AT,
+            "--disturbance-at",
+            self.disturbance_at,
+            "one of " + ", ".join(DISTURBANCE_AT),
+        )
         check(0 < self.duration <= 60, "--duration", self.duration, "seconds in (0, 60]")
         GaussianSine(self.amplitude).validate()
         check_samples("--duration", self.duration, self.duration, self.rate)
@@ -48,8 +52,9 @@ class ImpedanceOptions(ForceOptions):
         return self.duration
 
 
-def run_case(options: ImpedanceOptions, out, observers, case: str, reference: bool, fig_no: int,
-             title: str) -> ScenarioResult:
+def run_case(
+    options: ImpedanceOptions, out, observers, case: str, reference: bool, fig_no: int, title: str
+) -> ScenarioResult:
     """The H-infinity and PID impedance runs of ``case``; writes the figure into ``out``."""
     at = options.disturbance_at
     dist = GaussianSine(options.amplitude).validate()
@@ -62,13 +67,25 @@ def run_case(options: ImpedanceOptions, out, observers, case: str, reference: bo
     for kind in ("hinf", "pid"):
         law = (kind == "hinf" and options.file_law()) or impedance_law(kind, options.weights, options.rate, sea)
         obs = observers if kind == "hinf" else ()
-        tr = run_impedance(law, x_ref, w, at, p=sea, delay=options.delay, observers=obs,
-                           meta={"scenario": f"impedance_{case}", "disturbance": dist.__dict__})
+        tr = run_impedance(
+            law,
+            x_ref,
+            w,
+            at,
+            p=sea,
+            delay=options.delay,
+            observers=obs,
+            meta={"scenario": f"impedance_{case}", "disturbance": dist.__dict__},
+        )
         traces[f"impedance_{case}_{kind}"] = tr
         per[kind] = impedance_metrics(tr)
-    metrics = {"impedance": {**per["hinf"], "disturbance_at": at}, "pid": per["pid"],
-               "agreement_pct": per["hinf"]["agreement_pct"], "weights": options.weights,
-               "sign_sigma": (options.file_law() or impedance_law("hinf", options.weights, options.rate, sea)).spec.z_sign}
+    metrics = {
+        "impedance": {**per["hinf"], "disturbance_at": at},
+        "pid": per["pid"],
+        "agreement_pct": per["hinf"]["agreement_pct"],
+        "weights": options.weights,
+        "sign_sigma": (options.file_law() or impedance_law("hinf", options.weights, options.rate, sea)).spec.z_sign,
+    }
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6.2), sharex=True)
     if reference:
         a1.plot(t, 1e3 * x_ref, "k--", lw=1, label="x_ref")

@@ -13,8 +13,15 @@ from ..viz.options import VideoOptions
 from ..viz.plotting import FIGURE_FORMATS
 from .cli_options import check_finite, flag_of, opt, options_class
 
-__all__ = ["ScenarioOptions", "ScenarioResult", "Scenario", "prepare", "MAX_CONTROL_SAMPLES", "check_rate",
-           "check_samples"]
+__all__ = [
+    "ScenarioOptions",
+    "ScenarioResult",
+    "Scenario",
+    "prepare",
+    "MAX_CONTROL_SAMPLES",
+    "check_rate",
+    "check_samples",
+]
 
 TRACE_FORMATS = ("npz", "csv", "parquet")
 NATIVE_MODES = ("auto", "on", "off")
@@ -29,14 +36,22 @@ class ScenarioOptions(VideoOptions):
     """Options every scenario takes: where its outputs go, the trace format, state logging, video and rerun."""
 
     out: Path | None = opt(None, "output folder (default: out/<scenario>)")
-    trace_format: str = opt("npz", "trace file format (csv: plain, metadata in <name>.meta.json; parquet: needs "
-                                   "pyarrow)", choices=TRACE_FORMATS)
+    trace_format: str = opt(
+        "npz",
+        "trace file format (csv: plain, metadata in <name>.meta.json; parquet: needs pyarrow)",
+        choices=TRACE_FORMATS,
+    )
     log_states: bool = opt(False, "record the controller's states in the trace (implied by --rerun, --rerun-save)")
-    native: str = opt("auto", "control callback in C (auto: when a C compiler is found; on; off: Python)",
-                      choices=NATIVE_MODES)
+    native: str = opt(
+        "auto", "control callback in C (auto: when a C compiler is found; on; off: Python)", choices=NATIVE_MODES
+    )
     figure_format: str = opt("png", "figure file format (pdf and svg: vector)", choices=FIGURE_FORMATS)
-    sea_params: Path | None = opt(None, "SEA parameter file (.toml; every SEAParams and drive field, as "
-                                        "examples/sea/paper.toml; default: the paper's SEA)", metavar="FILE.toml")
+    sea_params: Path | None = opt(
+        None,
+        "SEA parameter file (.toml; every SEAParams and drive field, as "
+        "examples/sea/paper.toml; default: the paper's SEA)",
+        metavar="FILE.toml",
+    )
 
     SEA_PARAMS_NOTE = None
     """Why this scenario cannot take ``--sea-params`` (None: it can)."""
@@ -47,11 +62,17 @@ class ScenarioOptions(VideoOptions):
         check(self.native in NATIVE_MODES, "--native", self.native, "one of auto, on, off")
         check(self.figure_format in FIGURE_FORMATS, "--figure-format", self.figure_format, "one of png, pdf, svg")
         check(self.trace_format in TRACE_FORMATS, "--trace-format", self.trace_format, "one of npz, csv, parquet")
-        check(self.trace_format != "parquet" or parquet_available(), "--trace-format", self.trace_format,
-              "npz or csv (parquet needs pyarrow: pip install pyarrow)")
+        check(
+            self.trace_format != "parquet" or parquet_available(),
+            "--trace-format",
+            self.trace_format,
+            "npz or csv (parquet needs pyarrow: pip install pyarrow)",
+        )
         check(self.out is None or isinstance(self.out, (str, Path)), "--out", self.out, "a folder path")
         if self.sea_params is not None:
-            check(self.SEA_PARAMS_NOTE is None, "--sea-params", str(self.sea_params), f"not given: {self.SEA_PARAMS_NOTE}")
+            check(
+                self.SEA_PARAMS_NOTE is None, "--sea-params", str(self.sea_params), f"not given: {self.SEA_PARAMS_NOTE}"
+            )
             self.sea_setup()
         for name in ("log_states", "overlay", "rerun"):
             check(isinstance(getattr(self, name), bool), flag_of(name), getattr(self, name), "True or False")
@@ -82,8 +103,11 @@ def check_rate(options, low: float = 10.0, high: float = 1e5) -> None:
 def check_samples(option: str, value, seconds: float, rate: float, limit: int = MAX_CONTROL_SAMPLES) -> None:
     """Refuse a run of ``seconds`` at ``rate`` with more than ``limit`` control samples, naming ``option``."""
     if not math.isfinite(seconds * rate) or seconds * rate > limit:
-        raise SeasimError(option, value, f"a run of at most {limit} control samples (duration x rate; "
-                                         f"here {seconds:g} s x {rate:g} Hz)")
+        raise SeasimError(
+            option,
+            value,
+            f"a run of at most {limit} control samples (duration x rate; here {seconds:g} s x {rate:g} Hz)",
+        )
 
 
 @dataclass

@@ -25,8 +25,7 @@ from ..errors import SeasimError
 __all__ = ["opt", "options_class", "add_arguments", "from_namespace", "flag_of", "check_finite"]
 
 
-def opt(default, help: str, *, choices: tuple | None = None, metavar: str | None = None,
-        group: str | None = None):
+def opt(default, help: str, *, choices: tuple | None = None, metavar: str | None = None, group: str | None = None):
     """A dataclass field with its CLI metadata.
 
     Parameters
@@ -42,8 +41,9 @@ def opt(default, help: str, *, choices: tuple | None = None, metavar: str | None
     group : str, optional
         Title of the ``--help`` section the option is listed in.
     """
-    return dataclasses.field(default=default, metadata={"help": help, "choices": choices, "metavar": metavar,
-                                                        "group": group})
+    return dataclasses.field(
+        default=default, metadata={"help": help, "choices": choices, "metavar": metavar, "group": group}
+    )
 
 
 def options_class(cls):
@@ -83,8 +83,9 @@ def _comma_numbers(flag: str):
         try:
             values = tuple(float(x) for x in str(text).split(","))
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{flag} = {text!r} is invalid: allowed comma-separated numbers, "
-                                             "e.g. 400,400,200") from None
+            raise argparse.ArgumentTypeError(
+                f"{flag} = {text!r} is invalid: allowed comma-separated numbers, e.g. 400,400,200"
+            ) from None
         return values
 
     parse.__name__ = "numbers"

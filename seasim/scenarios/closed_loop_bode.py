@@ -12,12 +12,12 @@ import control
 import numpy as np
 
 from ..design.laws import force_law
-from ..errors import check
 from ..design.prediction import sampled_force_loop
+from ..errors import check
 from ..rig.force_run import run_force
-from ..viz.plotting import plt, save_figure
-from ..signals import harmonic_grid, multisine
 from ..rig.validate import phasors
+from ..signals import harmonic_grid, multisine
+from ..viz.plotting import plt, save_figure
 from .base import Scenario, ScenarioResult, check_samples, prepare
 from .cli_options import check_finite, opt, options_class
 from .force_options import ForceOptions, safety_metrics
@@ -46,8 +46,14 @@ class ClosedLoopBodeOptions(ForceOptions):
     def validate(self):
         super().validate()
         check_finite(self, "amplitude", "settle")
-        check(isinstance(self.frequencies, int) and not isinstance(self.frequencies, bool)
-              and 15 <= self.frequencies <= 200, "--frequencies", self.frequencies, "an integer in [15, 200]")
+        check(
+            isinstance(self.frequencies, int)
+            and not isinstance(self.frequencies, bool)
+            and 15 <= self.frequencies <= 200,
+            "--frequencies",
+            self.frequencies,
+            "an integer in [15, 200]",
+        )
         check(0 < self.amplitude <= 5, "--amplitude", self.amplitude, "a force in (0, 5] N")
         check(0.2 <= self.settle <= 60, "--settle", self.settle, "a time in [0.2, 60] s")
         check_samples("--settle", self.settle, self.run_time_s(), self.rate)
@@ -80,7 +86,7 @@ def lti_bandwidth(loop: control.StateSpace, w_max: float) -> float:
 def run(options: ClosedLoopBodeOptions | None = None, out=None, observers=()) -> ScenarioResult:
     """Multisine runs of the H-infinity and PID loops; writes Figure 9 into ``out``."""
     options, out = prepare(options, ClosedLoopBodeOptions, out, "closed_loop_bode")
-    options = options.resolved()        # the rate of a --controller file
+    options = options.resolved()  # the rate of a --controller file
     w0 = W0
     nyquist = np.pi * options.rate
     w = harmonic_grid(options.frequencies, w0, w0, min(0.75 * nyquist, W_MAX))
@@ -94,22 +100,32 @@ def run(options: ClosedLoopBodeOptions | None = None, out=None, observers=()) ->
     w_dense = np.geomspace(1.0, 0.99 * nyquist, 600)
     for kind, weights in (("hinf", options.weights), ("pid", None)):
         law = (kind == "hinf" and options.file_law()) or force_law(kind, weights, options.rate, sea)
-        tr = run_force(law, sea, ref, delay=options.delay, observers=observers,
-                       meta={"scenario": "closed_loop_bode"}, faults=faults, safety=safety)
+        tr = run_force(
+            law,
+            sea,
+            ref,
+            delay=options.delay,
+            observers=observers,
+            meta={"scenario": "closed_loop_bode"},
+            faults=faults,
+            safety=safety,
+        )
         sl = tr.t >= options.settle
         H = phasors(tr.t[sl], tr["sea/F_l_N"][sl], w) / phasors(tr.t[sl], ref[sl], w)
         loop = sampled_force_loop(sea, law.ss, options.delay)
         H_lti = control.frequency_response(loop[0, 0], w).complex.ravel()
         H_dense = control.frequency_response(loop[0, 0], w_dense).complex.ravel()
         err_db = 20 * np.log10(np.abs(H / H_lti))
-        metrics[kind] = {"lti_rad_s": lti_bandwidth(loop, 0.99 * nyquist),
-                         "sim_rad_s": bandwidth_from_samples(w, 20 * np.log10(np.abs(H))),
-                         "max_err_db": float(np.abs(err_db).max()),
-                         "max_err_deg": float(np.abs(np.degrees(np.angle(H / H_lti))).max()),
-                         "peak_gain_db": float(20 * np.log10(np.abs(H_dense).max())),
-                         "frequencies_rad_s": [float(x) for x in w],
-                         "sim_mag_db": [float(x) for x in 20 * np.log10(np.abs(H))],
-                         "sim_phase_deg": [float(x) for x in np.degrees(np.unwrap(np.angle(H)))]}
+        metrics[kind] = {
+            "lti_rad_s": lti_bandwidth(loop, 0.99 * nyquist),
+            "sim_rad_s": bandwidth_from_samples(w, 20 * np.log10(np.abs(H))),
+            "max_err_db": float(np.abs(err_db).max()),
+            "max_err_deg": float(np.abs(np.degrees(np.angle(H / H_lti))).max()),
+            "peak_gain_db": float(20 * np.log10(np.abs(H_dense).max())),
+            "frequencies_rad_s": [float(x) for x in w],
+            "sim_mag_db": [float(x) for x in 20 * np.log10(np.abs(H))],
+            "sim_phase_deg": [float(x) for x in np.degrees(np.unwrap(np.angle(H)))],
+        }
         traces[f"bode_{kind}"] = tr
         curves[kind] = (law.label, H, H_dense)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7.5, 6.5), sharex=True)
@@ -129,8 +145,10 @@ def run(options: ClosedLoopBodeOptions | None = None, out=None, observers=()) ->
     ax2.set_ylabel("phase [deg]")
     ax2.set_xlabel("frequency [rad/s]")
     ax2.grid(True, which="both", alpha=0.3)
-    fig.suptitle(f"Figure 9: closed-loop frequency response (-3 dB: H-inf {metrics['hinf']['sim_rad_s']:.0f}, "
-                 f"PID {metrics['pid']['sim_rad_s']:.0f} rad/s)")
+    fig.suptitle(
+        f"Figure 9: closed-loop frequency response (-3 dB: H-inf {metrics['hinf']['sim_rad_s']:.0f}, "
+        f"PID {metrics['pid']['sim_rad_s']:.0f} rad/s)"
+    )
     fig_path = save_figure(fig, out / f"figure9_bode_{options.weights}.png")
     metrics["weights"] = options.weights
     metrics["faults"] = faults.to_dict() if faults is not None else None
@@ -139,6 +157,10 @@ def run(options: ClosedLoopBodeOptions | None = None, out=None, observers=()) ->
     return ScenarioResult(traces, metrics, [fig_path])
 
 
-SCENARIO = Scenario("closed_loop_bode", "Figure 9: closed-loop F_l/F_ref by multisine excitation in MuJoCo",
-                    ClosedLoopBodeOptions, run,
-                    headline=("weights", "*.sim_rad_s", "*.lti_rad_s", "*.peak_gain_db", "*.max_err_db"))
+SCENARIO = Scenario(
+    "closed_loop_bode",
+    "Figure 9: closed-loop F_l/F_ref by multisine excitation in MuJoCo",
+    ClosedLoopBodeOptions,
+    run,
+    headline=("weights", "*.sim_rad_s", "*.lti_rad_s", "*.peak_gain_db", "*.max_err_db"),
+)

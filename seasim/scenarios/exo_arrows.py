@@ -48,7 +48,7 @@ class CuffRecorder:
         if self.loop is None:
             self.loop = loop
         elif loop is not self.loop:
-            return                                   # only the first simulation
+            return  # only the first simulation
         self.t.append(float(data.time))
         for c, joints in self.cuffs.items():
             f = np.zeros(3)
@@ -90,7 +90,7 @@ class GroundArrowRecorder:
         if self.loop is None:
             self.loop = loop
         elif loop is not self.loop:
-            return                                   # only the first simulation
+            return  # only the first simulation
         force = {}
         for other, f, con in floor_contacts(model, data, self.floor, self._f6):
             key = self.key.get(int(model.geom_bodyid[other]))

@@ -64,18 +64,20 @@ class ExoDisturbanceOptions(ExoImpedanceOptions):
     sigma: float = opt(1.0, "width of the Gaussian window, s, > 0")
     duration: float = opt(10.0, "simulated time, s, in (0, 60]")
     preload_mm: float = opt(1.0, "sole penetration when standing, mm, in [0, 10]")
-    compare: bool = opt(True, "also run the other inner loop (hinf / pid) for the force-error comparison "
-                              "(with --outer joint_impedance)")
+    compare: bool = opt(
+        True, "also run the other inner loop (hinf / pid) for the force-error comparison (with --outer joint_impedance)"
+    )
 
     def validate(self):
         super().validate()
         check(isinstance(self.compare, bool), "--compare", self.compare, "True or False")
-        check_finite(self, "duration", "preload_mm")      # the disturbance: GaussianSine.validate
+        check_finite(self, "duration", "preload_mm")  # the disturbance: GaussianSine.validate
         check(0 < self.duration <= 60, "--duration", self.duration, "seconds in (0, 60]")
         check(0 <= self.preload_mm <= 10, "--preload-mm", self.preload_mm, "millimetres in [0, 10]")
         lo, hi = GaussianSine(self.amplitude, self.omega, self.t_f, self.sigma).validate().window
-        check(0 < lo and hi <= self.duration, "--t-f", self.t_f,
-              "a window t_f +- 3 sigma inside the run (0, --duration]")
+        check(
+            0 < lo and hi <= self.duration, "--t-f", self.t_f, "a window t_f +- 3 sigma inside the run (0, --duration]"
+        )
         check_samples("--duration", self.duration, self.duration, self.rate)
         return self
 
@@ -94,9 +96,9 @@ def run(options: ExoDisturbanceOptions | None = None, out=None, observers=()) ->
     t = np.arange(n) / rate
     w = dist(t)
     q0 = np.array(STANDING * 2)
-    if options.model:                                  # an imported robot, held as imported (no floor preload)
+    if options.model:  # an imported robot, held as imported (no floor preload)
         model, exo, _ = load_model_dir(options.model, roles_order=True)
-        knees = [1, 4]                                   # the knee_l, knee_r roles
+        knees = [1, 4]  # the knee_l, knee_r roles
     else:
         model, exo = build_exo(q0[None], -1e-3 * options.preload_mm, options.sea_setup()[1])
         knees = [i for i, nm in enumerate(exo.names) if nm.startswith("knee")]
@@ -106,8 +108,7 @@ def run(options: ExoDisturbanceOptions | None = None, out=None, observers=()) ->
     control = options.control()
     # the force error F_l - F_ref needs the force loop's reference: not with the per-SEA impedance law
     force_loop = options.outer == "joint_impedance"
-    kinds = [options.inner] + ([k for k in INNER_KINDS if k != options.inner]
-                               if options.compare and force_loop else [])
+    kinds = [options.inner] + ([k for k in INNER_KINDS if k != options.inner] if options.compare and force_loop else [])
     setup = SimpleNamespace(model=model, exo=exo, names=names, knees=knees, q0=q0, w=w, n=n, dist=dist)
     traces, metrics, runs = {}, {}, {}
     fe_peak, fe_rms, fe_base, fd_peak, fd_rms, labels = {}, {}, {}, {}, {}, {}
@@ -138,20 +139,36 @@ def run(options: ExoDisturbanceOptions | None = None, out=None, observers=()) ->
             metrics[ch] = res
             traces[f"exo_disturbance_{ch}"] = trace
             runs[ch] = trace
-    metrics["deviation_vs_baseline_deg"] = {ch: max(metrics[ch][names[i]]["peak_deviation_deg"] for i in knees)
-                                            for ch in CHANNELS}
+    metrics["deviation_vs_baseline_deg"] = {
+        ch: max(metrics[ch][names[i]]["peak_deviation_deg"] for i in knees) for ch in CHANNELS
+    }
     metrics.update(base_metrics)
     if force_loop:
-        metrics.update({"force_error_peak_N": fe_peak, "force_error_rms_N": fe_rms,
-                        "baseline_force_error_peak_N": fe_base, "force_error_vs_baseline_peak_N": fd_peak,
-                        "force_error_vs_baseline_rms_N": fd_rms, "force_error_inner_loops": labels})
-        if len(kinds) == 2:       # ranked by RMS over the window, raw and with the baseline's error subtracted
+        metrics.update(
+            {
+                "force_error_peak_N": fe_peak,
+                "force_error_rms_N": fe_rms,
+                "baseline_force_error_peak_N": fe_base,
+                "force_error_vs_baseline_peak_N": fd_peak,
+                "force_error_vs_baseline_rms_N": fd_rms,
+                "force_error_inner_loops": labels,
+            }
+        )
+        if len(kinds) == 2:  # ranked by RMS over the window, raw and with the baseline's error subtracted
             metrics["hinf_better_than_pid"] = {ch: bool(fe_rms["hinf"][ch] < fe_rms["pid"][ch]) for ch in CHANNELS}
-            metrics["hinf_better_than_pid_vs_baseline"] = {ch: bool(fd_rms["hinf"][ch] < fd_rms["pid"][ch])
-                                                           for ch in CHANNELS}
-    metrics.update({"inner_loop": labels[options.inner], "window_s": [lo, hi],
-                    "pelvis_height_m": exo.options.base_height, "standing_posture_rad": list(STANDING),
-                    "stiffness": K[:3].tolist(), "damping": B[:3].tolist()})
+            metrics["hinf_better_than_pid_vs_baseline"] = {
+                ch: bool(fd_rms["hinf"][ch] < fd_rms["pid"][ch]) for ch in CHANNELS
+            }
+    metrics.update(
+        {
+            "inner_loop": labels[options.inner],
+            "window_s": [lo, hi],
+            "pelvis_height_m": exo.options.base_height,
+            "standing_posture_rad": list(STANDING),
+            "stiffness": K[:3].tolist(),
+            "damping": B[:3].tolist(),
+        }
+    )
     law = SimpleNamespace(label=labels[options.inner])
     fig, axes = plt.subplots(len(CHANNELS), 1, figsize=(8, 6), sharex=True)
     for ax, ch in zip(axes, CHANNELS):
@@ -159,16 +176,22 @@ def run(options: ExoDisturbanceOptions | None = None, out=None, observers=()) ->
         for j, i in enumerate(knees):
             nm = names[i]
             ax.plot(tr.t, np.degrees(tr[f"{nm}/dq_rad"]), f"C{j}", lw=1.2, label=f"{nm} measured")
-            ax.plot(tr.t, np.degrees(tr[f"{nm}/dq_predicted_rad"]), f"C{j}:", lw=2, label=f"{nm} Z(s) = 1/(Bs+K) prediction")
+            ax.plot(
+                tr.t, np.degrees(tr[f"{nm}/dq_predicted_rad"]), f"C{j}:", lw=2, label=f"{nm} Z(s) = 1/(Bs+K) prediction"
+            )
         ax.axvspan(lo, hi, color="C3", alpha=0.07)
         ax.set_ylabel("knee deviation [deg]")
-        ax.set_title(f"disturbance at the SEA {ch}" + (" (rod: joint torque r w)" if ch == "output" else " (nut)"),
-                     fontsize=9)
+        ax.set_title(
+            f"disturbance at the SEA {ch}" + (" (rod: joint torque r w)" if ch == "output" else " (nut)"), fontsize=9
+        )
         ax.grid(True, alpha=0.3)
-        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))      # off the data
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))  # off the data
     axes[-1].set_xlabel("time [s]")
-    fig.suptitle(f"exo_disturbance, figure 1: knee deviation under a disturbance, A = {dist.amplitude:g} N, "
-                 f"omega = {dist.omega:g} rad/s, inner loop {law.label}", fontsize=10)
+    fig.suptitle(
+        f"exo_disturbance, figure 1: knee deviation under a disturbance, A = {dist.amplitude:g} N, "
+        f"omega = {dist.omega:g} rad/s, inner loop {law.label}",
+        fontsize=10,
+    )
     return ScenarioResult(traces, metrics, [save_figure(fig, out / "exo_disturbance.png")])
 
 
@@ -178,20 +201,37 @@ def _stand(options, setup, control, ch, observers=()):
     data = mujoco.MjData(model)
     pose_qpos(model, exo, dict(zip(names, setup.q0)), data)
     channels = SEAChannels.from_model(model, names, exo.prefixes)
-    world = JointDisturbance(model, data, exo, [names[i] for i in knees], np.repeat(setup.w[:, None], 2, 1)) \
-        if ch == "output" else None
+    world = (
+        JointDisturbance(model, data, exo, [names[i] for i in knees], np.repeat(setup.w[:, None], 2, 1))
+        if ch == "output"
+        else None
+    )
     wt = None
     if ch == "input":
         wt = np.zeros((n, len(names)))
         wt[:, knees] = setup.w[:, None]
     if exo.has_person:
-        HumanDriver(model, data, names, relaxed=True)   # the person stands relaxed (servos off)
+        HumanDriver(model, data, names, relaxed=True)  # the person stands relaxed (servos off)
     ctrl, law = make_controller(control, model, data, exo, channels, setup.q0, world=world, n_log=n)
     limits = LimitRecorder(model)
-    trace = simulate(model, ctrl, options.duration, options.rate, {}, disturbance=wt, channels=channels, data=data,
-                     meta={"scenario": "exo_disturbance", "channel": ch or "baseline",
-                           "disturbance": setup.dist.__dict__ if ch else None, "inner": law.label},
-                     log_states=options.log_states, observers=[*observers, limits])
+    trace = simulate(
+        model,
+        ctrl,
+        options.duration,
+        options.rate,
+        {},
+        disturbance=wt,
+        channels=channels,
+        data=data,
+        meta={
+            "scenario": "exo_disturbance",
+            "channel": ch or "baseline",
+            "disturbance": setup.dist.__dict__ if ch else None,
+            "inner": law.label,
+        },
+        log_states=options.log_states,
+        observers=[*observers, limits],
+    )
     trace.columns.update(ctrl.columns(len(trace)))
     trip = safety_annotate(ctrl, trace)
     res = {"mujoco_warnings": mujoco_warnings(data), "floor_contacts": int(data.ncon), **limits.metrics()}
@@ -238,16 +278,19 @@ def _deviation_metrics(trace, base, setup, ch, K, B, lo: float, hi: float) -> di
         # desired joint impedance Z(s) = 1 / (B s + K) driven by the disturbance torque
         _, pred, _ = signal.lsim(signal.lti([1.0], [B[i], K[i]]), tau, tt)
         pred = np.asarray(pred, float)
-        res[nm] = {"peak_deviation_deg": math.degrees(peak(dq[win])),
-                   "predicted_peak_deviation_deg": math.degrees(peak(pred[win])),
-                   "rms_deviation_deg": math.degrees(rms(dq[win])),
-                   "predicted_rms_deviation_deg": math.degrees(rms(pred[win])),
-                   "rms_difference_deg": math.degrees(rms(dq[win] - pred[win])),
-                   "peak_disturbance_torque_Nm": peak(tau),
-                   "offset_from_posture_deg": math.degrees(float(q[pre].mean() - setup.q0[i]))}
+        res[nm] = {
+            "peak_deviation_deg": math.degrees(peak(dq[win])),
+            "predicted_peak_deviation_deg": math.degrees(peak(pred[win])),
+            "rms_deviation_deg": math.degrees(rms(dq[win])),
+            "predicted_rms_deviation_deg": math.degrees(rms(pred[win])),
+            "rms_difference_deg": math.degrees(rms(dq[win] - pred[win])),
+            "peak_disturbance_torque_Nm": peak(tau),
+            "offset_from_posture_deg": math.degrees(float(q[pre].mean() - setup.q0[i])),
+        }
         if res[nm]["predicted_peak_deviation_deg"] > 0:
-            res[nm]["ratio_measured_to_predicted"] = (res[nm]["peak_deviation_deg"]
-                                                      / res[nm]["predicted_peak_deviation_deg"])
+            res[nm]["ratio_measured_to_predicted"] = (
+                res[nm]["peak_deviation_deg"] / res[nm]["predicted_peak_deviation_deg"]
+            )
         trace.columns[f"{nm}/dq_rad"] = dq
         trace.columns[f"{nm}/dq_predicted_rad"] = pred
     return res
@@ -260,8 +303,18 @@ def _r_at(exo, q_joint: np.ndarray, i: int) -> np.ndarray:
     return exo.arms.r(Q)[:, i]
 
 
-SCENARIO = Scenario("exo_disturbance", "standing exo; the paper's Gaussian-windowed disturbance at the knee SEAs",
-                    ExoDisturbanceOptions, run,
-                    headline=("inner_loop", "deviation_vs_baseline_deg.*", "*.knee_?.ratio_measured_to_predicted",
-                              "force_error_vs_baseline_peak_N.*.*", "force_error_vs_baseline_rms_N.*.*",
-                              "hinf_better_than_pid_vs_baseline.*", "baseline_drift_deg"))
+SCENARIO = Scenario(
+    "exo_disturbance",
+    "standing exo; the paper's Gaussian-windowed disturbance at the knee SEAs",
+    ExoDisturbanceOptions,
+    run,
+    headline=(
+        "inner_loop",
+        "deviation_vs_baseline_deg.*",
+        "*.knee_?.ratio_measured_to_predicted",
+        "force_error_vs_baseline_peak_N.*.*",
+        "force_error_vs_baseline_rms_N.*.*",
+        "hinf_better_than_pid_vs_baseline.*",
+        "baseline_drift_deg",
+    ),
+)

@@ -64,12 +64,16 @@ def gait_figures(trace, exo, names, metrics, out) -> list:
     ncyc = f"{metrics['cycles']:g} cycles of {period:g} s"
     fig, axes = _grid(names)
     for ax, name in zip(axes, names):
-        ax.plot(*by_cycle(t, np.degrees(trace[f"{name}/q_ref_rad"]), period), "k--", lw=1.2, label="reference q_ref (CPG)")
+        ax.plot(
+            *by_cycle(t, np.degrees(trace[f"{name}/q_ref_rad"]), period), "k--", lw=1.2, label="reference q_ref (CPG)"
+        )
         _cycles(ax, t, np.degrees(trace[f"{name}/q_rad"]), period, "C0", "joint angle q, every cycle")
         ax.set_title(f"{name}: RMS error {metrics['joints'][name]['rms_error_deg']:.2f} deg", fontsize=9)
         ax.set_ylabel(f"{name} [deg]")
-    fig.suptitle(f"exo_gait, figure 1: joint angles over the gait cycle ({ncyc}; inner loop {metrics['inner_loop']})",
-                 fontsize=10)
+    fig.suptitle(
+        f"exo_gait, figure 1: joint angles over the gait cycle ({ncyc}; inner loop {metrics['inner_loop']})",
+        fontsize=10,
+    )
     _legend_below(fig, axes[0], 2)
     paths = [save_figure(fig, out / FIGURE_NAMES[0])]
 
@@ -79,11 +83,14 @@ def gait_figures(trace, exo, names, metrics, out) -> list:
         ax.plot(*by_cycle(t, trace[f"{name}/F_ref_N"], period), "k--", lw=0.9, alpha=0.8, label="force reference F_ref")
         _cycles(ax, t, trace[f"{name}/F_l_N"], period, "C3", "spring force F_l, every cycle")
         j = metrics["joints"][name]
-        if j["peak_F_l_N"] > 0.5 * fmax or i == 0:           # (far below F_max: the limits would flatten the curves)
+        if j["peak_F_l_N"] > 0.5 * fmax or i == 0:  # (far below F_max: the limits would flatten the curves)
             ax.axhline(fmax, color="0.4", lw=0.8, ls=":", label="+-F_max")
             ax.axhline(-fmax, color="0.4", lw=0.8, ls=":")
-        ax.set_title(f"{name}: peak F_l {j['peak_F_l_N']:.0f} N, deflection {j['spring_deflection_pct_of_travel']:.0f} % "
-                     "of travel", fontsize=9)
+        ax.set_title(
+            f"{name}: peak F_l {j['peak_F_l_N']:.0f} N, deflection {j['spring_deflection_pct_of_travel']:.0f} % "
+            "of travel",
+            fontsize=9,
+        )
         ax.set_ylabel(f"{name} force [N]")
     fig.suptitle(f"exo_gait, figure 2: SEA forces over the gait cycle ({ncyc})", fontsize=10)
     _legend_below(fig, axes[0], 3)
@@ -102,8 +109,9 @@ def gait_figures(trace, exo, names, metrics, out) -> list:
         if not cuffs:
             ax.text(0.5, 0.5, "no person in this model: no cuffs", transform=ax.transAxes, ha="center")
     ax3[0].set_ylabel("cuff interaction force [N]")
-    fig.suptitle(f"exo_gait, figure 3: cuff interaction forces (strap force magnitude) over the gait cycle ({ncyc})",
-                 fontsize=10)
+    fig.suptitle(
+        f"exo_gait, figure 3: cuff interaction forces (strap force magnitude) over the gait cycle ({ncyc})", fontsize=10
+    )
     if cuffs:
         _legend_below(fig, ax3[0], 3)
     paths.append(save_figure(fig, out / FIGURE_NAMES[2]))

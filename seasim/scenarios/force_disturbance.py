@@ -13,10 +13,10 @@ import numpy as np
 
 from ..design.laws import force_law
 from ..errors import check
-from ..rig.force_run import agreement_pct, run_force
 from ..metrics import peak, rms
-from ..viz.plotting import plt, save_figure
+from ..rig.force_run import agreement_pct, run_force
 from ..signals import PAPER_FORCE_TRAPEZOID, GaussianSine, trapezoid
+from ..viz.plotting import plt, save_figure
 from .base import Scenario, ScenarioResult, check_samples, prepare
 from .cli_options import check_finite, opt, options_class
 from .force_options import ForceOptions, safety_metrics
@@ -34,7 +34,7 @@ class ForceDisturbanceOptions(ForceOptions):
 
     def validate(self):
         super().validate()
-        check_finite(self, "duration")          # amplitude, omega: GaussianSine.validate
+        check_finite(self, "duration")  # amplitude, omega: GaussianSine.validate
         check(0 < self.duration <= 60, "--duration", self.duration, "seconds in (0, 60]")
         GaussianSine(self.amplitude, self.omega).validate()
         check_samples("--duration", self.duration, self.duration, self.rate)
@@ -47,7 +47,7 @@ class ForceDisturbanceOptions(ForceOptions):
 def run(options: ForceDisturbanceOptions | None = None, out=None, observers=()) -> ScenarioResult:
     """The H-infinity and PID runs; writes Figures 10 and 11 into ``out``."""
     options, out = prepare(options, ForceDisturbanceOptions, out, "force_disturbance")
-    options = options.resolved()        # the rate of a --controller file
+    options = options.resolved()  # the rate of a --controller file
     dist = GaussianSine(options.amplitude, options.omega).validate()
     n = int(round(options.duration * options.rate))
     t = np.arange(n) / options.rate
@@ -59,15 +59,26 @@ def run(options: ForceDisturbanceOptions | None = None, out=None, observers=()) 
     traces, metrics = {}, {}
     for kind, weights in (("hinf", options.weights), ("pid", None)):
         law = (kind == "hinf" and options.file_law()) or force_law(kind, weights, options.rate, sea)
-        tr = run_force(law, sea, ref, w, delay=options.delay, observers=observers,
-                       meta={"scenario": "force_disturbance", "disturbance": dist.__dict__},
-                       faults=faults, safety=safety)
+        tr = run_force(
+            law,
+            sea,
+            ref,
+            w,
+            delay=options.delay,
+            observers=observers,
+            meta={"scenario": "force_disturbance", "disturbance": dist.__dict__},
+            faults=faults,
+            safety=safety,
+        )
         e = tr["sea/F_ref_N"] - tr["sea/F_l_N"]
-        win = (tr.t >= lo) & (tr.t <= hi)        # empty for a run that ends before the window: no figure
-        metrics[kind] = {"peak_error_N": peak(e[win]) if win.any() else None,
-                         "rms_error_N": rms(e[win]) if win.any() else None,
-                         "peak_error_N_whole_run": peak(e), "agreement_pct": agreement_pct(tr, 10.0),
-                         "peak_motor_force_N": peak(tr["sea/F_m_N"])}
+        win = (tr.t >= lo) & (tr.t <= hi)  # empty for a run that ends before the window: no figure
+        metrics[kind] = {
+            "peak_error_N": peak(e[win]) if win.any() else None,
+            "rms_error_N": rms(e[win]) if win.any() else None,
+            "peak_error_N_whole_run": peak(e),
+            "agreement_pct": agreement_pct(tr, 10.0),
+            "peak_motor_force_N": peak(tr["sea/F_m_N"]),
+        }
         traces[f"disturbance_{kind}"] = tr
     metrics["window_s"] = [lo, hi]
     metrics["window_covered"] = bool(options.duration >= hi)
@@ -80,7 +91,9 @@ def run(options: ForceDisturbanceOptions | None = None, out=None, observers=()) 
     ax.axvspan(lo, hi, color="C3", alpha=0.07, label="t_f +- 3 sigma (metric window)")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("disturbance w [N]")
-    ax.set_title(f"Figure 10: w(t) = {dist.amplitude:g} exp(-(t-{dist.t_f:g})^2/(2*{dist.sigma:g}^2)) sin({dist.omega:g} t)")
+    ax.set_title(
+        f"Figure 10: w(t) = {dist.amplitude:g} exp(-(t-{dist.t_f:g})^2/(2*{dist.sigma:g}^2)) sin({dist.omega:g} t)"
+    )
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     p10 = save_figure(fig10, out / "figure10_disturbance.png")
@@ -91,8 +104,7 @@ def run(options: ForceDisturbanceOptions | None = None, out=None, observers=()) 
         label = tr.meta["controller"]
         a1.plot(tr.t, tr["sea/F_l_N"], f"C{i}", lw=1.4, label=f"{label}, MuJoCo")
         a1.plot(tr.t, tr["sea/F_l_lti_N"], f"C{i}:", lw=2, label=f"{label}, LTI prediction")
-        a2.plot(tr.t, tr["sea/F_ref_N"] - tr["sea/F_l_N"], f"C{i}", lw=1.2,
-                label=_legend(label, metrics[kind]))
+        a2.plot(tr.t, tr["sea/F_ref_N"] - tr["sea/F_l_N"], f"C{i}", lw=1.2, label=_legend(label, metrics[kind]))
     a1.set_ylabel("load force F_l [N]")
     a1.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     a1.grid(True, alpha=0.3)
@@ -112,7 +124,17 @@ def _legend(label: str, m: dict) -> str:
     return f"{label}: peak {m['peak_error_N']:.3f} N, RMS {m['rms_error_N']:.3f} N"
 
 
-SCENARIO = Scenario("force_disturbance", "Figures 10-11: trapezoidal force reference with Gaussian-windowed disturbance",
-                    ForceDisturbanceOptions, run,
-                    headline=("weights", "*.peak_error_N", "*.rms_error_N", "*.peak_motor_force_N",
-                              "*.agreement_pct", "window_covered"))
+SCENARIO = Scenario(
+    "force_disturbance",
+    "Figures 10-11: trapezoidal force reference with Gaussian-windowed disturbance",
+    ForceDisturbanceOptions,
+    run,
+    headline=(
+        "weights",
+        "*.peak_error_N",
+        "*.rms_error_N",
+        "*.peak_motor_force_N",
+        "*.agreement_pct",
+        "window_covered",
+    ),
+)

@@ -15,25 +15,39 @@ from .cli_options import opt, options_class
 
 __all__ = ["SAFETY_HELP", "ForceOptions", "safety_metrics"]
 
-SAFETY_HELP = ("hardware safety layer: safe torque off when a spring, nut, saturation (or, on the exo, joint "
-               "range / cuff force) limit trips; logged in the trace")
+SAFETY_HELP = (
+    "hardware safety layer: safe torque off when a spring, nut, saturation (or, on the exo, joint "
+    "range / cuff force) limit trips; logged in the trace"
+)
 
 
 @options_class
 class ForceOptions(ScenarioOptions):
     """Options shared by the rig's force and impedance scenarios."""
 
-    weights: str = opt("paper", "H-infinity weight set (paper: Table 1 literally; tuned: see docs/design.md)",
-                       choices=tuple(WEIGHT_SETS))
+    weights: str = opt(
+        "paper",
+        "H-infinity weight set (paper: Table 1 literally; tuned: see docs/design.md)",
+        choices=tuple(WEIGHT_SETS),
+    )
     rate: float = opt(SCENARIO_RATE_HZ, "control rate, Hz, in [10, 100000] (a whole number of physics steps)")
     delay: int = opt(1, "computation delay, samples", choices=(0, 1))
-    faults: str | None = opt(None, "real-device faults (seeded, off by default): a preset (" + ", ".join(FAULT_PRESETS)
-                             + ") or key=value pairs of seasim.controllers.faults.SensorFaults, "
-                             "e.g. 'noise_std_m=5e-6,seed=2' or 'adc8,delay_samples=2'", metavar="SPEC")
+    faults: str | None = opt(
+        None,
+        "real-device faults (seeded, off by default): a preset ("
+        + ", ".join(FAULT_PRESETS)
+        + ") or key=value pairs of seasim.controllers.faults.SensorFaults, "
+        "e.g. 'noise_std_m=5e-6,seed=2' or 'adc8,delay_samples=2'",
+        metavar="SPEC",
+    )
     safety: bool = opt(False, SAFETY_HELP)
-    controller: Path | None = opt(None, "run the H-infinity controller of this file (written by seasim design KIND "
-                                        "--out FILE) instead of designing one; its rate is the run's rate, its kind "
-                                        "and SEA must match the scenario's", metavar="FILE.json")
+    controller: Path | None = opt(
+        None,
+        "run the H-infinity controller of this file (written by seasim design KIND "
+        "--out FILE) instead of designing one; its rate is the run's rate, its kind "
+        "and SEA must match the scenario's",
+        metavar="FILE.json",
+    )
 
     CONTROLLER_KIND = "force"
     """The ``kind`` a ``--controller`` file must have here (None: this scenario takes no controller file)."""
@@ -59,19 +73,33 @@ class ForceOptions(ScenarioOptions):
         flag, path = "--controller", str(self.controller)
         check(self.CONTROLLER_KIND is not None, flag, path, "not given: this scenario runs no H-infinity design file")
         d = load_controller(self.controller)
-        check(d.kind == self.CONTROLLER_KIND, flag, path,
-              f"{'an' if self.CONTROLLER_KIND[0] in 'aeiou' else 'a'} {self.CONTROLLER_KIND} controller file "
-              f"(this one is for {d.kind} control: "
-              f"seasim design {self.CONTROLLER_KIND} --out FILE)")
-        check(self.rate in (SCENARIO_RATE_HZ, d.rate_hz), flag, path,
-              f"a controller designed at --rate {self.rate:g} Hz (this one runs at {d.rate_hz:g} Hz; "
-              f"leave --rate out to run it at its own rate)")
+        check(
+            d.kind == self.CONTROLLER_KIND,
+            flag,
+            path,
+            f"{'an' if self.CONTROLLER_KIND[0] in 'aeiou' else 'a'} {self.CONTROLLER_KIND} controller file "
+            f"(this one is for {d.kind} control: "
+            f"seasim design {self.CONTROLLER_KIND} --out FILE)",
+        )
+        check(
+            self.rate in (SCENARIO_RATE_HZ, d.rate_hz),
+            flag,
+            path,
+            f"a controller designed at --rate {self.rate:g} Hz (this one runs at {d.rate_hz:g} Hz; "
+            f"leave --rate out to run it at its own rate)",
+        )
         label, sea = self.sea_setup()[:2]
         if d.params != sea:
-            diff = [f"{k} {v:g} (run: {getattr(sea, k):g})" for k, v in d.params.to_dict().items()
-                    if v != getattr(sea, k)]
-            raise SeasimError(flag, path, f"a controller designed for the run's SEA ({label}); it differs in "
-                                          + ", ".join(diff) + " (design with the same --sea-params)")
+            diff = [
+                f"{k} {v:g} (run: {getattr(sea, k):g})" for k, v in d.params.to_dict().items() if v != getattr(sea, k)
+            ]
+            raise SeasimError(
+                flag,
+                path,
+                f"a controller designed for the run's SEA ({label}); it differs in "
+                + ", ".join(diff)
+                + " (design with the same --sea-params)",
+            )
         return d
 
     def run_notes(self) -> dict:

@@ -8,8 +8,8 @@ F_l), H-infinity against a PID force loop on F_ref = sigma Z^-1 (x_l - x_ref).
 
 from __future__ import annotations
 
-from .base import Scenario, ScenarioResult, prepare
 from ._impedance import DISTURBANCE_AT_HELP, DISTURBANCES, ImpedanceOptions, run_case
+from .base import Scenario, ScenarioResult, prepare
 from .cli_options import opt, options_class
 
 __all__ = ["ImpedanceTrapezoidOptions", "run", "SCENARIO"]
@@ -25,11 +25,21 @@ class ImpedanceTrapezoidOptions(ImpedanceOptions):
 def run(options: ImpedanceTrapezoidOptions | None = None, out=None, observers=()) -> ScenarioResult:
     """The H-infinity and PID runs; writes the figure into ``out``."""
     options, out = prepare(options, ImpedanceTrapezoidOptions, out, "impedance_trapezoid")
-    options = options.resolved()        # the rate of a --controller file
+    options = options.resolved()  # the rate of a --controller file
     return run_case(options, out, observers, "trapezoid", True, 12, "impedance control, trapezoidal position reference")
 
 
-SCENARIO = Scenario("impedance_trapezoid", "Figure 12: impedance control, trapezoidal position reference, disturbance",
-                    ImpedanceTrapezoidOptions, run,
-                    headline=("weights", "*.rms_error_mm", "*.rms_error_pct", "*.peak_error_mm",
-                              "*.peak_motor_force_N", "agreement_pct"))
+SCENARIO = Scenario(
+    "impedance_trapezoid",
+    "Figure 12: impedance control, trapezoidal position reference, disturbance",
+    ImpedanceTrapezoidOptions,
+    run,
+    headline=(
+        "weights",
+        "*.rms_error_mm",
+        "*.rms_error_pct",
+        "*.peak_error_mm",
+        "*.peak_motor_force_N",
+        "agreement_pct",
+    ),
+)

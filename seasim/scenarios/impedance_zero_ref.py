@@ -11,8 +11,8 @@ disturbance rejection instead.
 
 from __future__ import annotations
 
-from .base import Scenario, ScenarioResult, prepare
 from ._impedance import DISTURBANCE_AT_HELP, DISTURBANCES, ImpedanceOptions, run_case
+from .base import Scenario, ScenarioResult, prepare
 from .cli_options import opt, options_class
 
 __all__ = ["ImpedanceZeroRefOptions", "run", "SCENARIO"]
@@ -28,11 +28,21 @@ class ImpedanceZeroRefOptions(ImpedanceOptions):
 def run(options: ImpedanceZeroRefOptions | None = None, out=None, observers=()) -> ScenarioResult:
     """The H-infinity and PID runs; writes the figure into ``out``."""
     options, out = prepare(options, ImpedanceZeroRefOptions, out, "impedance_zero_ref")
-    options = options.resolved()        # the rate of a --controller file
+    options = options.resolved()  # the rate of a --controller file
     return run_case(options, out, observers, "zero_ref", False, 13, "impedance control, zero position reference")
 
 
-SCENARIO = Scenario("impedance_zero_ref", "Figure 13: impedance control, zero reference, end-effector follows Z(s) F_l",
-                    ImpedanceZeroRefOptions, run,
-                    headline=("weights", "*.rms_error_mm", "*.rms_error_pct", "*.peak_error_mm",
-                              "*.peak_motor_force_N", "agreement_pct"))
+SCENARIO = Scenario(
+    "impedance_zero_ref",
+    "Figure 13: impedance control, zero reference, end-effector follows Z(s) F_l",
+    ImpedanceZeroRefOptions,
+    run,
+    headline=(
+        "weights",
+        "*.rms_error_mm",
+        "*.rms_error_pct",
+        "*.peak_error_mm",
+        "*.peak_motor_force_N",
+        "agreement_pct",
+    ),
+)

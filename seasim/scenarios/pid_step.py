@@ -49,20 +49,34 @@ def run(options: PidStepOptions | None = None, out=None, observers=()) -> Scenar
     """The PID step and its LTI prediction; writes ``pid_step.png`` into ``out``."""
     options, out = prepare(options, PidStepOptions, out, "pid_step")
     sea_label, sea = options.sea_setup()[:2]
-    trace, step = run_step(force_law("pid", None, options.rate), sea, options.step, options.duration,
-                           delay=options.delay, integrator=options.integrator, observers=observers,
-                           meta={"scenario": "pid_step", "step_N": options.step, "sea": sea_label}, log_states=options.log_states)
+    trace, step = run_step(
+        force_law("pid", None, options.rate),
+        sea,
+        options.step,
+        options.duration,
+        delay=options.delay,
+        integrator=options.integrator,
+        observers=observers,
+        meta={"scenario": "pid_step", "step_N": options.step, "sea": sea_label},
+        log_states=options.log_states,
+    )
     ref = np.full(len(trace), float(options.step))
     F_l = trace["sea/F_l_N"]
     pred = {"F_l_N": trace["sea/F_l_lti_N"]}
-    metrics = {"agreement_rms_pct_of_step": agreement_pct(trace, options.step), **step,
-               "rate_hz": options.rate, "timestep_s": DEFAULT_TIMESTEP}
+    metrics = {
+        "agreement_rms_pct_of_step": agreement_pct(trace, options.step),
+        **step,
+        "rate_hz": options.rate,
+        "timestep_s": DEFAULT_TIMESTEP,
+    }
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     ax1.plot(trace.t, ref[: len(trace)], "k--", lw=1, label="F_ref")
     ax1.plot(trace.t, F_l, lw=2, label="F_l (MuJoCo)")
     ax1.plot(trace.t, pred["F_l_N"], ":", lw=2, label="F_l (LTI prediction, eq. 5)")
     ax1.set_ylabel("force F_l [N]")
-    ax1.set_title(f"PID force step on the fixed-load bench (RMS MuJoCo - LTI: {metrics['agreement_rms_pct_of_step']:.3f} % of step)")
+    ax1.set_title(
+        f"PID force step on the fixed-load bench (RMS MuJoCo - LTI: {metrics['agreement_rms_pct_of_step']:.3f} % of step)"
+    )
     ax1.legend(loc="lower right")
     ax1.grid(True, alpha=0.3)
     ax2.plot(trace.t, trace["sea/F_m_N"], lw=1.5, label="F_m applied")
@@ -74,7 +88,18 @@ def run(options: PidStepOptions | None = None, out=None, observers=()) -> Scenar
     return ScenarioResult({"pid_step": trace}, metrics, [fig_path])
 
 
-SCENARIO = Scenario("pid_step", "10 N force step on the fixed-load bench under the paper's PID",
-                    PidStepOptions, run,
-                    headline=("overshoot_pct", "rise_time_s", "settling_time_s", "final_value", "stable",
-                              "peak_motor_force_N", "agreement_rms_pct_of_step"))
+SCENARIO = Scenario(
+    "pid_step",
+    "10 N force step on the fixed-load bench under the paper's PID",
+    PidStepOptions,
+    run,
+    headline=(
+        "overshoot_pct",
+        "rise_time_s",
+        "settling_time_s",
+        "final_value",
+        "stable",
+        "peak_motor_force_N",
+        "agreement_rms_pct_of_step",
+    ),
+)

@@ -19,8 +19,7 @@ from .base import MAX_CONTROL_SAMPLES, Scenario, ScenarioResult, check_samples, 
 from .cli_options import check_finite, opt, options_class
 from .force_options import ForceOptions, safety_metrics
 
-__all__ = ["CORNERS", "MAX_SAMPLES", "StepUncertaintyOptions", "mc_scales", "summarise", "rows_csv", "run",
-           "SCENARIO"]
+__all__ = ["CORNERS", "MAX_SAMPLES", "StepUncertaintyOptions", "mc_scales", "summarise", "rows_csv", "run", "SCENARIO"]
 
 CORNERS = corner_scales()
 MAX_SAMPLES = 10000
@@ -41,11 +40,20 @@ class StepUncertaintyOptions(ForceOptions):
     def validate(self):
         super().validate()
         for flag, value, low in (("--samples", self.samples, 0), ("--seed", self.seed, 0)):
-            check(isinstance(value, int) and not isinstance(value, bool) and value >= low, flag, value,
-                  f"an integer >= {low}")
+            check(
+                isinstance(value, int) and not isinstance(value, bool) and value >= low,
+                flag,
+                value,
+                f"an integer >= {low}",
+            )
         check(self.samples <= MAX_SAMPLES, "--samples", self.samples, f"an integer in [0, {MAX_SAMPLES}]")
-        check(self.workers is None or (isinstance(self.workers, int) and not isinstance(self.workers, bool)
-                                       and self.workers >= 1), "--workers", self.workers, "an integer >= 1")
+        check(
+            self.workers is None
+            or (isinstance(self.workers, int) and not isinstance(self.workers, bool) and self.workers >= 1),
+            "--workers",
+            self.workers,
+            "an integer >= 1",
+        )
         check_finite(self, "duration")
         check(0 < self.duration <= 10, "--duration", self.duration, "seconds in (0, 10]")
         check_samples("--duration", self.duration, self.duration, self.rate)
@@ -72,22 +80,37 @@ def summarise(nominal: dict, corners: list[dict], mc: list[dict]) -> dict:
         vals = np.array([r[key] for r in mc if r["stable"]], float)
         return float(np.nanmedian(vals)) if vals.size else float("nan")
 
-    return {"rise_time_s": nominal["rise_time_s"], "overshoot_pct": nominal["overshoot_pct"],
-            "settling_time_s": nominal["settling_time_s"], "stable": nominal["stable"],
-            "corners_stable": bool(all(c["stable"] for c in corners)),
-            "corners_stable_count": int(sum(c["stable"] for c in corners)),
-            "corners_overshoot_pct_max": float(max(c["overshoot_pct"] for c in corners)),
-            "corners_rise_time_s_max": float(np.nanmax([c["rise_time_s"] for c in corners])),
-            "mc_samples": len(mc), "mc_stable": int(sum(r["stable"] for r in mc)),
-            "mc_overshoot_pct_median": med("overshoot_pct"), "mc_rise_time_s_median": med("rise_time_s"),
-            "mc_settling_time_s_median": med("settling_time_s"),
-            "peak_motor_force_N": nominal["peak_motor_force_N"],
-            "agreement_pct": nominal["agreement_pct"],
-            "corners_agreement_pct_max": float(max(c["agreement_pct"] for c in corners))}
+    return {
+        "rise_time_s": nominal["rise_time_s"],
+        "overshoot_pct": nominal["overshoot_pct"],
+        "settling_time_s": nominal["settling_time_s"],
+        "stable": nominal["stable"],
+        "corners_stable": bool(all(c["stable"] for c in corners)),
+        "corners_stable_count": int(sum(c["stable"] for c in corners)),
+        "corners_overshoot_pct_max": float(max(c["overshoot_pct"] for c in corners)),
+        "corners_rise_time_s_max": float(np.nanmax([c["rise_time_s"] for c in corners])),
+        "mc_samples": len(mc),
+        "mc_stable": int(sum(r["stable"] for r in mc)),
+        "mc_overshoot_pct_median": med("overshoot_pct"),
+        "mc_rise_time_s_median": med("rise_time_s"),
+        "mc_settling_time_s_median": med("settling_time_s"),
+        "peak_motor_force_N": nominal["peak_motor_force_N"],
+        "agreement_pct": nominal["agreement_pct"],
+        "corners_agreement_pct_max": float(max(c["agreement_pct"] for c in corners)),
+    }
 
 
-ROW_KEYS = ("scale_m", "scale_b", "scale_k", "rise_time_s", "overshoot_pct", "settling_time_s", "final_value",
-            "stable", "peak_motor_force_N")
+ROW_KEYS = (
+    "scale_m",
+    "scale_b",
+    "scale_k",
+    "rise_time_s",
+    "overshoot_pct",
+    "settling_time_s",
+    "final_value",
+    "stable",
+    "peak_motor_force_N",
+)
 
 
 def rows_csv(rows: list[dict]) -> str:
@@ -104,19 +127,23 @@ def run(options: StepUncertaintyOptions | None = None, out=None, observers=()) -
     scales = [(1.0, 1.0, 1.0)] + CORNERS
     mc = mc_scales(options.samples, options.seed)
     faults = options.sensor_faults()
-    safety = options.safety     # limits of each run's own SEA (step_task)
-    sea = options.sea_setup()[1] if options.sea_params is not None else None    # None: the paper's
-    tasks = [(kind, w, options.rate, s, options.duration, 10.0, True, faults, safety, sea) for kind, w in laws
-             for s in scales]
-    tasks += [(kind, w, options.rate, s, options.duration, 10.0, False, faults, safety, sea) for kind, w in laws
-              for s in mc]
+    safety = options.safety  # limits of each run's own SEA (step_task)
+    sea = options.sea_setup()[1] if options.sea_params is not None else None  # None: the paper's
+    tasks = [
+        (kind, w, options.rate, s, options.duration, 10.0, True, faults, safety, sea)
+        for kind, w in laws
+        for s in scales
+    ]
+    tasks += [
+        (kind, w, options.rate, s, options.duration, 10.0, False, faults, safety, sea) for kind, w in laws for s in mc
+    ]
     results = _map(tasks, options.workers)
     traces, metrics, tables = {}, {}, {}
     per_law = len(scales)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
     for i, (kind, _) in enumerate(laws):
-        det = results[i * per_law:(i + 1) * per_law]
-        rnd = results[len(laws) * per_law + i * len(mc): len(laws) * per_law + (i + 1) * len(mc)]
+        det = results[i * per_law : (i + 1) * per_law]
+        rnd = results[len(laws) * per_law + i * len(mc) : len(laws) * per_law + (i + 1) * len(mc)]
         metrics[kind] = summarise(det[0], det[1:], rnd)
         tables[f"step_mc_{kind}"] = rows_csv(det[1:] + rnd)
         traces[f"step_{kind}_nominal"] = det[0]["trace"]
@@ -150,8 +177,20 @@ def run(options: StepUncertaintyOptions | None = None, out=None, observers=()) -
     return ScenarioResult(traces, metrics, [fig_path], tables=tables)
 
 
-SCENARIO = Scenario("step_uncertainty", "Figure 8: 10 N force step, nominal, 8 corners and Monte Carlo of +-50 %",
-                    StepUncertaintyOptions, run,
-                    headline=("weights", "*.overshoot_pct", "*.rise_time_s", "*.settling_time_s",
-                              "*.corners_stable_count", "*.corners_overshoot_pct_max", "*.mc_stable",
-                              "*.mc_overshoot_pct_median", "*.agreement_pct"))
+SCENARIO = Scenario(
+    "step_uncertainty",
+    "Figure 8: 10 N force step, nominal, 8 corners and Monte Carlo of +-50 %",
+    StepUncertaintyOptions,
+    run,
+    headline=(
+        "weights",
+        "*.overshoot_pct",
+        "*.rise_time_s",
+        "*.settling_time_s",
+        "*.corners_stable_count",
+        "*.corners_overshoot_pct_max",
+        "*.mc_stable",
+        "*.mc_overshoot_pct_median",
+        "*.agreement_pct",
+    ),
+)

@@ -9,5 +9,13 @@ from .margins import MARGINS, assess, joint_margins
 from .proposal import propose
 from .requirement import GaitCase, JointDemand, joint_demand, sea_requirement
 
-__all__ = ["MARGINS", "assess", "joint_margins", "propose", "GaitCase", "JointDemand", "joint_demand",
-           "sea_requirement"]
+__all__ = [
+    "MARGINS",
+    "assess",
+    "joint_margins",
+    "propose",
+    "GaitCase",
+    "JointDemand",
+    "joint_demand",
+    "sea_requirement",
+]

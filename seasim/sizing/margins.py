@@ -34,15 +34,28 @@ from .requirement import sea_requirement
 
 __all__ = ["MARGINS", "joint_margins", "assess"]
 
-MARGINS = ("force_margin", "speed_margin", "motor_speed_margin", "rod_speed_margin", "envelope_margin",
-           "thermal_margin", "spring_margin", "bandwidth_margin")
+MARGINS = (
+    "force_margin",
+    "speed_margin",
+    "motor_speed_margin",
+    "rod_speed_margin",
+    "envelope_margin",
+    "thermal_margin",
+    "spring_margin",
+    "bandwidth_margin",
+)
 """Every margin :func:`joint_margins` reports, in order."""
 
-_WHAT = {"force_margin": ("motor force", "N"), "speed_margin": ("nut speed", "m/s"),
-         "motor_speed_margin": ("nut speed at the motor's max. speed", "m/s"),
-         "rod_speed_margin": ("rod speed r(q) qd", "m/s"), "envelope_margin": ("terminal voltage", "V"),
-         "thermal_margin": ("RMS current", "A"), "spring_margin": ("spring force", "N"),
-         "bandwidth_margin": ("force bandwidth", "rad/s")}
+_WHAT = {
+    "force_margin": ("motor force", "N"),
+    "speed_margin": ("nut speed", "m/s"),
+    "motor_speed_margin": ("nut speed at the motor's max. speed", "m/s"),
+    "rod_speed_margin": ("rod speed r(q) qd", "m/s"),
+    "envelope_margin": ("terminal voltage", "V"),
+    "thermal_margin": ("RMS current", "A"),
+    "spring_margin": ("spring force", "N"),
+    "bandwidth_margin": ("force bandwidth", "rad/s"),
+}
 
 
 def _rms(x) -> float:
@@ -66,24 +79,30 @@ def joint_margins(req: dict, sea, drive) -> dict:
     u = R * i + drive.torque_constant_Nm_per_A * v_m / c
     p_mech = F_em * v_m
     v_max = drive.no_load_speed_m_s
-    need = {"required_peak_force_N": float(np.abs(F_em).max()),
-            "required_peak_speed_m_s": float(np.abs(v_m).max()),
-            "required_peak_rod_speed_m_s": float(np.abs(v_l).max()),
-            "required_rms_force_N": _rms(F_em),
-            "required_peak_F_l_N": float(np.abs(F_l).max()),
-            "required_peak_power_W": float(p_mech.max()), "required_min_power_W": float(p_mech.min()),
-            "required_peak_current_A": float(np.abs(i).max()), "required_rms_current_A": _rms(i),
-            "required_peak_voltage_V": float(np.abs(u).max()),
-            "required_force_bandwidth_rad_s": force_bandwidth(F_l, req["dt"]),
-            "required_continuous_torque_Nm": _rms(F_em) * c / drive.screw_efficiency}
-    have = {"force_margin": (drive.peak_force_N, need["required_peak_force_N"]),
-            "speed_margin": (v_max, need["required_peak_speed_m_s"]),
-            "motor_speed_margin": (drive.max_nut_speed_m_s, need["required_peak_speed_m_s"]),
-            "rod_speed_margin": (v_max, need["required_peak_rod_speed_m_s"]),
-            "envelope_margin": (drive.supply_voltage_V, need["required_peak_voltage_V"]),
-            "thermal_margin": (drive.continuous_limit_A, need["required_rms_current_A"]),
-            "spring_margin": (sea.k_s * sea.spring_travel, need["required_peak_F_l_N"]),
-            "bandwidth_margin": (sea.natural_frequency, need["required_force_bandwidth_rad_s"])}
+    need = {
+        "required_peak_force_N": float(np.abs(F_em).max()),
+        "required_peak_speed_m_s": float(np.abs(v_m).max()),
+        "required_peak_rod_speed_m_s": float(np.abs(v_l).max()),
+        "required_rms_force_N": _rms(F_em),
+        "required_peak_F_l_N": float(np.abs(F_l).max()),
+        "required_peak_power_W": float(p_mech.max()),
+        "required_min_power_W": float(p_mech.min()),
+        "required_peak_current_A": float(np.abs(i).max()),
+        "required_rms_current_A": _rms(i),
+        "required_peak_voltage_V": float(np.abs(u).max()),
+        "required_force_bandwidth_rad_s": force_bandwidth(F_l, req["dt"]),
+        "required_continuous_torque_Nm": _rms(F_em) * c / drive.screw_efficiency,
+    }
+    have = {
+        "force_margin": (drive.peak_force_N, need["required_peak_force_N"]),
+        "speed_margin": (v_max, need["required_peak_speed_m_s"]),
+        "motor_speed_margin": (drive.max_nut_speed_m_s, need["required_peak_speed_m_s"]),
+        "rod_speed_margin": (v_max, need["required_peak_rod_speed_m_s"]),
+        "envelope_margin": (drive.supply_voltage_V, need["required_peak_voltage_V"]),
+        "thermal_margin": (drive.continuous_limit_A, need["required_rms_current_A"]),
+        "spring_margin": (sea.k_s * sea.spring_travel, need["required_peak_F_l_N"]),
+        "bandwidth_margin": (sea.natural_frequency, need["required_force_bandwidth_rad_s"]),
+    }
     out = dict(need)
     out["sea_natural_frequency_rad_s"] = sea.natural_frequency
     failed = []

@@ -50,10 +50,16 @@ def candidate(sea, drive, motor=None, lead=None, supply=None, spring=None):
         if spec is None:
             d = drive.replace(lead_m=lead or drive.lead_m, supply_voltage_V=supply or drive.supply_voltage_V)
         else:
-            d = drive_for(spec, lead or drive.lead_m, supply or drive.supply_voltage_V,
-                          screw_inertia_kgm2=drive.screw_inertia_kgm2, screw_efficiency=drive.screw_efficiency,
-                          viscous_friction_Nms_per_rad=drive.viscous_friction_Nms_per_rad, mode=drive.mode,
-                          terminal=drive.terminal)
+            d = drive_for(
+                spec,
+                lead or drive.lead_m,
+                supply or drive.supply_voltage_V,
+                screw_inertia_kgm2=drive.screw_inertia_kgm2,
+                screw_efficiency=drive.screw_efficiency,
+                viscous_friction_Nms_per_rad=drive.viscous_friction_Nms_per_rad,
+                mode=drive.mode,
+                terminal=drive.terminal,
+            )
     else:
         d = drive
     s = sea.replace(k_s=spring) if spring is not None else sea
@@ -75,10 +81,18 @@ def propose(demand, sea, drive, target: float = 1.1) -> dict:
     candidate reaches the target everywhere (``found`` False), the proposal is the one that fails
     the fewest checks, and ``still_below_target`` names them.
     """
-    opts = {"motor": [k for k in MOTORS if MOTORS[k].name != drive.motor], "lead": list(LEADS_M),
-            "supply": list(SUPPLIES_V), "spring": list(SPRINGS_N_PER_M), "moment_arm": list(ARM_SCALES[1:])}
-    levels = [[(k,) for k in opts], list(itertools.combinations(opts, 2)),
-              [("motor", "lead", "supply"), ("lead", "supply", "spring"), ("motor", "lead", "supply", "spring")]]
+    opts = {
+        "motor": [k for k in MOTORS if MOTORS[k].name != drive.motor],
+        "lead": list(LEADS_M),
+        "supply": list(SUPPLIES_V),
+        "spring": list(SPRINGS_N_PER_M),
+        "moment_arm": list(ARM_SCALES[1:]),
+    }
+    levels = [
+        [(k,) for k in opts],
+        list(itertools.combinations(opts, 2)),
+        [("motor", "lead", "supply"), ("lead", "supply", "spring"), ("motor", "lead", "supply", "spring")],
+    ]
     best = None
     for level, combos in enumerate(levels):
         for kinds in combos:
@@ -87,7 +101,7 @@ def propose(demand, sea, drive, target: float = 1.1) -> dict:
                 beta = ch.pop("moment_arm", 1.0)
                 try:
                     s, d = candidate(sea, drive, **ch)
-                except Exception:                      # an invalid combination (e.g. a lead beyond the range)
+                except Exception:  # an invalid combination (e.g. a lead beyond the range)
                     continue
                 a = assess(_scaled(demand, beta), s, d)
                 worst = min(a["worst_margin"].values())
@@ -95,10 +109,9 @@ def propose(demand, sea, drive, target: float = 1.1) -> dict:
                 passing = [v for v in a["worst_margin"].values() if v >= target]
                 key = (len(below), level + 1, -(min(passing) if passing else worst))
                 if best is None or key < best[0]:
-                    best = (key, (worst, {**ch, **({"moment_arm_scale": beta} if beta != 1.0 else {})}, s, d, a),
-                            below)
+                    best = (key, (worst, {**ch, **({"moment_arm_scale": beta} if beta != 1.0 else {})}, s, d, a), below)
         if best is not None and not best[2]:
-            break                                      # a level with a feasible candidate: no need to go on
+            break  # a level with a feasible candidate: no need to go on
     out = _report(best[1], not best[2], target)
     out["still_below_target"] = best[2]
     return out
@@ -106,7 +119,13 @@ def propose(demand, sea, drive, target: float = 1.1) -> dict:
 
 def _report(row, found: bool, target: float) -> dict:
     worst, change, s, d, a = row
-    return {"found": found, "target_margin": target, "change": change, "worst_margin": worst,
-            "margins": a["worst_margin"], "sea": s.to_dict(),
-            "drive": {k: v for k, v in d.to_dict().items() if k != "thermal"},
-            "_objects": (s, d)}
+    return {
+        "found": found,
+        "target_margin": target,
+        "change": change,
+        "worst_margin": worst,
+        "margins": a["worst_margin"],
+        "sea": s.to_dict(),
+        "drive": {k: v for k, v in d.to_dict().items() if k != "thermal"},
+        "_objects": (s, d),
+    }

@@ -120,7 +120,7 @@ def joint_demand(case: GaitCase = GaitCase()) -> JointDemand:
     names = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
     ramp = 0.5
     n_cyc = int(round(case.period_s * case.rate_hz))
-    n0 = int(round((ramp + case.period_s) * case.rate_hz))           # skip the ramp and one cycle
+    n0 = int(round((ramp + case.period_s) * case.rate_hz))  # skip the ramp and one cycle
     q_all, qd_all = gait_reference(n0 + n_cyc + 2, case.rate_hz, CPG(case.period_s), names, ramp_s=ramp)
     dt = 1.0 / case.rate_hz
     qdd_all = np.gradient(qd_all, dt, axis=0)
@@ -134,7 +134,7 @@ def joint_demand(case: GaitCase = GaitCase()) -> JointDemand:
     hdof = np.array([model.jnt_dofadr[model.joint("human_" + j).id] for j in names])
     tau = np.zeros_like(q)
     load = (1.0 - case.body_weight_support) * person.mass * float(-model.opt.gravity[2])
-    phase = (np.arange(n0, n0 + n_cyc) * dt * 2 * math.pi / case.period_s)   # the CPG locks anti-phase
+    phase = np.arange(n0, n0 + n_cyc) * dt * 2 * math.pi / case.period_s  # the CPG locks anti-phase
     jac = np.zeros((3, model.nv))
     for k in range(len(q)):
         pose_qpos(model, exo, dict(zip(names, q[k])), data)
@@ -154,7 +154,7 @@ def joint_demand(case: GaitCase = GaitCase()) -> JointDemand:
                     continue
                 gid, bid = _foot_points(model, side)
                 half = model.geom_size[gid][0]
-                roll = -half + 2 * half * (s[leg] / STANCE_FRACTION)            # heel -> forefoot
+                roll = -half + 2 * half * (s[leg] / STANCE_FRACTION)  # heel -> forefoot
                 x_axis = data.geom_xmat[gid].reshape(3, 3)[:, 0]
                 p = data.geom_xpos[gid] + roll * x_axis
                 mujoco.mj_jac(model, data, jac, None, p, bid)

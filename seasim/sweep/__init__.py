@@ -16,6 +16,24 @@ from .spec import DISTRIBUTIONS, Distribution, SweepSpec, load_spec, parse_spec
 from .store import RowStore, journal_path, write_results
 from .studies import STUDIES, Option, Study, get_study, run_row
 
-__all__ = ["run_many", "default_workers", "LOCAL", "run_sweep", "SweepResult", "result_columns", "SweepSpec",
-           "Distribution", "DISTRIBUTIONS", "load_spec", "parse_spec", "RowStore", "journal_path", "write_results",
-           "STUDIES", "Study", "Option", "get_study", "run_row"]
+__all__ = [
+    "run_many",
+    "default_workers",
+    "LOCAL",
+    "run_sweep",
+    "SweepResult",
+    "result_columns",
+    "SweepSpec",
+    "Distribution",
+    "DISTRIBUTIONS",
+    "load_spec",
+    "parse_spec",
+    "RowStore",
+    "journal_path",
+    "write_results",
+    "STUDIES",
+    "Study",
+    "Option",
+    "get_study",
+    "run_row",
+]

@@ -74,8 +74,15 @@ def _locked(func, task):
 def _progress(total: int, progress: bool, desc: str):
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=desc or None, disable=not progress, file=sys.stderr,
-                unit="run", dynamic_ncols=True, leave=False)
+    return tqdm(
+        total=total,
+        desc=desc or None,
+        disable=not progress,
+        file=sys.stderr,
+        unit="run",
+        dynamic_ncols=True,
+        leave=False,
+    )
 
 
 def _pool_context():
@@ -85,8 +92,16 @@ def _pool_context():
     return multiprocessing.get_context("fork" if fork else "spawn")
 
 
-def run_many(func: Callable[[Any], Any], tasks: Iterable, workers: int | None = None, dask=None,
-             progress: bool = True, desc: str = "", *, on_result: Callable[[int, Any], None] | None = None) -> list:
+def run_many(
+    func: Callable[[Any], Any],
+    tasks: Iterable,
+    workers: int | None = None,
+    dask=None,
+    progress: bool = True,
+    desc: str = "",
+    *,
+    on_result: Callable[[int, Any], None] | None = None,
+) -> list:
     """``[func(t) for t in tasks]``, computed in parallel, in task order.
 
     Parameters
@@ -125,8 +140,12 @@ def run_many(func: Callable[[Any], Any], tasks: Iterable, workers: int | None = 
     """
     tasks = list(tasks)
     if workers is not None:
-        check(isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1, "workers", workers,
-              "an integer >= 1")
+        check(
+            isinstance(workers, int) and not isinstance(workers, bool) and workers >= 1,
+            "workers",
+            workers,
+            "an integer >= 1",
+        )
     if not tasks:
         return []
     if dask is not None:
@@ -142,7 +161,7 @@ def run_many(func: Callable[[Any], Any], tasks: Iterable, workers: int | None = 
                     on_result(i, results[i])
                 bar.update(1)
         return results
-    pool = _pool_context().Pool(workers, initializer=_worker_init)      # before the progress bar starts its thread
+    pool = _pool_context().Pool(workers, initializer=_worker_init)  # before the progress bar starts its thread
     try:
         with _progress(len(tasks), progress, desc) as bar:
             for i, result in pool.imap_unordered(_indexed, [(i, func, t) for i, t in enumerate(tasks)]):
@@ -187,19 +206,29 @@ def _run_dask(func, tasks, dask, workers, progress, desc, on_result) -> list:
     try:
         from distributed import Client, LocalCluster, as_completed
     except ImportError:
-        raise SeasimError("dask", dask, "a Dask scheduler once dask.distributed is installed "
-                          "(pip install \"seasim[cluster]\")") from None
+        raise SeasimError(
+            "dask", dask, 'a Dask scheduler once dask.distributed is installed (pip install "seasim[cluster]")'
+        ) from None
     cluster = None
     if isinstance(dask, Client):
         client, own = dask, False
     else:
-        check(isinstance(dask, str) and dask != "", "dask", dask,
-              f"{LOCAL!r} (a LocalCluster on this machine) or a scheduler address such as tcp://host:8786")
+        check(
+            isinstance(dask, str) and dask != "",
+            "dask",
+            dask,
+            f"{LOCAL!r} (a LocalCluster on this machine) or a scheduler address such as tcp://host:8786",
+        )
         if dask == LOCAL:
             import logging
 
-            cluster = LocalCluster(n_workers=workers or default_workers(), threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+            cluster = LocalCluster(
+                n_workers=workers or default_workers(),
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
             client = Client(cluster)
         else:
             try:

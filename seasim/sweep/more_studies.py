@@ -25,10 +25,16 @@ from ..params import PAPER_SEA
 from ..rig.impedance_run import impedance_metrics, run_impedance
 from ..signals import GaussianSine
 
-__all__ = ["IMPEDANCE_STUDY", "EXO_TORQUE_STUDY", "make_studies"]
+__all__ = ["make_studies"]
 
-IMPEDANCE_METRICS = ("peak_error_mm", "rms_error_mm", "rms_error_pct", "peak_F_l_N", "peak_motor_force_N",
-                     "agreement_pct")
+IMPEDANCE_METRICS = (
+    "peak_error_mm",
+    "rms_error_mm",
+    "rms_error_pct",
+    "peak_F_l_N",
+    "peak_motor_force_N",
+    "agreement_pct",
+)
 EXO_SEAS = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
 
 
@@ -58,8 +64,9 @@ def _run_exo_torque(params: dict, options: dict) -> dict:
     from ..exo.checks import static_torque
 
     model, exo = _exo()
-    c = static_torque(model, exo, options["sea"], math.radians(params["q_deg"]), F_m=params["F_m"],
-                      settle_s=options["settle_s"])
+    c = static_torque(
+        model, exo, options["sea"], math.radians(params["q_deg"]), F_m=params["F_m"], settle_s=options["settle_s"]
+    )
     return {"r_m": c.r_m, "F_l_N": c.F_l_N, "tau_lock_Nm": c.tau_lock_Nm, "rel_err": c.rel_err}
 
 
@@ -68,16 +75,20 @@ def make_studies(Study, Option):
     impedance = Study(
         name="impedance",
         summary="the zero-reference impedance run (Figure 13's disturbance) on the free-load bench, "
-                "m_m, b_m, K_s scaled by m, b, k",
-        parameters={"m": (1.0, "scale of the motor mass m_m (1 = paper)"),
-                    "b": (1.0, "scale of the motor damping b_m (1 = paper)"),
-                    "k": (1.0, "scale of the spring stiffness K_s (1 = paper)")},
-        options={"controller": Option("hinf", "impedance controller, designed for the nominal SEA", ("hinf", "pid")),
-                 "weights": Option("paper", "impedance spec / weight set", ("paper", "tuned")),
-                 "amplitude_N": Option(50.0, "Gaussian-sine disturbance amplitude, N", low=-1000.0, high=1000.0),
-                 "duration_s": Option(12.0, "simulated time, s", low=0.01, high=60.0),
-                 "rate_hz": Option(SCENARIO_RATE_HZ, "control rate, Hz", low=10.0, high=1e5),
-                 "delay": Option(1, "computation delay, samples (0 or 1)", (0, 1))},
+        "m_m, b_m, K_s scaled by m, b, k",
+        parameters={
+            "m": (1.0, "scale of the motor mass m_m (1 = paper)"),
+            "b": (1.0, "scale of the motor damping b_m (1 = paper)"),
+            "k": (1.0, "scale of the spring stiffness K_s (1 = paper)"),
+        },
+        options={
+            "controller": Option("hinf", "impedance controller, designed for the nominal SEA", ("hinf", "pid")),
+            "weights": Option("paper", "impedance spec / weight set", ("paper", "tuned")),
+            "amplitude_N": Option(50.0, "Gaussian-sine disturbance amplitude, N", low=-1000.0, high=1000.0),
+            "duration_s": Option(12.0, "simulated time, s", low=0.01, high=60.0),
+            "rate_hz": Option(SCENARIO_RATE_HZ, "control rate, Hz", low=10.0, high=1e5),
+            "delay": Option(1, "computation delay, samples (0 or 1)", (0, 1)),
+        },
         metrics=IMPEDANCE_METRICS,
         run=_run_impedance,
         prepare=_impedance_law,
@@ -85,10 +96,14 @@ def make_studies(Study, Option):
     exo_torque = Study(
         name="exo_torque",
         summary="static joint torque of one exo SEA (joint locked at q_deg, constant F_m) against r(q) F_l",
-        parameters={"q_deg": (30.0, "joint angle the joint is locked at, deg"),
-                    "F_m": (500.0, "constant motor force, N")},
-        options={"sea": Option("knee_l", "the SEA", EXO_SEAS),
-                 "settle_s": Option(1.0, "settling time before the torque is read, s", low=0.1, high=10.0)},
+        parameters={
+            "q_deg": (30.0, "joint angle the joint is locked at, deg"),
+            "F_m": (500.0, "constant motor force, N"),
+        },
+        options={
+            "sea": Option("knee_l", "the SEA", EXO_SEAS),
+            "settle_s": Option(1.0, "settling time before the torque is read, s", low=0.1, high=10.0),
+        },
         metrics=("r_m", "F_l_N", "tau_lock_Nm", "rel_err"),
         run=_run_exo_torque,
     )

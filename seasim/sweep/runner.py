@@ -44,8 +44,15 @@ def result_columns(spec: SweepSpec) -> list[str]:
     return ["index", "grid", "sample", *spec.parameter_names, *spec.metrics, "status"]
 
 
-def run_sweep(spec: SweepSpec, out: os.PathLike, workers: int | None = None, dask=None, progress: bool = True,
-              fresh: bool = False, limit: int | None = None) -> SweepResult:
+def run_sweep(
+    spec: SweepSpec,
+    out: os.PathLike,
+    workers: int | None = None,
+    dask=None,
+    progress: bool = True,
+    fresh: bool = False,
+    limit: int | None = None,
+) -> SweepResult:
     """Run the rows of ``spec`` that are not finished yet and write the results file ``out``.
 
     Parameters
@@ -69,7 +76,7 @@ def run_sweep(spec: SweepSpec, out: os.PathLike, workers: int | None = None, das
     check(out.suffix in RESULT_FORMATS, "--out", str(out), "a file name ending in " + " or ".join(RESULT_FORMATS))
     if limit is not None:
         check(isinstance(limit, int) and limit >= 0, "--limit", limit, "an integer >= 0")
-    check_target(out, "--out")                    # a directory, symlink or device: refused before any row runs
+    check_target(out, "--out")  # a directory, symlink or device: refused before any row runs
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -80,8 +87,7 @@ def run_sweep(spec: SweepSpec, out: os.PathLike, workers: int | None = None, das
     study = get_study(spec.scenario)
     if study.prepare is not None:
         study.prepare(spec.options)
-    with RowStore(journal_path(out), spec.fingerprint, fresh=fresh, n_rows=len(rows)) as store, \
-            log_into(out.parent):
+    with RowStore(journal_path(out), spec.fingerprint, fresh=fresh, n_rows=len(rows)) as store, log_into(out.parent):
         if fresh and out.exists():
             out.unlink()
         todo = [r for r in rows if r["index"] not in store.rows]
@@ -93,8 +99,9 @@ def run_sweep(spec: SweepSpec, out: os.PathLike, workers: int | None = None, das
         def save(j: int, result: dict) -> None:
             store.append({**todo[j], **result})
 
-        run_many(run_row, tasks, workers=workers, dask=dask, progress=progress,
-                 desc=f"sweep {spec.scenario}", on_result=save)
+        run_many(
+            run_row, tasks, workers=workers, dask=dask, progress=progress, desc=f"sweep {spec.scenario}", on_result=save
+        )
         done = [store.rows[r["index"]] for r in rows if r["index"] in store.rows]
     result = SweepResult(out, journal_path(out), len(rows), len(done), len(todo), done)
     if result.complete:

@@ -41,8 +41,17 @@ except ModuleNotFoundError:  # pragma: no cover - Python 3.10
     except ModuleNotFoundError:
         tomllib = None
 
-__all__ = ["Distribution", "SweepSpec", "load_spec", "parse_spec", "DISTRIBUTIONS", "TOP_LEVEL_KEYS", "MAX_ROWS",
-           "MAX_GRID_VALUES", "MAX_SPEC_BYTES"]
+__all__ = [
+    "Distribution",
+    "SweepSpec",
+    "load_spec",
+    "parse_spec",
+    "DISTRIBUTIONS",
+    "TOP_LEVEL_KEYS",
+    "MAX_ROWS",
+    "MAX_GRID_VALUES",
+    "MAX_SPEC_BYTES",
+]
 
 DISTRIBUTIONS = {
     "uniform": ("low", "high"),
@@ -65,12 +74,13 @@ MAX_GRID_VALUES = 10_000
 MAX_SPEC_BYTES = 1_000_000
 """Largest sweep file read, bytes."""
 
-MAX_SEED = 2 ** 63 - 1
+MAX_SEED = 2**63 - 1
 
 
 def _number(field: str, value, allowed: str = "a finite number") -> float:
-    check(isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value), field, value,
-          allowed)
+    check(
+        isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value), field, value, allowed
+    )
     return float(value)
 
 
@@ -94,7 +104,7 @@ class Distribution:
             return float(rng.uniform(low, high))
         if self.kind == "normal":
             mean, std, low, high = self.args
-            for _ in range(10_000):                     # truncated normal by rejection
+            for _ in range(10_000):  # truncated normal by rejection
                 x = float(rng.normal(mean, std))
                 if low <= x <= high:
                     return x
@@ -107,19 +117,35 @@ class Distribution:
         if not isinstance(value, dict):
             return cls("constant", (_number(field, value, "a number or a table with a distribution"),))
         kind = value.get("distribution")
-        check(isinstance(kind, str) and kind in DISTRIBUTIONS, f"{field}.distribution", kind,
-              "one of " + ", ".join(DISTRIBUTIONS))
+        check(
+            isinstance(kind, str) and kind in DISTRIBUTIONS,
+            f"{field}.distribution",
+            kind,
+            "one of " + ", ".join(DISTRIBUTIONS),
+        )
         required, optional = DISTRIBUTIONS[kind], _OPTIONAL.get(kind, ())
         for key in value:
-            check(key in ("distribution",) + required + optional, f"{field}.{key}", value[key],
-                  f"the fields of a {kind} distribution: " + ", ".join(required + optional))
+            check(
+                key in ("distribution",) + required + optional,
+                f"{field}.{key}",
+                value[key],
+                f"the fields of a {kind} distribution: " + ", ".join(required + optional),
+            )
         for key in required:
-            check(key in value, f"{field}.{key}", None, f"a value (a {kind} distribution needs "
-                  + ", ".join(required) + ")")
+            check(
+                key in value,
+                f"{field}.{key}",
+                None,
+                f"a value (a {kind} distribution needs " + ", ".join(required) + ")",
+            )
         if kind == "grid":
             values = value["values"]
-            check(isinstance(values, list) and 1 <= len(values) <= MAX_GRID_VALUES, f"{field}.values", values,
-                  f"a non-empty list of at most {MAX_GRID_VALUES} numbers")
+            check(
+                isinstance(values, list) and 1 <= len(values) <= MAX_GRID_VALUES,
+                f"{field}.values",
+                values,
+                f"a non-empty list of at most {MAX_GRID_VALUES} numbers",
+            )
             return cls("grid", tuple(_number(f"{field}.values", v) for v in values))
         if kind == "constant":
             return cls("constant", (_number(f"{field}.value", value["value"]),))
@@ -133,10 +159,17 @@ class Distribution:
         low = _number(f"{field}.low", value.get("low", -math.inf), "a number") if "low" in value else -math.inf
         high = _number(f"{field}.high", value.get("high", math.inf), "a number") if "high" in value else math.inf
         check(low < high, f"{field}.high", high, f"a number > low = {low}")
-        cdf = [0.5 * math.erfc(-(x - mean) / (std * math.sqrt(2))) if math.isfinite(x) else float(x > 0)
-               for x in (low, high)]
-        check(cdf[1] - cdf[0] >= 1e-3, f"{field}.low", low, f"bounds holding at least 0.1 % of the normal "
-              f"distribution's probability (mean {mean}, std {std}, high {high})")
+        cdf = [
+            0.5 * math.erfc(-(x - mean) / (std * math.sqrt(2))) if math.isfinite(x) else float(x > 0)
+            for x in (low, high)
+        ]
+        check(
+            cdf[1] - cdf[0] >= 1e-3,
+            f"{field}.low",
+            low,
+            f"bounds holding at least 0.1 % of the normal "
+            f"distribution's probability (mean {mean}, std {std}, high {high})",
+        )
         return cls("normal", (mean, std, low, high))
 
     def support(self) -> tuple[float, float]:
@@ -151,8 +184,10 @@ class Distribution:
         names = {"uniform": ("low", "high"), "normal": ("mean", "std", "low", "high"), "constant": ("value",)}
         if self.kind == "grid":
             return {"distribution": "grid", "values": list(self.args)}
-        return {"distribution": self.kind, **{k: (v if math.isfinite(v) else str(v))
-                                               for k, v in zip(names[self.kind], self.args)}}
+        return {
+            "distribution": self.kind,
+            **{k: (v if math.isfinite(v) else str(v)) for k, v in zip(names[self.kind], self.args)},
+        }
 
 
 @dataclass(frozen=True)
@@ -176,8 +211,14 @@ class SweepSpec:
 
     def to_dict(self) -> dict:
         """Canonical plain form (what the fingerprint hashes)."""
-        return {"scenario": self.scenario, "seed": self.seed, "samples": self.samples, "metrics": list(self.metrics),
-                "options": dict(self.options), "parameters": {k: d.to_dict() for k, d in self.parameters.items()}}
+        return {
+            "scenario": self.scenario,
+            "seed": self.seed,
+            "samples": self.samples,
+            "metrics": list(self.metrics),
+            "options": dict(self.options),
+            "parameters": {k: d.to_dict() for k, d in self.parameters.items()},
+        }
 
     @property
     def fingerprint(self) -> str:
@@ -236,14 +277,26 @@ def parse_spec(data: dict, source: str = "") -> SweepSpec:
     check(isinstance(data["scenario"], str), "scenario", data["scenario"], "a study name (a string)")
     study = get_study(data["scenario"], "scenario")
     seed = data.get("seed", 0)
-    check(isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed <= MAX_SEED, "seed", seed,
-          "an integer in [0, 2**63 - 1]")
+    check(
+        isinstance(seed, int) and not isinstance(seed, bool) and 0 <= seed <= MAX_SEED,
+        "seed",
+        seed,
+        "an integer in [0, 2**63 - 1]",
+    )
     samples = data.get("samples", 1)
-    check(isinstance(samples, int) and not isinstance(samples, bool) and 1 <= samples <= MAX_ROWS, "samples",
-          samples, f"an integer in [1, {MAX_ROWS}]")
+    check(
+        isinstance(samples, int) and not isinstance(samples, bool) and 1 <= samples <= MAX_ROWS,
+        "samples",
+        samples,
+        f"an integer in [1, {MAX_ROWS}]",
+    )
     metrics = data.get("metrics", list(study.metrics))
-    check(isinstance(metrics, list) and len(metrics) >= 1, "metrics", metrics,
-          "a non-empty list of: " + ", ".join(study.metrics))
+    check(
+        isinstance(metrics, list) and len(metrics) >= 1,
+        "metrics",
+        metrics,
+        "a non-empty list of: " + ", ".join(study.metrics),
+    )
     for m in metrics:
         check(isinstance(m, str) and m in study.metrics, "metrics", m, "names among: " + ", ".join(study.metrics))
     check(len(set(metrics)) == len(metrics), "metrics", metrics, "names listed once each")
@@ -251,15 +304,23 @@ def parse_spec(data: dict, source: str = "") -> SweepSpec:
     check(isinstance(raw_options, dict), "options", raw_options, "a table of study options")
     options = {}
     for name in raw_options:
-        check(name in study.options, f"options.{name}", raw_options[name],
-              f"an option of the {study.name!r} study: " + ", ".join(study.options))
+        check(
+            name in study.options,
+            f"options.{name}",
+            raw_options[name],
+            f"an option of the {study.name!r} study: " + ", ".join(study.options),
+        )
     for name, opt in study.options.items():
         options[name] = opt.validate(f"options.{name}", raw_options[name]) if name in raw_options else opt.default
     raw_params = data.get("parameters", {})
     check(isinstance(raw_params, dict), "parameters", raw_params, "a table of parameter distributions")
     for name in raw_params:
-        check(name in study.parameters, f"parameters.{name}", raw_params[name],
-              f"a parameter of the {study.name!r} study: " + ", ".join(study.parameters))
+        check(
+            name in study.parameters,
+            f"parameters.{name}",
+            raw_params[name],
+            f"a parameter of the {study.name!r} study: " + ", ".join(study.parameters),
+        )
     parameters = {}
     for name in sorted(study.parameters):
         if name in raw_params:
@@ -269,15 +330,24 @@ def parse_spec(data: dict, source: str = "") -> SweepSpec:
         lo, hi = study.bounds.get(name, (-math.inf, math.inf))
         low, high = parameters[name].support()
         if parameters[name].kind == "normal":
-            low = high = parameters[name].args[0]      # unbounded draws outside: rows marked invalid
+            low = high = parameters[name].args[0]  # unbounded draws outside: rows marked invalid
             for x in parameters[name].args[2:]:
                 if math.isfinite(x):
                     low, high = min(low, x), max(high, x)
-        check(lo <= low and high <= hi, f"parameters.{name}", raw_params.get(name),
-              f"values in [{lo:g}, {hi:g}] ({study.parameters[name][1]})")
+        check(
+            lo <= low and high <= hi,
+            f"parameters.{name}",
+            raw_params.get(name),
+            f"values in [{lo:g}, {hi:g}] ({study.parameters[name][1]})",
+        )
     spec = SweepSpec(study.name, seed, samples, tuple(metrics), options, parameters, source)
-    check(spec.n_rows <= MAX_ROWS, "samples", samples, f"a sweep of at most {MAX_ROWS} rows (grid points x "
-          f"samples; this one has {spec.n_rows}): split it into several sweeps")
+    check(
+        spec.n_rows <= MAX_ROWS,
+        "samples",
+        samples,
+        f"a sweep of at most {MAX_ROWS} rows (grid points x "
+        f"samples; this one has {spec.n_rows}): split it into several sweeps",
+    )
     if study.check is not None:
         study.check(options)
     return spec

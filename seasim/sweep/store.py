@@ -55,8 +55,9 @@ class RowStore:
         try:
             self._file = open(self.path, "a+b")
         except OSError as exc:
-            raise SeasimError("--out", str(self.path), f"a folder where the journal can be written ({exc.strerror})") \
-                from None
+            raise SeasimError(
+                "--out", str(self.path), f"a folder where the journal can be written ({exc.strerror})"
+            ) from None
         try:
             self._lock()
             if fresh:
@@ -83,20 +84,27 @@ class RowStore:
         try:
             fcntl.flock(self._file.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
-            raise SeasimError("--out", str(self.path), "a results file no other running sweep writes (another "
-                              "seasim sweep holds this journal: wait for it or pick another --out)") from None
+            raise SeasimError(
+                "--out",
+                str(self.path),
+                "a results file no other running sweep writes (another "
+                "seasim sweep holds this journal: wait for it or pick another --out)",
+            ) from None
 
     def _bad(self, n: int, why: str) -> SeasimError:
-        return SeasimError("journal", str(self.path), f"a seasim sweep journal: line {n + 1} {why} "
-                           "(delete the journal or rerun with --fresh)")
+        return SeasimError(
+            "journal",
+            str(self.path),
+            f"a seasim sweep journal: line {n + 1} {why} (delete the journal or rerun with --fresh)",
+        )
 
     def _load(self, data: bytes) -> bool:
         """Read the finished rows; False if the journal is empty (or only a torn header)."""
         lines = data.split(b"\n")
-        if len(lines) < 2:                              # nothing, or a header cut by a kill
+        if len(lines) < 2:  # nothing, or a header cut by a kill
             return False
         good = 0
-        for n, line in enumerate(lines[:-1]):          # the part after the last newline is torn
+        for n, line in enumerate(lines[:-1]):  # the part after the last newline is torn
             try:
                 obj = json.loads(line)
             except (ValueError, RecursionError):
@@ -105,18 +113,26 @@ class RowStore:
                 if not isinstance(obj, dict) or obj.get("seasim_sweep_journal") != JOURNAL_VERSION:
                     raise SeasimError("journal", str(self.path), "a seasim sweep journal (delete it or use --fresh)")
                 if obj.get("fingerprint") != self.fingerprint:
-                    raise SeasimError("sweep file", str(self.path),
-                                      "the same spec as the one that started this journal: the spec changed, "
-                                      "so rerun with --fresh (or another --out) to start over")
+                    raise SeasimError(
+                        "sweep file",
+                        str(self.path),
+                        "the same spec as the one that started this journal: the spec changed, "
+                        "so rerun with --fresh (or another --out) to start over",
+                    )
             else:
                 index = obj.get("index") if isinstance(obj, dict) else None
-                if not (isinstance(index, int) and not isinstance(index, bool) and index >= 0
-                        and (self.n_rows is None or index < self.n_rows) and isinstance(obj.get("status"), str)):
+                if not (
+                    isinstance(index, int)
+                    and not isinstance(index, bool)
+                    and index >= 0
+                    and (self.n_rows is None or index < self.n_rows)
+                    and isinstance(obj.get("status"), str)
+                ):
                     raise self._bad(n, "is not a row of this sweep (an object with index and status)")
                 self.rows[index] = obj
             good += len(line) + 1
         if good < len(data):
-            self._file.truncate(good)                   # drop the torn tail before appending
+            self._file.truncate(good)  # drop the torn tail before appending
         return True
 
     def append(self, row: dict) -> None:
@@ -129,10 +145,14 @@ class RowStore:
             if now - self._synced > _FSYNC_EVERY_S:
                 os.fsync(self._file.fileno())
                 self._synced = now
-        except OSError as exc:          # full disk, file too large: the rows before are kept
-            raise SeasimError("journal", str(self.path), f"a journal on a disk with room for the rows "
-                              f"({exc.strerror}; the rows written so far are kept: rerun to resume)") from None
-        self.rows[int(row["index"])] = json.loads(line)   # exactly what a resumed sweep reads back
+        except OSError as exc:  # full disk, file too large: the rows before are kept
+            raise SeasimError(
+                "journal",
+                str(self.path),
+                f"a journal on a disk with room for the rows "
+                f"({exc.strerror}; the rows written so far are kept: rerun to resume)",
+            ) from None
+        self.rows[int(row["index"])] = json.loads(line)  # exactly what a resumed sweep reads back
 
     def close(self) -> None:
         if self._file is not None and not self._file.closed:
@@ -151,7 +171,7 @@ def _cell(value) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
-        return "nan" if math.isnan(value) else repr(value)     # repr round-trips exactly
+        return "nan" if math.isnan(value) else repr(value)  # repr round-trips exactly
     if isinstance(value, int):
         return str(value)
     text = str(value)

@@ -20,9 +20,9 @@ import math
 from dataclasses import dataclass, field
 from typing import Callable
 
-from ..errors import SeasimError, SimulationDiverged, check
 from ..controllers.laws import SCENARIO_RATE_HZ
 from ..design.laws import force_law
+from ..errors import SeasimError, SimulationDiverged, check
 from ..params import PAPER_SEA
 from ..rig.force_run import run_step
 
@@ -50,7 +50,7 @@ class Option:
     def validate(self, field: str, value):
         """``value`` converted to the option's type; our error naming ``field`` otherwise."""
         if self.choices:
-            same_type = type(value) is type(self.choices[0])     # delay = true is not delay = 1
+            same_type = type(value) is type(self.choices[0])  # delay = true is not delay = 1
             check(same_type and value in self.choices, field, value, "one of " + ", ".join(map(str, self.choices)))
             return value
         if isinstance(self.default, float):
@@ -58,8 +58,9 @@ class Option:
             rng = f"a number in [{self.low}, {self.high}]" if self.low is not None else "a number"
             check(ok, field, value, rng)
             value = float(value)
-            check((self.low is None or value >= self.low) and (self.high is None or value <= self.high), field,
-                  value, rng)
+            check(
+                (self.low is None or value >= self.low) and (self.high is None or value <= self.high), field, value, rng
+            )
             return value
         check(isinstance(value, type(self.default)), field, value, f"a {type(self.default).__name__}")
         return value
@@ -100,8 +101,9 @@ def nominal_sea(options: dict):
 def _law(options: dict):
     """The law for the nominal SEA (H-infinity designs are cached per process by seasim.design.laws)."""
     hinf = options["controller"] == "hinf"
-    return force_law(options["controller"], options["weights"] if hinf else None, options["rate_hz"],
-                     nominal_sea(options))
+    return force_law(
+        options["controller"], options["weights"] if hinf else None, options["rate_hz"], nominal_sea(options)
+    )
 
 
 def _prepare_step(options: dict) -> None:
@@ -113,39 +115,64 @@ def _check_step(options: dict) -> None:
 
     rate = options["rate_hz"]
     steps = 1.0 / (rate * DEFAULT_TIMESTEP)
-    check(abs(steps - round(steps)) < 1e-9 and round(steps) >= 1, "options.rate_hz", rate,
-          f"a rate dividing the {1 / DEFAULT_TIMESTEP:g} Hz physics rate (e.g. 1000, 2000, 2500, 5000, 10000)")
+    check(
+        abs(steps - round(steps)) < 1e-9 and round(steps) >= 1,
+        "options.rate_hz",
+        rate,
+        f"a rate dividing the {1 / DEFAULT_TIMESTEP:g} Hz physics rate (e.g. 1000, 2000, 2500, 5000, 10000)",
+    )
     if options["controller"] == "hinf":
         from ..design.implement import check_rate
+
         check_rate(rate, "options.rate_hz")
-    check(options["duration_s"] * rate >= 10, "options.duration_s", options["duration_s"],
-          f"a duration of at least 10 control samples ({10 / rate:g} s at {rate:g} Hz)")
-    check(options["duration_s"] * rate <= 2_000_000, "options.duration_s", options["duration_s"],
-          f"at most 2e6 control samples per row ({2e6 / rate:g} s at {rate:g} Hz)")
+    check(
+        options["duration_s"] * rate >= 10,
+        "options.duration_s",
+        options["duration_s"],
+        f"a duration of at least 10 control samples ({10 / rate:g} s at {rate:g} Hz)",
+    )
+    check(
+        options["duration_s"] * rate <= 2_000_000,
+        "options.duration_s",
+        options["duration_s"],
+        f"at most 2e6 control samples per row ({2e6 / rate:g} s at {rate:g} Hz)",
+    )
 
 
 def _run_step(params: dict, options: dict) -> dict:
     p = nominal_sea(options).scaled(m=params["m"], b=params["b"], k=params["k"]).validate()
-    _, out = run_step(_law(options), p, options["step_N"], options["duration_s"], delay=options["delay"],
-                      integrator=options["integrator"], predict_lti=False)
+    _, out = run_step(
+        _law(options),
+        p,
+        options["step_N"],
+        options["duration_s"],
+        delay=options["delay"],
+        integrator=options["integrator"],
+        predict_lti=False,
+    )
     return out
 
 
 STEP = Study(
     name="step",
     summary="a force step on the fixed-load bench, SEA parameters m_m, b_m, K_s scaled by m, b, k",
-    parameters={"m": (1.0, "scale of the motor mass m_m (1 = paper)"),
-                "b": (1.0, "scale of the motor damping b_m (1 = paper)"),
-                "k": (1.0, "scale of the spring stiffness K_s (1 = paper)")},
-    options={"controller": Option("pid", "force controller, designed for the nominal SEA", ("pid", "hinf")),
-             "weights": Option("paper", "H-infinity weight set (controller = hinf)", ("paper", "tuned")),
-             "step_N": Option(10.0, "force step F_ref, N", low=-1000.0, high=1000.0),
-             "duration_s": Option(0.4, "simulated time, s", low=0.01, high=60.0),
-             "rate_hz": Option(SCENARIO_RATE_HZ, "control rate, Hz", low=1.0, high=1e5),
-             "delay": Option(1, "computation delay, samples (0 or 1)", (0, 1)),
-             "integrator": Option("implicitfast", "MuJoCo integrator", ("Euler", "implicitfast", "implicit", "RK4")),
-             "sea_params": Option("", "SEA parameter file of the nominal SEA (as examples/sea/paper.toml; "
-                                      "empty: the paper's)")},
+    parameters={
+        "m": (1.0, "scale of the motor mass m_m (1 = paper)"),
+        "b": (1.0, "scale of the motor damping b_m (1 = paper)"),
+        "k": (1.0, "scale of the spring stiffness K_s (1 = paper)"),
+    },
+    options={
+        "controller": Option("pid", "force controller, designed for the nominal SEA", ("pid", "hinf")),
+        "weights": Option("paper", "H-infinity weight set (controller = hinf)", ("paper", "tuned")),
+        "step_N": Option(10.0, "force step F_ref, N", low=-1000.0, high=1000.0),
+        "duration_s": Option(0.4, "simulated time, s", low=0.01, high=60.0),
+        "rate_hz": Option(SCENARIO_RATE_HZ, "control rate, Hz", low=1.0, high=1e5),
+        "delay": Option(1, "computation delay, samples (0 or 1)", (0, 1)),
+        "integrator": Option("implicitfast", "MuJoCo integrator", ("Euler", "implicitfast", "implicit", "RK4")),
+        "sea_params": Option(
+            "", "SEA parameter file of the nominal SEA (as examples/sea/paper.toml; empty: the paper's)"
+        ),
+    },
     metrics=("rise_time_s", "overshoot_pct", "settling_time_s", "final_value", "stable", "peak_motor_force_N"),
     run=_run_step,
     prepare=_prepare_step,

@@ -78,7 +78,6 @@ class FrameAnnotations:
             if np.linalg.norm(end - start) < 1e-6:
                 continue
             g = scene.geoms[scene.ngeom]
-            mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(),
-                                ARROW_RGBA)
+            mujoco.mjv_initGeom(g, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(), ARROW_RGBA)
             mujoco.mjv_connector(g, mujoco.mjtGeom.mjGEOM_ARROW, 0.006, start, end)
             scene.ngeom += 1

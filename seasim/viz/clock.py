@@ -46,9 +46,10 @@ class FrameClock:
         h = model.opt.timestep
         if loop is not self.loop:
             if self.loop is not None:
-                return                                  # a later simulation: only the first is shown
-            check(self.fps * h <= 1.0 + 1e-9, "--fps", self.fps,
-                  f"at most one frame per physics step: fps <= {1 / h:g}")
+                return  # a later simulation: only the first is shown
+            check(
+                self.fps * h <= 1.0 + 1e-9, "--fps", self.fps, f"at most one frame per physics step: fps <= {1 / h:g}"
+            )
             for sink in self.sinks:
                 sink.start(model, data)
             self.loop, self.data, self.t0, self._k = loop, data, data.time, 0

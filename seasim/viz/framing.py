@@ -26,8 +26,14 @@ MARGIN = 0.08
 def subject_geoms(model: mujoco.MjModel) -> np.ndarray:
     """Ids of the geoms the picture must hold: those of every body but the world, in the visible groups
     (0-2), not fully transparent, and with a bounding radius (not planes)."""
-    keep = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0 and model.geom_group[g] <= 2
-            and model.geom_rgba[g, 3] > 0 and model.geom_rbound[g] > 0]
+    keep = [
+        g
+        for g in range(model.ngeom)
+        if model.geom_bodyid[g] != 0
+        and model.geom_group[g] <= 2
+        and model.geom_rgba[g, 3] > 0
+        and model.geom_rbound[g] > 0
+    ]
     return np.array(keep, int)
 
 
@@ -38,7 +44,12 @@ def _angles(model, data, cam: mujoco.MjvCamera) -> tuple[float, float, float, np
     if cam.type != mujoco.mjtCamera.mjCAMERA_FIXED:
         az, el = math.radians(cam.azimuth), math.radians(cam.elevation)
         f = np.array([math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)])
-        return float(cam.azimuth), float(cam.elevation), float(cam.distance), np.asarray(cam.lookat, float) - cam.distance * f
+        return (
+            float(cam.azimuth),
+            float(cam.elevation),
+            float(cam.distance),
+            np.asarray(cam.lookat, float) - cam.distance * f,
+        )
     i = cam.fixedcamid
     xmat = data.cam_xmat[i].reshape(3, 3)
     f, up = -xmat[:, 2], xmat[:, 1]
@@ -46,7 +57,7 @@ def _angles(model, data, cam: mujoco.MjvCamera) -> tuple[float, float, float, np
     el = max(-89.9, min(89.9, el))
     if math.hypot(f[0], f[1]) > 1e-3:
         az = math.degrees(math.atan2(f[1], f[0]))
-    else:                                                   # straight down: up = (cos az, sin az); up: the opposite
+    else:  # straight down: up = (cos az, sin az); up: the opposite
         s = 1.0 if f[2] < 0 else -1.0
         az = math.degrees(math.atan2(s * up[1], s * up[0]))
     return az, el, 0.0, data.cam_xpos[i].copy()
@@ -60,8 +71,9 @@ def _axes(az: float, el: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return f, np.cross(f, up), up
 
 
-def fit_camera(model, data, cam: mujoco.MjvCamera, aspect: float, geoms: np.ndarray,
-               out: mujoco.MjvCamera | None = None) -> mujoco.MjvCamera:
+def fit_camera(
+    model, data, cam: mujoco.MjvCamera, aspect: float, geoms: np.ndarray, out: mujoco.MjvCamera | None = None
+) -> mujoco.MjvCamera:
     """A free camera along ``cam``'s direction that holds every geom in ``geoms`` (see the module docstring).
 
     Parameters
@@ -88,13 +100,15 @@ def fit_camera(model, data, cam: mujoco.MjvCamera, aspect: float, geoms: np.ndar
     mid_u = 0.5 * ((a_u - radius).min() + (a_u + radius).max())
     mid_f = float(np.median(a_f))
     lookat = mid_r * right + mid_u * up + mid_f * f
-    if d_own == 0.0:                                        # a camera in the scene: its distance to the aim point
+    if d_own == 0.0:  # a camera in the scene: its distance to the aim point
         d_own = float(max((lookat - pos) @ f, 0.1))
     t_v = math.tan(math.radians(model.vis.global_.fovy) / 2) * (1.0 - MARGIN)
     t_h = t_v * aspect
-    depth = a_f - mid_f                                     # along the view, from the aim point
-    need = max(float(((np.abs(a_r - mid_r) + radius) / t_h - depth + radius).max()),
-               float(((np.abs(a_u - mid_u) + radius) / t_v - depth + radius).max()))
+    depth = a_f - mid_f  # along the view, from the aim point
+    need = max(
+        float(((np.abs(a_r - mid_r) + radius) / t_h - depth + radius).max()),
+        float(((np.abs(a_u - mid_u) + radius) / t_v - depth + radius).max()),
+    )
     cam_out = out if out is not None else mujoco.MjvCamera()
     cam_out.type = mujoco.mjtCamera.mjCAMERA_FREE
     cam_out.lookat[:] = lookat

@@ -21,8 +21,9 @@ from .panel import draw_panel, paint_sky, panel_height, signal_table
 
 __all__ = ["GL_HINT", "gl_context", "camera_names", "OffscreenRenderer", "overlay_text"]
 
-GL_HINT = ("MUJOCO_GL=egl (Debian/Ubuntu: apt install libegl1 libgl1-mesa-dri) "
-           "or MUJOCO_GL=osmesa (apt install libosmesa6)")
+GL_HINT = (
+    "MUJOCO_GL=egl (Debian/Ubuntu: apt install libegl1 libgl1-mesa-dri) or MUJOCO_GL=osmesa (apt install libosmesa6)"
+)
 """What to install when no OpenGL platform works."""
 
 
@@ -50,7 +51,7 @@ def gl_context(width: int, height: int):
         raise fail("OpenGL is disabled in this process")
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("ignore")      # GLFW reports a missing display as warnings
+            warnings.simplefilter("ignore")  # GLFW reports a missing display as warnings
             ctx = mujoco.GLContext(width, height)
             ctx.make_current()
     except Exception as exc:  # EGL without a device, GLFW without a display, ...
@@ -66,7 +67,7 @@ def camera_names(model: mujoco.MjModel) -> list[str]:
 def _camera(model: mujoco.MjModel, name: str | None) -> mujoco.MjvCamera:
     names = camera_names(model)
     cam = mujoco.MjvCamera()
-    if name is None:                 # a camera that follows the robot, else the first one
+    if name is None:  # a camera that follows the robot, else the first one
         moving = [i for i in range(model.ncam) if model.cam_mode[i] != mujoco.mjtCamLight.mjCAMLIGHT_FIXED]
         name = names[moving[0]] if moving else (names[0] if names else "free")
     if name == "free":
@@ -104,8 +105,9 @@ class OffscreenRenderer:
         Paint a sky gradient where nothing was drawn (off: MuJoCo's black background).
     """
 
-    def __init__(self, model, width: int, height: int, camera: str | None = None, gl=None,
-                 fit: bool = True, sky: bool = True):
+    def __init__(
+        self, model, width: int, height: int, camera: str | None = None, gl=None, fit: bool = True, sky: bool = True
+    ):
         self.model, self.width, self.height = model, width, height
         self.cam = _camera(model, camera)
         self.geoms = subject_geoms(model) if fit else np.zeros(0, int)
@@ -117,8 +119,11 @@ class OffscreenRenderer:
         vis = model.vis.global_
         saved = vis.offwidth, vis.offheight
         vis.offwidth, vis.offheight = max(saved[0], width), max(saved[1], height)
-        scale = mujoco.mjtFontScale.mjFONTSCALE_100 if height <= 480 else (
-            mujoco.mjtFontScale.mjFONTSCALE_150 if height <= 900 else mujoco.mjtFontScale.mjFONTSCALE_200)
+        scale = (
+            mujoco.mjtFontScale.mjFONTSCALE_100
+            if height <= 480
+            else (mujoco.mjtFontScale.mjFONTSCALE_150 if height <= 900 else mujoco.mjtFontScale.mjFONTSCALE_200)
+        )
         try:
             self.con = mujoco.MjrContext(model, scale.value)
         except Exception as exc:  # e.g. GLFW without a display: the context is not usable
@@ -134,8 +139,14 @@ class OffscreenRenderer:
         self._rgb = np.empty((height, width, 3), np.uint8)
         self._depth = np.empty((height, width), np.float32)
 
-    def render(self, data, out: np.ndarray | None = None, overlay: tuple[str, str] | None = None,
-               annotate=None, panel: tuple[str, list] | None = None) -> np.ndarray:
+    def render(
+        self,
+        data,
+        out: np.ndarray | None = None,
+        overlay: tuple[str, str] | None = None,
+        annotate=None,
+        panel: tuple[str, list] | None = None,
+    ) -> np.ndarray:
         """The frame of ``data`` as it is (call ``mj_forward`` first), top row first; ``annotate(scene)``
         may add geoms (force arrows) to the scene before it is drawn. ``panel`` (``(title, rows)`` of
         :func:`seasim.viz.panel.signal_table`) is printed in a strip below the 3D view; ``overlay``
@@ -145,7 +156,7 @@ class OffscreenRenderer:
         ph = min(panel_height(self.con, panel[1], w), h // 2) if panel is not None else 0
         view = mujoco.MjrRect(0, ph, w, h - ph)
         cam = fit_camera(self.model, data, self.cam, w / max(h - ph, 1), self.geoms, self._fitted)
-        if cam is self._fitted:          # the aim follows the subject; the distance only grows (no zoom jitter)
+        if cam is self._fitted:  # the aim follows the subject; the distance only grows (no zoom jitter)
             cam.distance = self._distance = max(self._distance, cam.distance)
         mujoco.mjv_updateScene(self.model, data, self.option, None, cam, mujoco.mjtCatBit.mjCAT_ALL, self.scene)
         if annotate is not None:
@@ -154,11 +165,12 @@ class OffscreenRenderer:
         if panel is not None:
             draw_panel(self.con, mujoco.MjrRect(0, 0, w, ph), panel[0], panel[1])
         if overlay is not None:
-            mujoco.mjr_overlay(mujoco.mjtFont.mjFONT_NORMAL, mujoco.mjtGridPos.mjGRID_TOPLEFT, view,
-                               overlay[0], overlay[1], self.con)
+            mujoco.mjr_overlay(
+                mujoco.mjtFont.mjFONT_NORMAL, mujoco.mjtGridPos.mjGRID_TOPLEFT, view, overlay[0], overlay[1], self.con
+            )
         mujoco.mjr_readPixels(self._rgb, self._depth if self.sky else None, self.rect, self.con)
         out = out if out is not None else np.empty_like(self._rgb)
-        np.copyto(out, self._rgb[::-1])                  # OpenGL's first row is the bottom one
+        np.copyto(out, self._rgb[::-1])  # OpenGL's first row is the bottom one
         if self.sky:
             paint_sky(out, self._depth[::-1], slice(0, h - ph))
         return out
@@ -179,6 +191,9 @@ def overlay_text(data, loop) -> tuple[str, str]:
     labels, values = ["t"], [title.removeprefix("t = ")]
     for row in rows[1:]:
         labels.append(row[0])
-        values.append("   ".join(f"{name.split(' [')[0]} {v} {name.split('[')[-1].rstrip(']')}"
-                                 for name, v in zip(header[1:], row[1:])))
+        values.append(
+            "   ".join(
+                f"{name.split(' [')[0]} {v} {name.split('[')[-1].rstrip(']')}" for name, v in zip(header[1:], row[1:])
+            )
+        )
     return "\n".join(labels), "\n".join(values)

@@ -60,7 +60,7 @@ def signal_table(data, loop) -> tuple[str, list[list[str]]]:
         cols.append(F_l)
         fmt.append("%.2f")
         for j, name in enumerate(loop.ref_names if ref_row is not None else ()):
-            values = ref_row[j * ch.n:(j + 1) * ch.n]
+            values = ref_row[j * ch.n : (j + 1) * ch.n]
             header.append(name if name.startswith("F") else f"{name} [mm]")
             cols.append(values if name.startswith("F") else 1e3 * values)
             fmt.append("%.2f" if name.startswith("F") else "%.3f")
@@ -78,7 +78,7 @@ def signal_table(data, loop) -> tuple[str, list[list[str]]]:
 
 def _num(fmt: str, x) -> str:
     text = fmt % x
-    return text[1:] if text.startswith("-") and not text.strip("-0.") else text     # no "-0"
+    return text[1:] if text.startswith("-") and not text.strip("-0.") else text  # no "-0"
 
 
 def _width(con, text: str) -> int:
@@ -99,13 +99,13 @@ def layout(con, rows: list[list[str]], width: int) -> tuple[int, int, list[int],
     ncol = len(rows[0])
     widths = [max(_width(con, r[j]) for r in rows) + _GAP for j in range(ncol)]
     n = len(rows) - 1
-    for blocks in ((2, 1) if n > 3 else (1,)):
+    for blocks in (2, 1) if n > 3 else (1,):
         for cols in range(ncol, 0, -1):
             if blocks * sum(widths[:cols]) + (blocks - 1) * _GAP <= width - 2 * PAD:
                 per = -(-n // blocks)
                 return blocks, cols, widths[:cols], (per + 2) * _line(con) + 2 * PAD
             if blocks == 2 and cols <= min(ncol, 5):
-                break                                        # keep the angles and forces: one block
+                break  # keep the angles and forces: one block
     return 1, 1, widths[:1], (n + 2) * _line(con) + 2 * PAD
 
 
@@ -122,13 +122,21 @@ def draw_panel(con, rect: mujoco.MjrRect, title: str, rows: list[list[str]]) -> 
     top = rect.bottom + rect.height - PAD
     font = mujoco.mjtFont.mjFONT_NORMAL
     bg = (0.08, 0.09, 0.11, 1.0)
-    mujoco.mjr_label(mujoco.MjrRect(rect.left + PAD, top - line, _width(con, title) + _GAP, line), font,
-                     title, *bg, 0.95, 0.95, 0.95, con)
+    mujoco.mjr_label(
+        mujoco.MjrRect(rect.left + PAD, top - line, _width(con, title) + _GAP, line),
+        font,
+        title,
+        *bg,
+        0.95,
+        0.95,
+        0.95,
+        con,
+    )
     n = len(rows) - 1
     per = -(-n // blocks)
     x0 = rect.left + PAD
     for b in range(blocks):
-        block = [rows[0]] + rows[1 + b * per: 1 + (b + 1) * per]
+        block = [rows[0]] + rows[1 + b * per : 1 + (b + 1) * per]
         for i, row in enumerate(block):
             y = top - (i + 2) * line
             x = x0
@@ -149,6 +157,6 @@ def paint_sky(rgb: np.ndarray, depth: np.ndarray, rows: slice) -> None:
         return
     n = view.shape[0]
     s = np.linspace(0.0, 1.0, n)[:, None]
-    colours = (255 * ((1 - s) * SKY_TOP + s * SKY_HORIZON)).astype(np.uint8)     # (n, 3)
+    colours = (255 * ((1 - s) * SKY_TOP + s * SKY_HORIZON)).astype(np.uint8)  # (n, 3)
     r, _ = np.nonzero(far)
     view[far] = colours[r]

@@ -44,9 +44,15 @@ class ProgressBar:
             self.loop, self._t0 = loop, float(data.time)
             self.runs += 1
             total = loop.n_log / loop.rate_hz
-            self.bar = tqdm(total=round(total, 3), unit="sim s", desc=f"{self.label} run {self.runs}",
-                            file=self.stream, delay=SHOW_AFTER_S, leave=False,
-                            bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]")
+            self.bar = tqdm(
+                total=round(total, 3),
+                unit="sim s",
+                desc=f"{self.label} run {self.runs}",
+                file=self.stream,
+                delay=SHOW_AFTER_S,
+                leave=False,
+                bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.2f}/{total:.2f} s [{elapsed}<{remaining}]",
+            )
         self.bar.n = round(float(data.time) - self._t0, 3)
         self.bar.refresh() if self.bar.n >= self.bar.total else self.bar.update(0)
 

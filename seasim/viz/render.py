@@ -25,15 +25,27 @@ from pathlib import Path
 
 from ..atomic import check_target
 from ..errors import SeasimError, check
-from .clock import POLLS_PER_FRAME, FrameClock
-from .offscreen import GL_HINT, OffscreenRenderer, camera_names, gl_context, overlay_text
 from .annotate import FrameAnnotations
+from .clock import FrameClock
+from .offscreen import GL_HINT, OffscreenRenderer, camera_names, gl_context, overlay_text
 from .options import DEFAULT_FPS, DEFAULT_SIZE, VideoOptions, parse_size
 from .video import VideoSink
 
-__all__ = ["DEFAULT_FPS", "DEFAULT_SIZE", "GL_HINT", "VideoOptions", "parse_size", "gl_context",
-           "camera_names", "OffscreenRenderer", "overlay_text", "FrameClock", "VideoSink", "Visualisation",
-           "check_output_path"]
+__all__ = [
+    "DEFAULT_FPS",
+    "DEFAULT_SIZE",
+    "GL_HINT",
+    "VideoOptions",
+    "parse_size",
+    "gl_context",
+    "camera_names",
+    "OffscreenRenderer",
+    "overlay_text",
+    "FrameClock",
+    "VideoSink",
+    "Visualisation",
+    "check_output_path",
+]
 
 
 def check_output_path(option: str, path: os.PathLike, suffix: str) -> Path:
@@ -41,7 +53,7 @@ def check_output_path(option: str, path: os.PathLike, suffix: str) -> Path:
     path = Path(path)
     allowed = f"a writable file path ending in {suffix}"
     check(path.suffix.lower() == suffix, option, str(path), allowed)
-    check_target(path, option)          # no directory, symlink, device, FIFO: never replaced
+    check_target(path, option)  # no directory, symlink, device, FIFO: never replaced
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -82,8 +94,9 @@ class Visualisation:
                 size = parse_size(options.size)
                 path = check_output_path("--video", options.video, ".mp4")
                 expected = math.ceil(duration_s * fps - 1e-9) if duration_s is not None else None
-                self.video = VideoSink(path, fps, size, options.camera, bool(options.overlay), gl_context(*size),
-                                       expected)
+                self.video = VideoSink(
+                    path, fps, size, options.camera, bool(options.overlay), gl_context(*size), expected
+                )
                 self.video.annotations = FrameAnnotations(options.magnify, options.force_arrows, options.arrow_scale)
                 sinks.append(self.video)
             if options.rerun or options.rerun_save:
@@ -91,8 +104,9 @@ class Visualisation:
 
                 save = options.rerun_save
                 path = check_output_path("--rerun-save", save, ".rrd") if save else None
-                self.rerun = RerunSink(f"seasim_{name}", save_path=path, live=bool(options.rerun),
-                                       rate_hz=float(options.rerun_rate))
+                self.rerun = RerunSink(
+                    f"seasim_{name}", save_path=path, live=bool(options.rerun), rate_hz=float(options.rerun_rate)
+                )
                 sinks.append(self.rerun)
         except BaseException:
             for sink in sinks:
@@ -126,9 +140,11 @@ class Visualisation:
         try:
             if self.video is not None:
                 if clock.frames == 0:
-                    raise SeasimError("--video", str(self.video.path),
-                                      f"a scenario that passes its observers to simulate() "
-                                      f"({self.name} shows no run)")
+                    raise SeasimError(
+                        "--video",
+                        str(self.video.path),
+                        f"a scenario that passes its observers to simulate() ({self.name} shows no run)",
+                    )
                 t_end = clock.t_end - clock.t0
                 written.append(self.video.finish(t_end, clock.loop.h))
                 self.video = None

@@ -59,8 +59,12 @@ def verify_recording(path: os.PathLike) -> None:
     with open(path, "rb") as f:
         head = f.read(4)
     if head != b"RRF2":
-        raise SeasimError("--rerun-save", str(path), "a path on a disk with room for the recording "
-                          f"(the file written is not a complete rerun recording: {path.stat().st_size} bytes)")
+        raise SeasimError(
+            "--rerun-save",
+            str(path),
+            "a path on a disk with room for the recording "
+            f"(the file written is not a complete rerun recording: {path.stat().st_size} bytes)",
+        )
     exe = rerun_executable()
     if exe is None:
         return
@@ -119,9 +123,10 @@ def _shape(model, g: int):
         return rr.Ellipsoids3D(half_sizes=[size], colors=[color], fill_mode="solid")
     if t == _GEOM.mjGEOM_CYLINDER:
         return rr.Cylinders3D(lengths=[2 * size[1]], radii=[size[0]], colors=[color], fill_mode="solid")
-    if t == _GEOM.mjGEOM_CAPSULE:   # rerun's capsule runs from the origin along +z
-        return rr.Capsules3D(lengths=[2 * size[1]], radii=[size[0]], translations=[[0, 0, -size[1]]],
-                             colors=[color], fill_mode="solid")
+    if t == _GEOM.mjGEOM_CAPSULE:  # rerun's capsule runs from the origin along +z
+        return rr.Capsules3D(
+            lengths=[2 * size[1]], radii=[size[0]], translations=[[0, 0, -size[1]]], colors=[color], fill_mode="solid"
+        )
     if t == _GEOM.mjGEOM_PLANE:
         half = [size[0] or FLOOR_HALF_M, size[1] or FLOOR_HALF_M, 0.001]
         return rr.Boxes3D(half_sizes=[half], centers=[[0, 0, -0.001]], colors=[color], fill_mode="solid")
@@ -129,8 +134,11 @@ def _shape(model, g: int):
         m = model.geom_dataid[g]
         v0, nv = model.mesh_vertadr[m], model.mesh_vertnum[m]
         f0, nf = model.mesh_faceadr[m], model.mesh_facenum[m]
-        return rr.Mesh3D(vertex_positions=model.mesh_vert[v0:v0 + nv],
-                         triangle_indices=model.mesh_face[f0:f0 + nf], albedo_factor=color)
+        return rr.Mesh3D(
+            vertex_positions=model.mesh_vert[v0 : v0 + nv],
+            triangle_indices=model.mesh_face[f0 : f0 + nf],
+            albedo_factor=color,
+        )
     return None
 
 
@@ -150,16 +158,22 @@ class RerunSink:
     def __init__(self, app_id: str, save_path=None, live: bool = False, rate_hz: float | None = None):
         import rerun as rr
 
-        self.rate_hz = rate_hz                 # signal samples per second sent (None: every trace sample)
+        self.rate_hz = rate_hz  # signal samples per second sent (None: every trace sample)
 
         self.live, self.save_path = live, Path(save_path) if save_path is not None else None
         self._stack = ExitStack()
         self.rec = rr.RecordingStream(app_id, send_properties=True)
         sinks = []
         if live:
-            if sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
-                raise SeasimError("--rerun", True, "a desktop session (DISPLAY or WAYLAND_DISPLAY set); "
-                                  "without one record with --rerun-save PATH.rrd and open it with `rerun PATH.rrd`")
+            if sys.platform.startswith("linux") and not (
+                os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+            ):
+                raise SeasimError(
+                    "--rerun",
+                    True,
+                    "a desktop session (DISPLAY or WAYLAND_DISPLAY set); "
+                    "without one record with --rerun-save PATH.rrd and open it with `rerun PATH.rrd`",
+                )
             exe = rerun_executable()
             if exe is None:
                 raise SeasimError("--rerun", True, "a rerun viewer on PATH (pip install rerun-sdk)")
@@ -167,10 +181,11 @@ class RerunSink:
             sinks.append(rr.GrpcSink())
         self._memory = None
         if self.save_path is not None and not live:
-            self._memory = self.rec.memory_recording()      # written by us, checked, then renamed
+            self._memory = self.rec.memory_recording()  # written by us, checked, then renamed
         elif self.save_path is not None:
-            tmp = self._stack.enter_context(atomic_path(self.save_path, suffix=".rrd", verify=verify_recording,
-                                                        field="--rerun-save"))
+            tmp = self._stack.enter_context(
+                atomic_path(self.save_path, suffix=".rrd", verify=verify_recording, field="--rerun-save")
+            )
             sinks.append(rr.FileSink(str(tmp)))
         if sinks:
             self.rec.set_sinks(*sinks)
@@ -189,8 +204,9 @@ class RerunSink:
         self.model = model
         rec = self.rec
         rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
-        body_path = ["world"] + [f"world/{_name(model, mujoco.mjtObj.mjOBJ_BODY, b, 'body')}"
-                                 for b in range(1, model.nbody)]
+        body_path = ["world"] + [
+            f"world/{_name(model, mujoco.mjtObj.mjOBJ_BODY, b, 'body')}" for b in range(1, model.nbody)
+        ]
         for g in range(model.ngeom):
             if model.geom_group[g] > 2 or model.geom_rgba[g, 3] == 0:
                 continue
@@ -198,24 +214,34 @@ class RerunSink:
             if shape is None:
                 continue
             path = f"{body_path[model.geom_bodyid[g]]}/{_name(model, mujoco.mjtObj.mjOBJ_GEOM, g, 'geom')}"
-            rec.log(path, rr.Transform3D(translation=model.geom_pos[g], quaternion=_xyzw(model.geom_quat[g])),
-                    shape, static=True)
+            rec.log(
+                path,
+                rr.Transform3D(translation=model.geom_pos[g], quaternion=_xyzw(model.geom_quat[g])),
+                shape,
+                static=True,
+            )
         moving = [b for b in range(1, model.nbody) if model.body_weldid[b] != 0 or model.body_mocapid[b] >= 0]
         for b in range(1, model.nbody):
             if b not in moving:
-                rec.log(body_path[b], rr.Transform3D(translation=data.xpos[b], quaternion=_xyzw(data.xquat[b])),
-                        static=True)
+                rec.log(
+                    body_path[b], rr.Transform3D(translation=data.xpos[b], quaternion=_xyzw(data.xquat[b])), static=True
+                )
         self._bodies = np.array(moving, int)
         self._body_paths = [body_path[b] for b in moving]
         wraps = [(t, model.tendon_adr[t], model.tendon_num[t]) for t in range(model.ntendon)]
-        self._tendons = [t for t, adr, num in wraps
-                         if not np.any(model.wrap_type[adr:adr + num] == mujoco.mjtWrap.mjWRAP_JOINT)]
-        self._tendon_paths = [f"world/tendons/{_name(model, mujoco.mjtObj.mjOBJ_TENDON, t, 'tendon')}"
-                              for t in self._tendons]
+        self._tendons = [
+            t for t, adr, num in wraps if not np.any(model.wrap_type[adr : adr + num] == mujoco.mjtWrap.mjWRAP_JOINT)
+        ]
+        self._tendon_paths = [
+            f"world/tendons/{_name(model, mujoco.mjtObj.mjOBJ_TENDON, t, 'tendon')}" for t in self._tendons
+        ]
         self._tendon_pts = [max(2, int(data.ten_wrapnum[t])) for t in self._tendons]
         for t, path in zip(self._tendons, self._tendon_paths):
-            rec.log(path, rr.LineStrips3D.from_fields(radii=[model.tendon_width[t]],
-                                                      colors=[_rgba(model.tendon_rgba[t])]), static=True)
+            rec.log(
+                path,
+                rr.LineStrips3D.from_fields(radii=[model.tendon_width[t]], colors=[_rgba(model.tendon_rgba[t])]),
+                static=True,
+            )
         self._alloc(256)
 
     def _alloc(self, cap: int) -> None:
@@ -241,7 +267,7 @@ class RerunSink:
         points = data.wrap_xpos.reshape(-1, 3)
         for strip, t, n in zip(self._strips, self._tendons, self._tendon_pts):
             adr, num = data.ten_wrapadr[t], min(int(data.ten_wrapnum[t]), n)
-            strip[k, :num] = points[adr:adr + num]
+            strip[k, :num] = points[adr : adr + num]
             strip[k, num:] = strip[k, num - 1] if num else 0.0
         self.frames += 1
         if self._batch and self.frames - self._sent >= self._batch:
@@ -255,8 +281,11 @@ class RerunSink:
             return
         index = [rr.TimeColumn(TIMELINE, duration=self._t[a:b])]
         for j, path in enumerate(self._body_paths):
-            self.rec.send_columns(path, indexes=index, columns=rr.Transform3D.columns(
-                translation=self._pos[a:b, j], quaternion=self._quat[a:b, j]))
+            self.rec.send_columns(
+                path,
+                indexes=index,
+                columns=rr.Transform3D.columns(translation=self._pos[a:b, j], quaternion=self._quat[a:b, j]),
+            )
         for strip, path in zip(self._strips, self._tendon_paths):
             self.rec.send_columns(path, indexes=index, columns=rr.LineStrips3D.columns(strips=strip[a:b]))
         self._sent = b
@@ -269,7 +298,7 @@ class RerunSink:
         self.rec.send_blueprint(_blueprint(panels, has_scene=self.model is not None, extra=self.extra_panels))
         try:
             self.rec.flush(timeout_sec=30.0)
-        except RuntimeError as exc:      # the live viewer went away: the file is still complete
+        except RuntimeError as exc:  # the live viewer went away: the file is still complete
             print(f"seasim: warning: rerun viewer: {exc}", file=sys.stderr)
         if self._memory is not None:
             data = self._memory.drain_as_bytes()
@@ -312,10 +341,10 @@ class RerunSink:
                 base = f"sea/{base}" if sea in seas else base
                 path = f"{base}/{rr.escape_entity_path_part(trace_name)}" if several else base
                 label = f"{signal} [{unit.replace('_per_', '/')}]" if unit else signal
-                self.rec.log(path, rr.SeriesLines(names=label + (f" {trace_name}" if several else "")),
-                             static=True)
-                self.rec.send_columns(path, indexes=index,
-                                      columns=rr.Scalars.columns(scalars=np.asarray(values, float)[keep]))
+                self.rec.log(path, rr.SeriesLines(names=label + (f" {trace_name}" if several else "")), static=True)
+                self.rec.send_columns(
+                    path, indexes=index, columns=rr.Scalars.columns(scalars=np.asarray(values, float)[keep])
+                )
                 panel = "forces" if unit == "N" else "positions" if unit == "m" else (unit or "other")
                 if sea in seas and f"/{base}/**" not in panels.setdefault(panel, []):
                     panels[panel].append(f"/{base}/**")
@@ -337,8 +366,11 @@ def _blueprint(panels: dict[str, list[str]], has_scene: bool = True, extra: dict
 
     titles = {"forces": "Forces [N]", "positions": "Positions [m]", "other": "Controller state (no unit)"}
     # one panel per unit: a panel never mixes units
-    series = [rrb.TimeSeriesView(name=titles.get(k, f"[{k.replace('_per_', '/')}]"), origin="/sea", contents=v)
-              for k, v in panels.items() if v]
+    series = [
+        rrb.TimeSeriesView(name=titles.get(k, f"[{k.replace('_per_', '/')}]"), origin="/sea", contents=v)
+        for k, v in panels.items()
+        if v
+    ]
     series += [rrb.TimeSeriesView(name=k, origin="/", contents=v) for k, v in (extra or {}).items() if v]
     right = rrb.Vertical(*series) if series else None
     if has_scene and right is not None:

@@ -32,8 +32,12 @@ def count_frames(path, name=None) -> int:
     try:
         frames, _ = imageio_ffmpeg.count_frames_and_secs(str(path))
     except (RuntimeError, OSError, ValueError):
-        raise SeasimError("--video", str(name or path), "a path on a disk with room for the video (the encoded "
-                          "file cannot be read back: disk full or ffmpeg failed)") from None
+        raise SeasimError(
+            "--video",
+            str(name or path),
+            "a path on a disk with room for the video (the encoded "
+            "file cannot be read back: disk full or ffmpeg failed)",
+        ) from None
     return int(frames)
 
 
@@ -59,8 +63,16 @@ class VideoSink:
         For the progress bar.
     """
 
-    def __init__(self, path, fps: float, size: tuple[int, int], camera=None, overlay: bool = False,
-                 gl=None, expected_frames: int | None = None):
+    def __init__(
+        self,
+        path,
+        fps: float,
+        size: tuple[int, int],
+        camera=None,
+        overlay: bool = False,
+        gl=None,
+        expected_frames: int | None = None,
+    ):
         self.path, self.fps, self.size, self.camera, self.overlay = Path(path), fps, size, camera, overlay
         self.gl = gl
         self.expected = expected_frames
@@ -69,9 +81,9 @@ class VideoSink:
         self.render_s = 0.0
         self._stack = ExitStack()
         self._buf = [np.empty((size[1], size[0], 3), np.uint8) for _ in range(2)]
-        self._pending = None            # index of the buffer waiting to be written, its time
+        self._pending = None  # index of the buffer waiting to be written, its time
         self._writer = self._bar = None
-        self.annotations = None          # a seasim.viz.annotate.FrameAnnotations (magnified deflection, arrows)
+        self.annotations = None  # a seasim.viz.annotate.FrameAnnotations (magnified deflection, arrows)
 
     def start(self, model, data) -> None:
         import imageio_ffmpeg
@@ -79,15 +91,24 @@ class VideoSink:
 
         w, h = self.size
         self.renderer = OffscreenRenderer(model, w, h, self.camera, self.gl)
-        self.gl = None                                   # owned by the renderer now
+        self.gl = None  # owned by the renderer now
         tmp = self._stack.enter_context(atomic_path(self.path, suffix=".mp4", verify=self._verify, field="--video"))
         # ffmpeg's own messages would add lines to ours: a failure shows up in the checks below
         self._writer = imageio_ffmpeg.write_frames(
-            str(tmp), (w, h), fps=self.fps, codec="libx264", pix_fmt_out="yuv420p", quality=7,
-            macro_block_size=2, ffmpeg_log_level="quiet", output_params=["-movflags", "+faststart"])
+            str(tmp),
+            (w, h),
+            fps=self.fps,
+            codec="libx264",
+            pix_fmt_out="yuv420p",
+            quality=7,
+            macro_block_size=2,
+            ffmpeg_log_level="quiet",
+            output_params=["-movflags", "+faststart"],
+        )
         self._writer.send(None)
-        self._bar = tqdm(total=self.expected, unit="frame", desc=f"video {self.path.name}", disable=None,
-                         file=sys.stderr)
+        self._bar = tqdm(
+            total=self.expected, unit="frame", desc=f"video {self.path.name}", disable=None, file=sys.stderr
+        )
 
     def frame(self, model, data, loop) -> None:
         t = time.perf_counter()
@@ -96,8 +117,12 @@ class VideoSink:
         ann = self.annotations
         if ann is not None and ann.active:
             drawn = ann.pose(model, data)
-            self.renderer.render(drawn, out=self._buf[i], panel=panel,
-                                 annotate=lambda scene: ann.add_arrows(model, data, drawn, loop, scene))
+            self.renderer.render(
+                drawn,
+                out=self._buf[i],
+                panel=panel,
+                annotate=lambda scene: ann.add_arrows(model, data, drawn, loop, scene),
+            )
         else:
             self.renderer.render(data, out=self._buf[i], panel=panel)
         self.render_s += time.perf_counter() - t
@@ -108,9 +133,13 @@ class VideoSink:
     def _write(self, i: int) -> None:
         try:
             self._writer.send(self._buf[i])
-        except (OSError, StopIteration, ValueError) as exc:   # ffmpeg died: full disk, file too large
-            raise SeasimError("--video", str(self.path), "a path on a disk with room for the video (ffmpeg "
-                              f"stopped after {self.written} frames: {str(exc).splitlines()[0][:120]})") from None
+        except (OSError, StopIteration, ValueError) as exc:  # ffmpeg died: full disk, file too large
+            raise SeasimError(
+                "--video",
+                str(self.path),
+                "a path on a disk with room for the video (ffmpeg "
+                f"stopped after {self.written} frames: {str(exc).splitlines()[0][:120]})",
+            ) from None
         self.written += 1
         self._bar.update(1)
 
@@ -119,25 +148,28 @@ class VideoSink:
         if self._pending is not None and self._pending[1] < t_end_rel - 0.5 * timestep:
             self._write(self._pending[0])
         self._pending = None
-        self._writer.close()                             # waits for ffmpeg to finish the file
+        self._writer.close()  # waits for ffmpeg to finish the file
         self._writer = None
         self._close_view()
-        self._stack.close()                              # rename the finished file into place
+        self._stack.close()  # rename the finished file into place
         return self.path
 
     def _verify(self, tmp: Path) -> None:
         """The encoded file must read back with every frame written (else our error, no file)."""
         found = 0 if tmp.stat().st_size == 0 else count_frames(tmp, self.path)
         if found != self.written:
-            raise SeasimError("--video", str(self.path), f"a path on a disk with room for the video "
-                              f"({self.written} frames written, {found} read back)")
+            raise SeasimError(
+                "--video",
+                str(self.path),
+                f"a path on a disk with room for the video ({self.written} frames written, {found} read back)",
+            )
 
     def abort(self) -> None:
         """Stop without a file: close ffmpeg and delete the temporary one."""
         if self._writer is not None:
             log = logging.getLogger("imageio_ffmpeg")
             level = log.level
-            log.setLevel(logging.ERROR)                  # "no frames written": we delete it anyway
+            log.setLevel(logging.ERROR)  # "no frames written": we delete it anyway
             try:
                 self._writer.close()
             except Exception:  # noqa: BLE001 - ffmpeg may already be gone

@@ -72,8 +72,12 @@ class LiveViewer:
     """
 
     def __init__(self, speed: float = 1.0, overlay: bool = True, launch=None):
-        check(isinstance(speed, (int, float)) and not isinstance(speed, bool) and 0 < speed <= 100,
-              "--speed", speed, "simulated seconds per wall second in (0, 100]")
+        check(
+            isinstance(speed, (int, float)) and not isinstance(speed, bool) and 0 < speed <= 100,
+            "--speed",
+            speed,
+            "simulated seconds per wall second in (0, 100]",
+        )
         check(launch is not None or _has_display(), "--viewer", "no display", DISPLAY_HINT)
         self.speed = float(speed)
         self.overlay = overlay
@@ -98,15 +102,16 @@ class LiveViewer:
         import mujoco.viewer
 
         try:
-            return mujoco.viewer.launch_passive(model, data, key_callback=self._keys, show_left_ui=False,
-                                                show_right_ui=False)
+            return mujoco.viewer.launch_passive(
+                model, data, key_callback=self._keys, show_left_ui=False, show_right_ui=False
+            )
         except Exception as exc:  # GLFW without a usable display
             raise SeasimError("--viewer", f"{type(exc).__name__}: {exc}", DISPLAY_HINT) from None
 
     def __call__(self, model, data, loop) -> None:
         if loop is not self.loop:
             if self.loop is not None:
-                return                              # a later simulation: only the first is shown
+                return  # a later simulation: only the first is shown
             self.loop = loop
             self.handle = self._open(model, data)
             self._wall0, self._t0 = time.perf_counter(), float(data.time)
@@ -117,15 +122,15 @@ class LiveViewer:
             self.close()
             return
         now = time.perf_counter()
-        ahead = self._t0 + (now - self._wall0) * self.speed        # where real-time pacing wants the run
+        ahead = self._t0 + (now - self._wall0) * self.speed  # where real-time pacing wants the run
         if data.time < ahead and now - self._last_show < MAX_GAP_S and not self.paused:
-            return                          # behind (the display is slower than the run): catch up first
+            return  # behind (the display is slower than the run): catch up first
         self._show(model, data, loop)
         self._last_show = time.perf_counter()
         while self.paused and self._steps == 0 and self.handle.is_running():
             time.sleep(1.0 / DISPLAY_HZ)
             self.handle.sync()
-            self._wall0, self._t0 = time.perf_counter(), float(data.time)   # resume from here
+            self._wall0, self._t0 = time.perf_counter(), float(data.time)  # resume from here
         if self._steps:
             self._steps -= 1
             self._wall0, self._t0 = time.perf_counter(), float(data.time)
@@ -138,11 +143,16 @@ class LiveViewer:
         if self.overlay:
             from .render import overlay_text
 
-            mujoco.mj_forward(model, data)       # sensors of the current state (never advances the controller)
+            mujoco.mj_forward(model, data)  # sensors of the current state (never advances the controller)
             left, right = overlay_text(data, loop)
-            self.handle.set_texts((mujoco.mjtFontScale.mjFONTSCALE_150, mujoco.mjtGridPos.mjGRID_TOPLEFT,
-                                   left + "\nspeed" + ("\n" if self.paused else ""),
-                                   right + f"\n{self.speed:g} x real time" + ("\npaused" if self.paused else "")))
+            self.handle.set_texts(
+                (
+                    mujoco.mjtFontScale.mjFONTSCALE_150,
+                    mujoco.mjtGridPos.mjGRID_TOPLEFT,
+                    left + "\nspeed" + ("\n" if self.paused else ""),
+                    right + f"\n{self.speed:g} x real time" + ("\npaused" if self.paused else ""),
+                )
+            )
         self.handle.sync()
         self.updates += 1
 

@@ -66,9 +66,18 @@ def _refine(fn, omega, values, hi_limit):
 
 
 @single_threaded
-def robust_analysis(kind: str, runtime, weights=None, spec=None, params=PAPER_SEA, pct: float = DEFAULT_PCT,
-                    delay_samples: int = 1, n_omega: int = 40, with_complex: bool = True,
-                    n_random: int = 24) -> dict:
+def robust_analysis(
+    kind: str,
+    runtime,
+    weights=None,
+    spec=None,
+    params=PAPER_SEA,
+    pct: float = DEFAULT_PCT,
+    delay_samples: int = 1,
+    n_omega: int = 40,
+    with_complex: bool = True,
+    n_random: int = 24,
+) -> dict:
     """mu analysis of the runtime controller ``runtime`` (see the module doc) as a JSON-ready dict.
 
     ``weights`` (:class:`~seasim.design.weights.Weights`) enables robust performance; ``spec`` is
@@ -92,19 +101,32 @@ def robust_analysis(kind: str, runtime, weights=None, spec=None, params=PAPER_SE
 
     w_peak, mu_peak = _refine(rs_at, omega, mu_rs, nyq)
     alpha = lb["alpha"]
-    out = {"kind": kind, "uncertainty_pct": pct, "delay_samples": delay_samples, "rate_hz": 1.0 / dt,
-           "parameters": [{"name": p.name, "nominal": p.nominal, "unit": p.unit, "range_pct": 100 * p.rel}
-                          for p in up.params],
-           "nominal_stable": lb["nominal_stable"],
-           "mu_rs_upper": mu_peak, "mu_rs_upper_frequency_rad_s": w_peak,
-           "km_lower": (1.0 / mu_peak) if mu_peak > 0 else math.inf,
-           "mu_rs_lower": (1.0 / alpha) if alpha > 0 and math.isfinite(alpha) else (0.0 if alpha else math.inf),
-           "km_upper": alpha,
-           "worst_params": None if lb["delta"] is None else {
-               "delta": lb["delta"], "frequency_rad_s": lb["frequency_rad_s"], "pole_radius": lb["radius"],
-               "values": up.describe(lb["delta"])},
-           "lower_bound_rays": lb["rays"],
-           "omega_rad_s": omega.tolist(), "mu_rs_upper_curve": mu_rs.tolist()}
+    out = {
+        "kind": kind,
+        "uncertainty_pct": pct,
+        "delay_samples": delay_samples,
+        "rate_hz": 1.0 / dt,
+        "parameters": [
+            {"name": p.name, "nominal": p.nominal, "unit": p.unit, "range_pct": 100 * p.rel} for p in up.params
+        ],
+        "nominal_stable": lb["nominal_stable"],
+        "mu_rs_upper": mu_peak,
+        "mu_rs_upper_frequency_rad_s": w_peak,
+        "km_lower": (1.0 / mu_peak) if mu_peak > 0 else math.inf,
+        "mu_rs_lower": (1.0 / alpha) if alpha > 0 and math.isfinite(alpha) else (0.0 if alpha else math.inf),
+        "km_upper": alpha,
+        "worst_params": None
+        if lb["delta"] is None
+        else {
+            "delta": lb["delta"],
+            "frequency_rad_s": lb["frequency_rad_s"],
+            "pole_radius": lb["radius"],
+            "values": up.describe(lb["delta"]),
+        },
+        "lower_bound_rays": lb["rays"],
+        "omega_rad_s": omega.tolist(),
+        "mu_rs_upper_curve": mu_rs.tolist(),
+    }
     if with_complex:
         cu = complex_upper(n_rs, blocks)
         out["mu_rs_upper_complex"] = float(np.nanmax(cu))
@@ -118,7 +140,7 @@ def robust_analysis(kind: str, runtime, weights=None, spec=None, params=PAPER_SE
         out["mu_rp_upper_frequency_rad_s"] = float(omega[int(np.argmax(mu_rp))])
         out["mu_rp_upper_curve"] = mu_rp.tolist()
         # nominal performance: the H-infinity norm of the performance channel alone
-        nperf = n_rp[up.n_delta:, up.n_delta:, :]
+        nperf = n_rp[up.n_delta :, up.n_delta :, :]
         out["nominal_performance"] = float(max(np.linalg.norm(nperf[:, :, i], 2) for i in range(omega.size)))
         out["robust_performance"] = bool(out["mu_rp_upper"] < 1.0)
     out["robust_stability_guaranteed"] = bool(lb["nominal_stable"] and out["km_lower"] >= 1.0)

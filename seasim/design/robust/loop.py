@@ -24,8 +24,7 @@ import scipy.linalg
 
 from .uncertainty import UncertainPlant
 
-__all__ = ["controller_parts", "effective_controller", "rs_matrix", "rp_matrix", "sampled_stability",
-           "frequency_grid"]
+__all__ = ["controller_parts", "effective_controller", "rs_matrix", "rp_matrix", "sampled_stability", "frequency_grid"]
 
 
 def controller_parts(runtime: control.StateSpace, kind: str) -> dict:
@@ -35,8 +34,16 @@ def controller_parts(runtime: control.StateSpace, kind: str) -> dict:
     """
     k = control.ss(runtime)
     nr = 1
-    return {"A": k.A, "Br": k.B[:, :nr], "By": k.B[:, nr:], "C": k.C, "Dr": k.D[:, :nr], "Dy": k.D[:, nr:],
-            "dt": float(k.dt), "kind": kind}
+    return {
+        "A": k.A,
+        "Br": k.B[:, :nr],
+        "By": k.B[:, nr:],
+        "C": k.C,
+        "Dr": k.D[:, :nr],
+        "Dy": k.D[:, nr:],
+        "dt": float(k.dt),
+        "kind": kind,
+    }
 
 
 def _kfreq(parts: dict, omega: np.ndarray) -> tuple:
@@ -54,8 +61,8 @@ def _kfreq(parts: dict, omega: np.ndarray) -> tuple:
         else:
             h = np.zeros((1, parts["Br"].shape[1] + parts["By"].shape[1]))
         h = h + np.hstack([parts["Dr"], parts["Dy"]])
-        kr[i] = fix * h[:, :parts["Br"].shape[1]]
-        ky[i] = fix * h[:, parts["Br"].shape[1]:]
+        kr[i] = fix * h[:, : parts["Br"].shape[1]]
+        ky[i] = fix * h[:, parts["Br"].shape[1] :]
     return kr, ky
 
 
@@ -96,8 +103,9 @@ def rs_matrix(up: UncertainPlant, parts: dict, omega, delay_samples: int = 1) ->
     return out
 
 
-def rp_matrix(up: UncertainPlant, parts: dict, omega, we, wu, w_d: float = 1.0, delay_samples: int = 1,
-              spec=None) -> np.ndarray:
+def rp_matrix(
+    up: UncertainPlant, parts: dict, omega, we, wu, w_d: float = 1.0, delay_samples: int = 1, spec=None
+) -> np.ndarray:
     """Closed loop from [w_Delta, w_1, r] to [z_Delta, W_e e, W_u u] (robust performance).
 
     w_1 is the input disturbance (scaled by ``w_d``), r the reference (force: F_ref in N; impedance:
@@ -118,7 +126,7 @@ def rp_matrix(up: UncertainPlant, parts: dict, omega, we, wu, w_d: float = 1.0, 
         u = np.hstack([ky[i] @ m21, [[w_d]], kr[i] * rscale]) / loop
         u[0, n] = w_d / loop
         uc = u.copy()
-        uc[0, n] -= w_d          # the controller's output (W_u weighs it, not the disturbed plant input)
+        uc[0, n] -= w_d  # the controller's output (W_u weighs it, not the disturbed plant input)
         zd = np.hstack([m11, np.zeros((n, 2))]) + m12 @ u
         y = np.hstack([m21, np.zeros((ny, 2))]) + m22 @ u
         r = np.zeros((1, n + 2))
@@ -163,11 +171,11 @@ def sampled_stability(up: UncertainPlant, parts: dict, delta, delay_samples: int
     elif delay_samples == 1:
         acl = np.zeros((nx + nk + 1, nx + nk + 1))
         acl[:nx, :nx] = ad
-        acl[:nx, nx + nk:] = bd
-        acl[nx:nx + nk, :nx] = by @ c
-        acl[nx:nx + nk, nx:nx + nk] = ak
-        acl[nx + nk:, :nx] = dy @ c
-        acl[nx + nk:, nx:nx + nk] = ck
+        acl[:nx, nx + nk :] = bd
+        acl[nx : nx + nk, :nx] = by @ c
+        acl[nx : nx + nk, nx : nx + nk] = ak
+        acl[nx + nk :, :nx] = dy @ c
+        acl[nx + nk :, nx : nx + nk] = ck
     else:
         raise ValueError("delay_samples must be 0 or 1")
     ev = np.linalg.eigvals(acl)

@@ -39,8 +39,9 @@ def _unstable(up, parts, delta, delay):
     return rad >= 1.0 - _MARGIN
 
 
-def first_instability(up: UncertainPlant, parts: dict, direction, delay_samples: int = 1,
-                      alpha_cap: float = ALPHA_CAP, steps: int = 40) -> float:
+def first_instability(
+    up: UncertainPlant, parts: dict, direction, delay_samples: int = 1, alpha_cap: float = ALPHA_CAP, steps: int = 40
+) -> float:
     """Smallest alpha on the ray alpha * ``direction`` with an unstable sampled loop (inf if none)."""
     direction = np.asarray(direction, float)
     top = min(alpha_cap, 0.999 * up.max_scale(direction))
@@ -60,8 +61,14 @@ def first_instability(up: UncertainPlant, parts: dict, direction, delay_samples:
     return math.inf
 
 
-def lower_bound_search(up: UncertainPlant, parts: dict, delay_samples: int = 1, n_random: int = 48,
-                       seed: int = 0, alpha_cap: float = ALPHA_CAP) -> dict:
+def lower_bound_search(
+    up: UncertainPlant,
+    parts: dict,
+    delay_samples: int = 1,
+    n_random: int = 48,
+    seed: int = 0,
+    alpha_cap: float = ALPHA_CAP,
+) -> dict:
     """Search the box for the smallest destabilising multiple (see the module doc).
 
     Returns ``alpha`` (inf if none found), ``delta`` (the destabilising point, alpha times the
@@ -71,8 +78,14 @@ def lower_bound_search(up: UncertainPlant, parts: dict, delay_samples: int = 1, 
     n = up.n_delta
     nominal, _ = sampled_stability(up, parts, np.zeros(n), delay_samples)
     if nominal >= 1.0 - _MARGIN:
-        return {"alpha": 0.0, "delta": [0.0] * n, "frequency_rad_s": None, "radius": nominal, "rays": 0,
-                "nominal_stable": False}
+        return {
+            "alpha": 0.0,
+            "delta": [0.0] * n,
+            "frequency_rad_s": None,
+            "radius": nominal,
+            "rays": 0,
+            "nominal_stable": False,
+        }
     rays = [np.array(v, float) for v in itertools.product((-1.0, 1.0), repeat=n)]
     for i in range(n):
         for s in (-1.0, 1.0):
@@ -103,9 +116,21 @@ def lower_bound_search(up: UncertainPlant, parts: dict, delay_samples: int = 1, 
                     if a < best:
                         best, best_dir = a, v
     if best_dir is None:
-        return {"alpha": math.inf, "delta": None, "frequency_rad_s": None, "radius": None, "rays": count,
-                "nominal_stable": True}
+        return {
+            "alpha": math.inf,
+            "delta": None,
+            "frequency_rad_s": None,
+            "radius": None,
+            "rays": count,
+            "nominal_stable": True,
+        }
     delta = best * best_dir
     rad, w = sampled_stability(up, parts, delta, delay_samples)
-    return {"alpha": float(best), "delta": [float(x) for x in delta], "frequency_rad_s": w, "radius": rad,
-            "rays": count, "nominal_stable": True}
+    return {
+        "alpha": float(best),
+        "delta": [float(x) for x in delta],
+        "frequency_rad_s": w,
+        "radius": rad,
+        "rays": count,
+        "nominal_stable": True,
+    }

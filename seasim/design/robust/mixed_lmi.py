@@ -57,7 +57,7 @@ class MixedMuLMI:
         out = []
         for i in range(len(self.blocks)):
             e = np.zeros(self.n)
-            e[self.idx[i]:self.idx[i + 1]] = 1.0
+            e[self.idx[i] : self.idx[i + 1]] = 1.0
             out.append(np.diag(e))
         return out
 
@@ -66,7 +66,7 @@ class MixedMuLMI:
 
         es = self._selectors()
         for i, e in enumerate(es):
-            h = m.conj().T @ e @ m - beta ** 2 * e
+            h = m.conj().T @ e @ m - beta**2 * e
             self.pa[i].value = _embed(0.5 * (h + h.conj().T))
         for j, i in enumerate(self.real):
             e = es[i]

@@ -60,8 +60,7 @@ def _beta(m: np.ndarray, d: np.ndarray, g: np.ndarray) -> float:
     return math.sqrt(max(lam, 0.0))
 
 
-def mixed_upper(m: np.ndarray, blocks, use_g: bool = True, tries: int = 2, start=None,
-                return_scaling: bool = False):
+def mixed_upper(m: np.ndarray, blocks, use_g: bool = True, tries: int = 2, start=None, return_scaling: bool = False):
     """Upper bound of mu_Delta(M) for the block structure ``blocks`` (see the module doc).
 
     ``use_g=False`` restricts to G = 0 (the complex-mu D bound). ``start``: a scaling vector
@@ -75,18 +74,18 @@ def mixed_upper(m: np.ndarray, blocks, use_g: bool = True, tries: int = 2, start
     nr = sum(1 for k, _n in blocks if k == "real")
     # initial D: balance row/column norms of the block partitions (last block fixed to 1)
     idx = np.cumsum([0] + sizes)
-    rown = np.array([np.linalg.norm(m[idx[i]:idx[i + 1], :]) + 1e-300 for i in range(nb)])
-    coln = np.array([np.linalg.norm(m[:, idx[i]:idx[i + 1]]) + 1e-300 for i in range(nb)])
-    logd0 = np.log(coln / rown)   # D^(1/2) M D^(-1/2) balancing: d_i ~ col_i / row_i
+    rown = np.array([np.linalg.norm(m[idx[i] : idx[i + 1], :]) + 1e-300 for i in range(nb)])
+    coln = np.array([np.linalg.norm(m[:, idx[i] : idx[i + 1]]) + 1e-300 for i in range(nb)])
+    logd0 = np.log(coln / rown)  # D^(1/2) M D^(-1/2) balancing: d_i ~ col_i / row_i
     logd0 = logd0 - logd0[-1]
 
     def f(x):
-        logd = np.concatenate([x[:nb - 1], [0.0]])
-        gv = x[nb - 1:] if use_g else np.zeros(nr)
+        logd = np.concatenate([x[: nb - 1], [0.0]])
+        gv = x[nb - 1 :] if use_g else np.zeros(nr)
         d, g = _expand(blocks, np.exp(np.clip(logd, -60, 60)), gv)
         return _beta(m, d, g)
 
-    x0 = np.concatenate([logd0[:nb - 1], np.zeros(nr if use_g else 0)])
+    x0 = np.concatenate([logd0[: nb - 1], np.zeros(nr if use_g else 0)])
     starts = [x0, np.zeros_like(x0)] + ([np.asarray(start, float)] if start is not None else [])
     vals = [f(x) for x in starts]
     x = starts[int(np.argmin(vals))]
@@ -96,9 +95,18 @@ def mixed_upper(m: np.ndarray, blocks, use_g: bool = True, tries: int = 2, start
     for _ in range(tries):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            res = minimize(f, x, method="Nelder-Mead",
-                           options={"xatol": 1e-7, "fatol": 1e-9 * max(best, 1e-12), "maxiter": 400 * x.size,
-                                    "maxfev": 600 * x.size, "adaptive": True})
+            res = minimize(
+                f,
+                x,
+                method="Nelder-Mead",
+                options={
+                    "xatol": 1e-7,
+                    "fatol": 1e-9 * max(best, 1e-12),
+                    "maxiter": 400 * x.size,
+                    "maxfev": 600 * x.size,
+                    "adaptive": True,
+                },
+            )
         if res.fun < best * (1 - 1e-6):
             best, x = float(res.fun), res.x
         elif res.fun <= best:
@@ -137,12 +145,14 @@ def mixed_upper_curve(n_omega: np.ndarray, blocks, use_g: bool = True, lmi: bool
     out = []
     for i in range(n_omega.shape[2]):
         m = _balance(np.asarray(n_omega[:, :, i], complex), blocks)
-        v = float(np.linalg.norm(m, 2))          # the balanced complex bound: a valid top
+        v = float(np.linalg.norm(m, 2))  # the balanced complex bound: a valid top
         if solver is None:
             v = mixed_upper(m, blocks, use_g, tries=1)
         else:
+
             def verify(dv, gv, m=m):
                 return scaled_beta(m, blocks, dv, gv if use_g else np.zeros_like(gv))
+
             v = min(v, solver.bound(m, v, verify))
         out.append(v)
     return np.array(out)
@@ -160,8 +170,8 @@ def _balance(m: np.ndarray, blocks, iterations: int = 20) -> np.ndarray:
     for _ in range(iterations):
         for i in range(len(sizes)):
             sl = slice(idx[i], idx[i + 1])
-            row = np.linalg.norm(np.delete(x[sl, :], np.s_[idx[i]:idx[i + 1]], axis=1))
-            col = np.linalg.norm(np.delete(x[:, sl], np.s_[idx[i]:idx[i + 1]], axis=0))
+            row = np.linalg.norm(np.delete(x[sl, :], np.s_[idx[i] : idx[i + 1]], axis=1))
+            col = np.linalg.norm(np.delete(x[:, sl], np.s_[idx[i] : idx[i + 1]], axis=0))
             if row > 0 and col > 0:
                 f = math.sqrt(col / row)
                 s[sl] *= f
@@ -182,8 +192,12 @@ def complex_upper(n_omega: np.ndarray, blocks) -> np.ndarray:
     out = np.full(n_omega.shape[2], math.nan)
     for i in range(n_omega.shape[2]):
         m = _balance(np.asarray(n_omega[:, :, i], complex), blocks)
-        solver = dkpy.SsvLmiBisection(solver_params={"solver": "CLARABEL"}, n_jobs=1, bisection_rtol=1e-3,
-                                      initial_guess=1.001 * float(np.linalg.norm(m, 2)))
+        solver = dkpy.SsvLmiBisection(
+            solver_params={"solver": "CLARABEL"},
+            n_jobs=1,
+            bisection_rtol=1e-3,
+            initial_guess=1.001 * float(np.linalg.norm(m, 2)),
+        )
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")

@@ -33,8 +33,17 @@ import numpy as np
 from ...errors import check
 from ...params import PAPER_SEA, SEAParams
 
-__all__ = ["TwoDofGains", "ROBUST_FORCE_GAINS", "ROBUST_IMPEDANCE_GAINS", "optimise_impedance_gains", "force_2dof", "force_2dof_runtime", "impedance_cascade",
-           "optimise_force_gains", "force_targets_cost"]
+__all__ = [
+    "TwoDofGains",
+    "ROBUST_FORCE_GAINS",
+    "ROBUST_IMPEDANCE_GAINS",
+    "optimise_impedance_gains",
+    "force_2dof",
+    "force_2dof_runtime",
+    "impedance_cascade",
+    "optimise_force_gains",
+    "force_targets_cost",
+]
 
 
 @dataclass(frozen=True)
@@ -59,8 +68,12 @@ class TwoDofGains:
     def validate(self) -> "TwoDofGains":
         for name in ("kp", "ki", "kd", "tau_d", "b"):
             v = getattr(self, name)
-            check(isinstance(v, (int, float)) and math.isfinite(v) and v >= 0, f"TwoDofGains.{name}", v,
-                  "a finite number >= 0")
+            check(
+                isinstance(v, (int, float)) and math.isfinite(v) and v >= 0,
+                f"TwoDofGains.{name}",
+                v,
+                "a finite number >= 0",
+            )
         check(self.tau_d > 0, "TwoDofGains.tau_d", self.tau_d, "a time constant > 0 s")
         return self
 
@@ -76,12 +89,18 @@ class TwoDofGains:
         return np.array([math.log(self.kp), math.log(self.ki), math.log(self.kd), math.log(self.tau_d), self.b])
 
 
-ROBUST_FORCE_GAINS = TwoDofGains(kp=151.01235, ki=1190.86314, kd=0.292029383, tau_d=1.12822652e-3,
-                                 b=0.89180102).validate()
+ROBUST_FORCE_GAINS = TwoDofGains(
+    kp=151.01235, ki=1190.86314, kd=0.292029383, tau_d=1.12822652e-3, b=0.89180102
+).validate()
 """The gains found by :func:`optimise_force_gains` (numbers in ``docs/robust.md``)."""
 
-ROBUST_IMPEDANCE_GAINS = TwoDofGains(kp=7.862840339996993, ki=0.7523062293333818, kd=0.1437526150715804,
-                                     tau_d=0.0015524535515612308, b=0.7970637736165382).validate()
+ROBUST_IMPEDANCE_GAINS = TwoDofGains(
+    kp=7.862840339996993,
+    ki=0.7523062293333818,
+    kd=0.1437526150715804,
+    tau_d=0.0015524535515612308,
+    b=0.7970637736165382,
+).validate()
 """Inner force-law gains of the impedance cascade, found by :func:`optimise_impedance_gains`."""
 
 
@@ -112,11 +131,12 @@ def impedance_cascade(spec, g: TwoDofGains = ROBUST_FORCE_GAINS, dt: float | Non
     kr, ky = force_2dof(g)
     zinv = control.tf([spec.b_v, spec.k_v], [g.tau_d, 1.0])
     s = spec.z_sign
-    f_ref = control.ss(control.tf([[(-s * zinv).num[0][0], (s * zinv).num[0][0]]],
-                                  [[zinv.den[0][0], zinv.den[0][0]]]))          # (x_ref, x_l) -> F_ref
+    f_ref = control.ss(
+        control.tf([[(-s * zinv).num[0][0], (s * zinv).num[0][0]]], [[zinv.den[0][0], zinv.den[0][0]]])
+    )  # (x_ref, x_l) -> F_ref
     law = control.ss(control.tf([[kr.num[0][0], (-ky).num[0][0]]], [[kr.den[0][0], (-ky).den[0][0]]]))
     # F_m = law(F_ref, F_l); inputs (x_ref, x_l, F_l)
-    pre = control.append(f_ref, control.ss([], [], [], [[1.0]]))                 # (x_ref, x_l, F_l) -> (F_ref, F_l)
+    pre = control.append(f_ref, control.ss([], [], [], [[1.0]]))  # (x_ref, x_l, F_l) -> (F_ref, F_l)
     out = control.minreal(control.ss(law) * pre, verbose=False)
     if dt:
         out = control.c2d(out, dt, "tustin")
@@ -128,6 +148,7 @@ def force_targets_cost(g: TwoDofGains, p: SEAParams = PAPER_SEA, dt: float = 1e-
     from ...controllers.pid import PAPER_PID, pid_runtime_ss
     from ..analysis import corners
     from .targets import force_loop_targets
+
     plants = [("nominal", p)] + corners(p)
     rt = force_2dof_runtime(g, dt)
     pid = pid_runtime_ss(PAPER_PID, dt)
@@ -137,10 +158,13 @@ def force_targets_cost(g: TwoDofGains, p: SEAParams = PAPER_SEA, dt: float = 1e-
         rows[label] = {"design": m, "pid": r}
         if m is None:
             return (math.inf, rows) if details else math.inf
-        cost += (10 * max(0.0, m["overshoot_pct"] - 8) + 100 * max(0.0, m["rise_time_s"] / r["rise_time_s"] - 0.9)
-                 + 100 * max(0.0, 1.1 - m["bandwidth_rad_s"] / r["bandwidth_rad_s"])
-                 + 100 * max(0.0, m["disturbance_gain_at_2rad_s"] / r["disturbance_gain_at_2rad_s"] - 0.9)
-                 + max(0.0, m["peak_motor_force_10N_N"] - 2300.0))
+        cost += (
+            10 * max(0.0, m["overshoot_pct"] - 8)
+            + 100 * max(0.0, m["rise_time_s"] / r["rise_time_s"] - 0.9)
+            + 100 * max(0.0, 1.1 - m["bandwidth_rad_s"] / r["bandwidth_rad_s"])
+            + 100 * max(0.0, m["disturbance_gain_at_2rad_s"] / r["disturbance_gain_at_2rad_s"] - 0.9)
+            + max(0.0, m["peak_motor_force_10N_N"] - 2300.0)
+        )
     return (cost, rows) if details else cost
 
 
@@ -152,6 +176,7 @@ def optimise_force_gains(start: TwoDofGains | None = None, maxfev: int = 500) ->
     from scipy.optimize import minimize
 
     from ...controllers.pid import PAPER_PID
+
     x0 = (start or TwoDofGains(PAPER_PID.kp, PAPER_PID.ki, PAPER_PID.kd, PAPER_PID.tau_d, 1.0)).vector()
 
     def f(x):
@@ -159,6 +184,7 @@ def optimise_force_gains(start: TwoDofGains | None = None, maxfev: int = 500) ->
             return force_targets_cost(TwoDofGains.from_vector(x))
         except Exception:  # noqa: BLE001 - an invalid point of the search (negative b, ...)
             return 1e9
+
     res = minimize(f, x0, method="Nelder-Mead", options={"maxfev": maxfev, "adaptive": True})
     return TwoDofGains.from_vector(res.x), float(res.fun)
 
@@ -174,6 +200,7 @@ def impedance_stability_cost(g: TwoDofGains, spec, dt: float = 1e-4) -> float:
     from ..impedance import Z_OMEGA, impedance_closed_loop, impedance_tf, z_fit
     from .analyse import uncertain_plant_for
     from .loop import controller_parts, sampled_stability
+
     up = uncertain_plant_for("impedance", PAPER_SEA, 50.0, spec)
     pts = [np.array(v, float) for v in itertools.product((-1.0, 1.0), repeat=5)] + [np.zeros(5)]
     for i in range(5):
@@ -194,6 +221,7 @@ def impedance_stability_cost(g: TwoDofGains, spec, dt: float = 1e-4) -> float:
 def optimise_impedance_gains(spec, start: TwoDofGains | None = None, maxfev: int = 500) -> tuple:
     """Nelder-Mead on :func:`impedance_stability_cost` from ``start`` (default :data:`ROBUST_FORCE_GAINS`)."""
     from scipy.optimize import minimize
+
     x0 = (start or ROBUST_FORCE_GAINS).vector()
 
     def f(x):
@@ -201,5 +229,6 @@ def optimise_impedance_gains(spec, start: TwoDofGains | None = None, maxfev: int
             return impedance_stability_cost(TwoDofGains.from_vector(x), spec)
         except Exception:  # noqa: BLE001 - an invalid point of the search
             return 1e9
+
     res = minimize(f, x0, method="Nelder-Mead", options={"maxfev": maxfev, "adaptive": True})
     return TwoDofGains.from_vector(res.x), float(res.fun)

@@ -29,6 +29,11 @@ def force_loop_targets(runtime, p, delay_samples: int = 1, disturbance_peak: boo
     t = np.arange(0.0, 0.05, dt)
     um = control.step_response(control.ss(loop.A, loop.B[:, :1], loop.C[1:2], loop.D[1:2, :1], dt), t).outputs
     dm = disturbance_metrics(g_sys, dt, simulate=disturbance_peak)
-    return {"bandwidth_rad_s": bw, "overshoot_pct": st["overshoot_pct"], "rise_time_s": st["rise_time_s"],
-            "disturbance_gain_at_2rad_s": dm["gain_at_2rad_s"], "disturbance_peak_N": dm["peak_response"],
-            "peak_motor_force_10N_N": 10.0 * float(np.max(np.abs(um)))}
+    return {
+        "bandwidth_rad_s": bw,
+        "overshoot_pct": st["overshoot_pct"],
+        "rise_time_s": st["rise_time_s"],
+        "disturbance_gain_at_2rad_s": dm["gain_at_2rad_s"],
+        "disturbance_peak_N": dm["peak_response"],
+        "peak_motor_force_10N_N": 10.0 * float(np.max(np.abs(um))),
+    }

@@ -29,8 +29,15 @@ import numpy as np
 from ...errors import check
 from ...params import PAPER_SEA, SEAParams
 
-__all__ = ["UncertainParam", "UncertainPlant", "force_uncertain_plant", "impedance_uncertain_plant",
-           "DEFAULT_PCT", "DEFAULT_LOAD_RANGE", "check_pct"]
+__all__ = [
+    "UncertainParam",
+    "UncertainPlant",
+    "force_uncertain_plant",
+    "impedance_uncertain_plant",
+    "DEFAULT_PCT",
+    "DEFAULT_LOAD_RANGE",
+    "check_pct",
+]
 
 DEFAULT_PCT = 50.0
 """Default relative uncertainty of m_m, b_m, K_s, % (the paper's section 5)."""
@@ -108,9 +115,8 @@ class UncertainPlant:
         a, b, c, d = self.a, self.b, self.c, self.d
         b1, b2, c1, c2 = b[:, :n], b[:, n:], c[:n, :], c[n:, :]
         d11, d12, d21, d22 = d[:n, :n], d[:n, n:], d[n:, :n], d[n:, n:]
-        x = np.linalg.solve(np.eye(n) - d11 @ dl, np.eye(n))   # (I - D11 Delta)^-1
-        return (a + b1 @ dl @ x @ c1, b2 + b1 @ dl @ x @ d12,
-                c2 + d21 @ dl @ x @ c1, d22 + d21 @ dl @ x @ d12)
+        x = np.linalg.solve(np.eye(n) - d11 @ dl, np.eye(n))  # (I - D11 Delta)^-1
+        return (a + b1 @ dl @ x @ c1, b2 + b1 @ dl @ x @ d12, c2 + d21 @ dl @ x @ c1, d22 + d21 @ dl @ x @ d12)
 
     def freq(self, omega) -> np.ndarray:
         """M(j omega) for each frequency: array (n_out, n_in, n_omega)."""
@@ -126,8 +132,12 @@ class UncertainPlant:
         vals = {p.name: p.value(dl) for p, dl in zip(self.params, np.asarray(delta, float))}
         base = self.base
         m = vals.get("m_m", base.m_m) / base.m_m
-        changes = {"m_m": vals.get("m_m", base.m_m), "b_m": vals.get("b_m", base.b_m),
-                   "k_s": vals.get("k_s", base.k_s), "nut_mass": base.nut_mass * m}
+        changes = {
+            "m_m": vals.get("m_m", base.m_m),
+            "b_m": vals.get("b_m", base.b_m),
+            "k_s": vals.get("k_s", base.k_s),
+            "nut_mass": base.nut_mass * m,
+        }
         if "m_l" in vals:
             changes["load_mass"] = max(vals["m_l"] - base.ee_mass, 0.0)
         if "k_e" in vals:
@@ -136,15 +146,25 @@ class UncertainPlant:
 
     def describe(self, delta) -> dict:
         """Parameter values at ``delta`` by name, with their delta, for reports."""
-        return {p.name: {"value": p.value(dl), "unit": p.unit, "delta": float(dl),
-                         "relative_change_pct": 100.0 * p.rel * float(dl)}
-                for p, dl in zip(self.params, np.asarray(delta, float))}
+        return {
+            p.name: {
+                "value": p.value(dl),
+                "unit": p.unit,
+                "delta": float(dl),
+                "relative_change_pct": 100.0 * p.rel * float(dl),
+            }
+            for p, dl in zip(self.params, np.asarray(delta, float))
+        }
 
 
 def check_pct(pct, field: str = "uncertainty") -> float:
     """Validate an uncertainty in % (0 < pct < 100); the error names ``field``."""
-    check(isinstance(pct, (int, float)) and not isinstance(pct, bool) and math.isfinite(pct) and 0 < pct < 100,
-          field, pct, "a percentage 0 < p < 100")
+    check(
+        isinstance(pct, (int, float)) and not isinstance(pct, bool) and math.isfinite(pct) and 0 < pct < 100,
+        field,
+        pct,
+        "a percentage 0 < p < 100",
+    )
     return float(pct)
 
 
@@ -162,13 +182,17 @@ def force_uncertain_plant(p: SEAParams = PAPER_SEA, pct: float = DEFAULT_PCT) ->
     b = np.array([[0.0, 0.0, 0.0, 0.0], [-1.0 / m0, -1.0 / m0, -1.0 / m0, 1.0 / m0]])
     c = np.array([[-r * k0, -r * b0], [0.0, r * b0], [r * k0, 0.0], [k0, 0.0]])
     d = np.array([[-r, -r, -r, r], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]])
-    params = (UncertainParam("m_m", m0, r, "kg"), UncertainParam("b_m", b0, r, "N s/m"),
-              UncertainParam("k_s", k0, r, "N/m"))
+    params = (
+        UncertainParam("m_m", m0, r, "kg"),
+        UncertainParam("b_m", b0, r, "N s/m"),
+        UncertainParam("k_s", k0, r, "N/m"),
+    )
     return UncertainPlant("force", params, a, b, c, d, ("F_l",), p)
 
 
-def impedance_uncertain_plant(p: SEAParams = PAPER_SEA, pct: float = DEFAULT_PCT,
-                              load_range=DEFAULT_LOAD_RANGE, env_range=(0.0, 120000.0)) -> UncertainPlant:
+def impedance_uncertain_plant(
+    p: SEAParams = PAPER_SEA, pct: float = DEFAULT_PCT, load_range=DEFAULT_LOAD_RANGE, env_range=(0.0, 120000.0)
+) -> UncertainPlant:
     """The free-load plant with m_m, b_m, K_s (+-``pct`` %), m_L and k_e uncertain.
 
     m_L = ee_mass + load_mass with load_mass in ``load_range`` (kg); k_e in ``env_range`` (N/m; the
@@ -195,7 +219,7 @@ def impedance_uncertain_plant(p: SEAParams = PAPER_SEA, pct: float = DEFAULT_PCT
     # F_s = k0 (x_m - x_l) + w_k;  F_b = b0 v_m + w_b;  F_e = ke0 x_l + w_e
     # f_m = F_m - F_b - F_s; v_m' = (f_m - w_m)/m0; z_m = r (f_m - w_m)
     # f_l = F_s - F_e;       v_l' = (f_l - w_L)/ml0; z_L = rl (f_l - w_L)
-    fm_x = np.array([-k0, -b0, k0, 0.0])           # f_m in terms of the state
+    fm_x = np.array([-k0, -b0, k0, 0.0])  # f_m in terms of the state
     fm_u = np.array([0.0, -1.0, -1.0, 0.0, 0.0, 1.0])
     fl_x = np.array([k0, 0.0, -k0 - ke0, 0.0])
     fl_u = np.array([0.0, 0.0, 1.0, 0.0, -1.0, 0.0])
@@ -209,13 +233,26 @@ def impedance_uncertain_plant(p: SEAParams = PAPER_SEA, pct: float = DEFAULT_PCT
     b = np.zeros((4, 6))
     b[1] = (fm_u + em) / m0
     b[3] = (fl_u + el) / ml0
-    c = np.vstack([r * fm_x, [0.0, r * b0, 0.0, 0.0], [r * k0, 0.0, -r * k0, 0.0], rl * fl_x,
-                   [0.0, 0.0, re * ke0, 0.0], [0.0, 0.0, 1.0, 0.0], [k0, 0.0, -k0, 0.0]])
+    c = np.vstack(
+        [
+            r * fm_x,
+            [0.0, r * b0, 0.0, 0.0],
+            [r * k0, 0.0, -r * k0, 0.0],
+            rl * fl_x,
+            [0.0, 0.0, re * ke0, 0.0],
+            [0.0, 0.0, 1.0, 0.0],
+            [k0, 0.0, -k0, 0.0],
+        ]
+    )
     d = np.zeros((7, 6))
     d[0] = r * (fm_u + em)
     d[3] = rl * (fl_u + el)
     d[6, 2] = 1.0
-    params = (UncertainParam("m_m", m0, r, "kg"), UncertainParam("b_m", b0, r, "N s/m"),
-              UncertainParam("k_s", k0, r, "N/m"), UncertainParam("m_l", ml0, rl, "kg"),
-              UncertainParam("k_e", ke0, re, "N/m"))
+    params = (
+        UncertainParam("m_m", m0, r, "kg"),
+        UncertainParam("b_m", b0, r, "N s/m"),
+        UncertainParam("k_s", k0, r, "N/m"),
+        UncertainParam("m_l", ml0, rl, "kg"),
+        UncertainParam("k_e", ke0, re, "N/m"),
+    )
     return UncertainPlant("impedance", params, a, b, c, d, ("x_l", "F_l"), p)

@@ -21,6 +21,21 @@ from .plan import WalkPlan, plan_walk
 from .run import WalkRun, WalkSetup, walk, walking_exo
 from .steps import GaitParams, step_schedule
 
-__all__ = ["FALL_HEIGHT", "GroundRecorder", "WalkController", "WalkGains", "BWSParams", "ContactParams", "WalkModel",
-           "walking_model", "WalkPlan", "plan_walk", "WalkRun", "WalkSetup", "walk", "walking_exo", "GaitParams",
-           "step_schedule"]
+__all__ = [
+    "FALL_HEIGHT",
+    "GroundRecorder",
+    "WalkController",
+    "WalkGains",
+    "BWSParams",
+    "ContactParams",
+    "WalkModel",
+    "walking_model",
+    "WalkPlan",
+    "plan_walk",
+    "WalkRun",
+    "WalkSetup",
+    "walk",
+    "walking_exo",
+    "GaitParams",
+    "step_schedule",
+]

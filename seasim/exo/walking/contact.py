@@ -108,8 +108,11 @@ class GroundRecorder:
     def columns(self) -> dict:
         """Trace columns (at the recording rate; time column ``ground/t_s``)."""
         n = self.n
-        cols = {"ground/t_s": self.t[:n].copy(), "ground/bws_force_N": self.bws[:n].copy(),
-                "ground/cop_x_m": self.cop_total}
+        cols = {
+            "ground/t_s": self.t[:n].copy(),
+            "ground/bws_force_N": self.bws[:n].copy(),
+            "ground/cop_x_m": self.cop_total,
+        }
         for leg, s in enumerate("lr"):
             cols[f"ground/fz_{s}_N"] = self.fz[:n, leg].copy()
             cols[f"ground/fx_{s}_N"] = self.fx[:n, leg].copy()

@@ -60,8 +60,14 @@ class WalkGains:
         Raised-cosine blend between the two at each planned lift-off and touch-down, s.
     """
 
-    def __init__(self, stance_stiffness=(1000.0, 1000.0, 2000.0), stance_damping=(80.0, 60.0, 40.0),
-                 swing_stiffness=(400.0, 400.0, 200.0), swing_damping=(60.0, 30.0, 6.0), blend_s: float = 0.05):
+    def __init__(
+        self,
+        stance_stiffness=(1000.0, 1000.0, 2000.0),
+        stance_damping=(80.0, 60.0, 40.0),
+        swing_stiffness=(400.0, 400.0, 200.0),
+        swing_damping=(60.0, 30.0, 6.0),
+        blend_s: float = 0.05,
+    ):
         self.stance_stiffness = np.asarray(stance_stiffness, float)
         self.stance_damping = np.asarray(stance_damping, float)
         self.swing_stiffness = np.asarray(swing_stiffness, float)
@@ -69,8 +75,12 @@ class WalkGains:
         self.blend_s = float(blend_s)
         for name in ("stance_stiffness", "stance_damping", "swing_stiffness", "swing_damping"):
             a = getattr(self, name)
-            check(a.shape == (3,) and bool(np.all(np.isfinite(a) & (a >= 0))), f"--{name.replace('_', '-')}",
-                  a.tolist(), "three numbers >= 0 for hip, knee, ankle")
+            check(
+                a.shape == (3,) and bool(np.all(np.isfinite(a) & (a >= 0))),
+                f"--{name.replace('_', '-')}",
+                a.tolist(),
+                "three numbers >= 0 for hip, knee, ankle",
+            )
         check(0 <= self.blend_s <= 0.3, "WalkGains.blend_s", self.blend_s, "seconds in [0, 0.3]")
 
 
@@ -79,7 +89,7 @@ def gain_tables(plan, gains: WalkGains):
     n = len(plan.q_ref)
     tc = np.arange(n) / plan.rate_hz
     idx = np.minimum(np.searchsorted(plan.t, tc, side="right") - 1, len(plan.t) - 1)
-    st = plan.stance[idx].astype(float)                    # (n, 2)
+    st = plan.stance[idx].astype(float)  # (n, 2)
     if gains.blend_s > 0:
         w = max(1, int(round(gains.blend_s * plan.rate_hz)))
         kern = 0.5 - 0.5 * np.cos(2 * np.pi * (np.arange(w) + 0.5) / w)
@@ -89,9 +99,9 @@ def gain_tables(plan, gains: WalkGains):
     K = np.zeros((n, 6))
     B = np.zeros((n, 6))
     for leg in (0, 1):
-        s = st[:, leg:leg + 1]
-        K[:, 3 * leg:3 * leg + 3] = s * gains.stance_stiffness + (1 - s) * gains.swing_stiffness
-        B[:, 3 * leg:3 * leg + 3] = s * gains.stance_damping + (1 - s) * gains.swing_damping
+        s = st[:, leg : leg + 1]
+        K[:, 3 * leg : 3 * leg + 3] = s * gains.stance_stiffness + (1 - s) * gains.swing_stiffness
+        B[:, 3 * leg : 3 * leg + 3] = s * gains.stance_damping + (1 - s) * gains.swing_damping
     return np.ascontiguousarray(K), np.ascontiguousarray(B)
 
 
@@ -111,33 +121,74 @@ class WalkController(ExoController):
         With ``foot_placement``: solve the swing leg's reference from the hip's odometry (module docstring).
     """
 
-    def __init__(self, model, data, exo, inner, plan, gains: WalkGains, f_max=2600.0, world=None,
-                 log_sensors=(), n_log: int = 0, foot_placement: bool = False, geometry=None,
-                 base_height: float | None = None, ankle_max: float = np.inf, fade_s: float = 0.3,
-                 foot_imu_adr=None, swing_from_stance: bool = True):
+    def __init__(
+        self,
+        model,
+        data,
+        exo,
+        inner,
+        plan,
+        gains: WalkGains,
+        f_max=2600.0,
+        world=None,
+        log_sensors=(),
+        n_log: int = 0,
+        foot_placement: bool = False,
+        geometry=None,
+        base_height: float | None = None,
+        ankle_max: float = np.inf,
+        fade_s: float = 0.3,
+        foot_imu_adr=None,
+        swing_from_stance: bool = True,
+    ):
         self.K_table, self.B_table = gain_tables(plan, gains)
         self.foot_placement = bool(foot_placement)
         q_ref = plan.q_ref.copy() if self.foot_placement else plan.q_ref
-        super().__init__(model, data, exo, inner, self.K_table[0], self.B_table[0], q_ref, plan.qd_ref,
-                         plan.tau_ff, "impedance", f_max, world, log_sensors, n_log)
+        super().__init__(
+            model,
+            data,
+            exo,
+            inner,
+            self.K_table[0],
+            self.B_table[0],
+            q_ref,
+            plan.qd_ref,
+            plan.tau_ff,
+            "impedance",
+            f_max,
+            world,
+            log_sensors,
+            n_log,
+        )
         self._last = len(self.K_table) - 1
         if self.foot_placement:
-            check(geometry is not None and base_height is not None and foot_imu_adr is not None, "foot_placement",
-                  True, "the leg geometry, the pelvis base height and the foot IMUs")
+            check(
+                geometry is not None and base_height is not None and foot_imu_adr is not None,
+                "foot_placement",
+                True,
+                "the leg geometry, the pelvis base height and the foot IMUs",
+            )
             self._imu = np.asarray(foot_imu_adr, np.intp)
             check(0.05 <= fade_s <= 1.0, "fade_s", fade_s, "seconds in [0.05, 1]")
-            self.plan, self.geom, self.base_height, self.ankle_max = plan, geometry, float(base_height), float(ankle_max)
+            self.plan, self.geom, self.base_height, self.ankle_max = (
+                plan,
+                geometry,
+                float(base_height),
+                float(ankle_max),
+            )
             r = plan.rate_hz
-            self._events = [(int(np.ceil(s.t0 * r)), int(np.floor(s.t1 * r)), int(np.floor((s.t1 + fade_s) * r)), s)
-                            for s in plan.swings]
+            self._events = [
+                (int(np.ceil(s.t0 * r)), int(np.floor(s.t1 * r)), int(np.floor((s.t1 + fade_s) * r)), s)
+                for s in plan.swings
+            ]
             self._next = 0
             self._active = []
-            self.foot_est = plan.feet[0, :, 0].copy()      # ankle x of each foot by odometry, m
-            self.placements = []                           # (t0, leg, shift m, landed x m) per step, for the record
+            self.foot_est = plan.feet[0, :, 0].copy()  # ankle x of each foot by odometry, m
+            self.placements = []  # (t0, leg, shift m, landed x m) per step, for the record
             self._dt_plan = float(plan.t[1] - plan.t[0])
             self.swing_from_stance = bool(swing_from_stance)
             ds = (0.5 - plan.gait.swing_fraction) * plan.gait.period_s
-            self._k_land = max(1.0, ds * r)               # the landing correction fades over the double support
+            self._k_land = max(1.0, ds * r)  # the landing correction fades over the double support
 
     def _hip_dx(self, leg: int) -> float:
         """Hip x from the ankle of leg ``leg`` with its foot level (forward kinematics of the encoders)."""
@@ -146,15 +197,18 @@ class WalkController(ExoController):
     def _hip_from(self, leg: int):
         """(dx, dz, pitch): the hip relative to the ankle of leg ``leg`` and the pelvis pitch, by odometry
         (forward kinematics of that leg's encoders from its foot's IMU pitch), m, m, rad."""
-        q = self.q[3 * leg:3 * leg + 3]
+        q = self.q[3 * leg : 3 * leg + 3]
         a = self._imu[leg]
         sd = self.sensordata
-        a_f = 2.0 * np.arctan2(sd[a + 2], sd[a])                 # foot pitch about +y from its IMU
+        a_f = 2.0 * np.arctan2(sd[a + 2], sd[a])  # foot pitch about +y from its IMU
         a_s = a_f + float(q[2])
         a_t = a_s - float(q[1])
         g = self.geom
-        return (g.shank * np.sin(a_s) + g.thigh * np.sin(a_t), g.shank * np.cos(a_s) + g.thigh * np.cos(a_t),
-                a_t + float(q[0]))
+        return (
+            g.shank * np.sin(a_s) + g.thigh * np.sin(a_t),
+            g.shank * np.cos(a_s) + g.thigh * np.cos(a_t),
+            a_t + float(q[0]),
+        )
 
     def _place(self, k: int) -> None:
         p = self.plan
@@ -173,7 +227,7 @@ class WalkController(ExoController):
             if k > k2:
                 continue
             keep.append(item)
-            if not measured and k >= (k1 + k2) // 2:           # both feet down: where did it land?
+            if not measured and k >= (k1 + k2) // 2:  # both feet down: where did it land?
                 other = 1 - s.leg
                 self.foot_est[s.leg] = self.foot_est[other] + self._hip_dx(other) - self._hip_dx(s.leg)
                 item[5] = True
@@ -193,16 +247,18 @@ class WalkController(ExoController):
             px = p.pelvis[i, 0] + f * (p.pelvis[i + 1, 0] - p.pelvis[i, 0])
             ax0 = p.feet[i, s.leg, 0] + f * (p.feet[i + 1, s.leg, 0] - p.feet[i, s.leg, 0])
             az = p.feet[i, s.leg, 1] + f * (p.feet[i + 1, s.leg, 1] - p.feet[i, s.leg, 1])
-            qh, qk, qa = leg_ik(self.geom, px, self.base_height + p.pelvis[i, 1], p.pelvis[i, 2], ax0 - shift * g, az,
-                                clamp=True)
+            qh, qk, qa = leg_ik(
+                self.geom, px, self.base_height + p.pelvis[i, 1], p.pelvis[i, 2], ax0 - shift * g, az, clamp=True
+            )
             qr = np.array([qh, qk, qa], float)
             if self.swing_from_stance:
                 if k <= k1:
                     other = 1 - s.leg
                     dx, dz, pitch = self._hip_from(other)
                     oz = p.feet[i, other, 1] + f * (p.feet[i + 1, other, 1] - p.feet[i, other, 1])
-                    qm = np.array(leg_ik(self.geom, self.foot_est[other] + dx, oz + dz, pitch, ax0, az, clamp=True),
-                                  float)
+                    qm = np.array(
+                        leg_ik(self.geom, self.foot_est[other] + dx, oz + dz, pitch, ax0, az, clamp=True), float
+                    )
                     uw = min(2.0 * u, 1.0)
                     dq = (qm - qr) * (uw * uw * uw * (10 - 15 * uw + 6 * uw * uw))
                     if len(item) == 6:
@@ -215,7 +271,7 @@ class WalkController(ExoController):
                 qr += dq
             if k < k1:
                 qr[2] = min(qr[2], self.ankle_max)
-            self.q_ref[k, 3 * s.leg:3 * s.leg + 3] = qr
+            self.q_ref[k, 3 * s.leg : 3 * s.leg + 3] = qr
         self._active = keep
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:

@@ -18,14 +18,23 @@ def walk_figures(run, out, name: str = "exo_walk") -> list:
     fig, ax = plt.subplots(figsize=(10, 4.5))
     ax.fill_between(plan.t, plan.support[:, 0], plan.support[:, 1], color="0.85", label="planned support (heel-toe)")
     ax.plot(plan.t, plan.zmp_desired, "k:", lw=1, label="desired ZMP")
-    ax.plot(plan.t, plan.dyn.zmp_x, "C0", lw=1.5,
-            label=f"planned ZMP (model dynamics), {m['zmp_in_support_pct']:.1f} % in support")
-    ax.plot(t, rec.cop_total, "C3", lw=0.8, label=f"measured CoP (RMS vs ZMP {m['cop_zmp_rms_mm'] or float('nan'):.1f} mm)")
+    ax.plot(
+        plan.t,
+        plan.dyn.zmp_x,
+        "C0",
+        lw=1.5,
+        label=f"planned ZMP (model dynamics), {m['zmp_in_support_pct']:.1f} % in support",
+    )
+    ax.plot(
+        t, rec.cop_total, "C3", lw=0.8, label=f"measured CoP (RMS vs ZMP {m['cop_zmp_rms_mm'] or float('nan'):.1f} mm)"
+    )
     ax.plot(plan.t, plan.pelvis[:, 0], "C2--", lw=1, label="planned pelvis")
     ax.plot(t, rec.pelvis[:n, 0], "C2", lw=1, label="pelvis")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("x along the walkway [m]")
-    ax.set_title(f"{name}: balance, {m['steps_completed']}/{m['steps_planned']} steps, BWS {100 * m['bws_fraction']:.0f} %")
+    ax.set_title(
+        f"{name}: balance, {m['steps_completed']}/{m['steps_planned']} steps, BWS {100 * m['bws_fraction']:.0f} %"
+    )
     ax.legend(fontsize=7, loc="upper left")
     ax.grid(True, alpha=0.3)
     paths.append(save_figure(fig, out / f"{name}_balance.png"))
@@ -49,8 +58,13 @@ def walk_figures(run, out, name: str = "exo_walk") -> list:
     for i, nm in enumerate(run.exo.names):
         ax = axes[i % 3, i // 3]
         ax.plot(tr.t, np.degrees(tr[f"{nm}/q_ref_rad"]), "k--", lw=1, label="reference")
-        ax.plot(tr.t, np.degrees(tr[f"{nm}/q_rad"]), "C0", lw=1,
-                label=f"exo (RMS err {m['joints'][nm]['rms_error_deg']:.2f} deg, sat {m['saturation_pct'][nm]:.0f} %)")
+        ax.plot(
+            tr.t,
+            np.degrees(tr[f"{nm}/q_rad"]),
+            "C0",
+            lw=1,
+            label=f"exo (RMS err {m['joints'][nm]['rms_error_deg']:.2f} deg, sat {m['saturation_pct'][nm]:.0f} %)",
+        )
         ax.set_ylabel(f"{nm} [deg]")
         ax.legend(fontsize=7)
         ax.grid(True, alpha=0.3)

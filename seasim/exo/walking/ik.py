@@ -67,8 +67,12 @@ def leg_ik(geom: LegGeometry, hip_x, hip_z, pitch, ankle_x, ankle_z, foot_angle=
     l1, l2 = geom.thigh, geom.shank
     if clamp:
         D = np.minimum(D, l1 + l2 - 1e-3)
-    check(bool(np.all(D < l1 + l2 - 1e-6)), "gait plan", f"hip-ankle distance up to {float(D.max()):.4f} m",
-          f"targets within the leg's reach {l1 + l2:.4f} m (lower the pelvis or shorten the steps)")
+    check(
+        bool(np.all(D < l1 + l2 - 1e-6)),
+        "gait plan",
+        f"hip-ankle distance up to {float(D.max()):.4f} m",
+        f"targets within the leg's reach {l1 + l2:.4f} m (lower the pelvis or shorten the steps)",
+    )
     beta = np.arctan2(-dx, -dz)
     cos_k = (l1 * l1 + l2 * l2 - D * D) / (2 * l1 * l2)
     q_knee = np.pi - np.arccos(np.clip(cos_k, -1.0, 1.0))

@@ -56,9 +56,16 @@ def step_results(rec, plan, walk, sole_offset: float) -> list:
     out = []
     for s in plan.swings:
         leg = s.leg
-        res = {"leg": "lr"[leg], "t_liftoff_s": float(s.t0), "t_touchdown_s": float(s.t1), "completed": False,
-               "step_error_mm": None, "foothold_error_mm": None, "why": ""}
-        t_check = s.t1 + 0.5 * (0.5 - plan.gait.swing_fraction) * plan.gait.period_s   # mid double support
+        res = {
+            "leg": "lr"[leg],
+            "t_liftoff_s": float(s.t0),
+            "t_touchdown_s": float(s.t1),
+            "completed": False,
+            "step_error_mm": None,
+            "foothold_error_mm": None,
+            "why": "",
+        }
+        t_check = s.t1 + 0.5 * (0.5 - plan.gait.swing_fraction) * plan.gait.period_s  # mid double support
         if t_check > t[-1] + 1e-9:
             res["why"] = "the run ended before the step"
         elif rec.fall_time is not None and rec.fall_time <= t_check:
@@ -125,12 +132,17 @@ def walk_metrics(trace, rec, plan, walk, exo, sole_offset: float, warnings) -> d
         fmax = exo.mounts[i].params.f_max
         s = np.abs(trace[f"{name}/F_m_cmd_N"]) >= fmax
         sat[name] = 100.0 * float(s.mean())
-        joints[name] = {"rms_error_deg": math.degrees(rms(e)), "peak_error_deg": math.degrees(peak(e)),
-                        "peak_F_l_N": peak(trace[f"{name}/F_l_N"]), "saturation_pct": sat[name],
-                        "peak_nut_speed_m_per_s": peak(trace[f"{name}/v_m_m_per_s"]),
-                        "peak_spring_deflection_pct_of_travel":
-                            100.0 * peak(trace[f"{name}/F_l_N"]) / exo.mounts[i].params.k_s
-                            / exo.mounts[i].params.spring_travel}
+        joints[name] = {
+            "rms_error_deg": math.degrees(rms(e)),
+            "peak_error_deg": math.degrees(peak(e)),
+            "peak_F_l_N": peak(trace[f"{name}/F_l_N"]),
+            "saturation_pct": sat[name],
+            "peak_nut_speed_m_per_s": peak(trace[f"{name}/v_m_m_per_s"]),
+            "peak_spring_deflection_pct_of_travel": 100.0
+            * peak(trace[f"{name}/F_l_N"])
+            / exo.mounts[i].params.k_s
+            / exo.mounts[i].params.spring_travel,
+        }
     energy = energy_balance(trace, names, exo.mounts[0].params)
     pel = rec.pelvis[:n]
     return {
@@ -142,7 +154,7 @@ def walk_metrics(trace, rec, plan, walk, exo, sole_offset: float, warnings) -> d
         "foothold_error_mm": [s["foothold_error_mm"] for s in steps],
         "fall_reason": rec.fall_reason,
         "fall_rule": f"pelvis (hip joint centre) below {rec.fall_height} m, or a floor contact of a geom "
-                     "that is not part of a foot",
+        "that is not part of a foot",
         "bws_fraction": float(rec.bws[:n].mean() / walk.weight),
         "bws_fraction_nominal": walk.bws.fraction,
         "bws_force_range_N": [float(rec.bws[:n].min()), float(rec.bws[:n].max())],

@@ -66,20 +66,44 @@ class ContactParams:
     """Iterations of MuJoCo's no-slip post-solver, which removes the soft model's tangential creep."""
 
     def validate(self) -> "ContactParams":
-        check(isinstance(self.friction, (int, float)) and 0.05 <= self.friction <= 3, "ContactParams.friction",
-              self.friction, "a friction coefficient in [0.05, 3]")
+        check(
+            isinstance(self.friction, (int, float)) and 0.05 <= self.friction <= 3,
+            "ContactParams.friction",
+            self.friction,
+            "a friction coefficient in [0.05, 3]",
+        )
         check(self.condim in (3, 4, 6), "ContactParams.condim", self.condim, "3, 4 or 6")
-        check(isinstance(self.timeconst, (int, float)) and 0 < self.timeconst <= 0.1, "ContactParams.timeconst",
-              self.timeconst, "seconds in (0, 0.1]")
-        check(isinstance(self.dampratio, (int, float)) and 0 < self.dampratio <= 10, "ContactParams.dampratio",
-              self.dampratio, "a ratio in (0, 10]")
-        check(len(self.solimp) == 5 and 0 < self.solimp[0] <= self.solimp[1] < 1, "ContactParams.solimp",
-              self.solimp, "(d0, d_width, width, midpoint, power) with 0 < d0 <= d_width < 1")
+        check(
+            isinstance(self.timeconst, (int, float)) and 0 < self.timeconst <= 0.1,
+            "ContactParams.timeconst",
+            self.timeconst,
+            "seconds in (0, 0.1]",
+        )
+        check(
+            isinstance(self.dampratio, (int, float)) and 0 < self.dampratio <= 10,
+            "ContactParams.dampratio",
+            self.dampratio,
+            "a ratio in (0, 10]",
+        )
+        check(
+            len(self.solimp) == 5 and 0 < self.solimp[0] <= self.solimp[1] < 1,
+            "ContactParams.solimp",
+            self.solimp,
+            "(d0, d_width, width, midpoint, power) with 0 < d0 <= d_width < 1",
+        )
         check(self.cone in ("elliptic", "pyramidal"), "ContactParams.cone", self.cone, "elliptic or pyramidal")
-        check(isinstance(self.impratio, (int, float)) and 1 <= self.impratio <= 100, "ContactParams.impratio",
-              self.impratio, "a ratio in [1, 100]")
-        check(isinstance(self.noslip_iterations, int) and 0 <= self.noslip_iterations <= 100,
-              "ContactParams.noslip_iterations", self.noslip_iterations, "an integer in [0, 100]")
+        check(
+            isinstance(self.impratio, (int, float)) and 1 <= self.impratio <= 100,
+            "ContactParams.impratio",
+            self.impratio,
+            "a ratio in [1, 100]",
+        )
+        check(
+            isinstance(self.noslip_iterations, int) and 0 <= self.noslip_iterations <= 100,
+            "ContactParams.noslip_iterations",
+            self.noslip_iterations,
+            "an integer in [0, 100]",
+        )
         return self
 
 
@@ -95,12 +119,24 @@ class BWSParams:
     """Harness damping b, N s/m."""
 
     def validate(self) -> "BWSParams":
-        check(isinstance(self.fraction, (int, float)) and 0.0 <= self.fraction <= 1.0, "--bws", self.fraction,
-              "a fraction of body weight in [0, 1]")
-        check(isinstance(self.stiffness, (int, float)) and 0 <= self.stiffness <= 1e6, "--bws-stiffness",
-              self.stiffness, "N/m in [0, 1e6]")
-        check(isinstance(self.damping, (int, float)) and 0 <= self.damping <= 1e5, "--bws-damping",
-              self.damping, "N s/m in [0, 1e5]")
+        check(
+            isinstance(self.fraction, (int, float)) and 0.0 <= self.fraction <= 1.0,
+            "--bws",
+            self.fraction,
+            "a fraction of body weight in [0, 1]",
+        )
+        check(
+            isinstance(self.stiffness, (int, float)) and 0 <= self.stiffness <= 1e6,
+            "--bws-stiffness",
+            self.stiffness,
+            "N/m in [0, 1e6]",
+        )
+        check(
+            isinstance(self.damping, (int, float)) and 0 <= self.damping <= 1e5,
+            "--bws-damping",
+            self.damping,
+            "N s/m in [0, 1e5]",
+        )
         return self
 
 
@@ -150,8 +186,9 @@ def _subtree(spec_body) -> list:
     return out
 
 
-def walking_model(exo, bws: BWSParams = BWSParams(), contact: ContactParams = ContactParams(),
-                  width: int = 640, height: int = 480):
+def walking_model(
+    exo, bws: BWSParams = BWSParams(), contact: ContactParams = ContactParams(), width: int = 640, height: int = 480
+):
     """``(MjModel, WalkModel, MjSpec)``: the scene of ``exo`` with the pelvis freed for walking (module docstring).
 
     ``exo`` must carry a person (the HAT rides on ``human_pelvis``). The BWS spring's rest height
@@ -162,9 +199,11 @@ def walking_model(exo, bws: BWSParams = BWSParams(), contact: ContactParams = Co
     spec = mujoco.MjSpec.from_string(scene_xml("robot.xml", width, height), include={"robot.xml": exo.xml.encode()})
     pelvis = spec.body(exo.kin.root)
     check(pelvis is not None and not pelvis.joints, "exo root", exo.kin.root, "a root link without joints")
-    for name, kind, axis in (("pelvis_x", mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)),
-                             ("pelvis_z", mujoco.mjtJoint.mjJNT_SLIDE, (0, 0, 1)),
-                             ("pelvis_pitch", mujoco.mjtJoint.mjJNT_HINGE, (0, 1, 0))):
+    for name, kind, axis in (
+        ("pelvis_x", mujoco.mjtJoint.mjJNT_SLIDE, (1, 0, 0)),
+        ("pelvis_z", mujoco.mjtJoint.mjJNT_SLIDE, (0, 0, 1)),
+        ("pelvis_pitch", mujoco.mjtJoint.mjJNT_HINGE, (0, 1, 0)),
+    ):
         j = pelvis.add_joint(name=name, type=kind, axis=axis)
         j.armature = 0.0
     # head, arms, trunk on the person's pelvis
@@ -175,12 +214,28 @@ def walking_model(exo, bws: BWSParams = BWSParams(), contact: ContactParams = Co
     trunk.ipos = (0.0, 0.0, hat.com_height)
     trunk.inertia = hat.inertia
     trunk.explicitinertial = True
-    trunk.add_geom(name="human_trunk_geom", type=mujoco.mjtGeom.mjGEOM_BOX, size=(0.10, 0.17, hat.length / 2),
-                   pos=(0.0, 0.0, 0.07 + hat.length / 2), rgba=(0.85, 0.70, 0.60, 0.6),
-                   contype=0, conaffinity=0, group=0, mass=0.0)
-    trunk.add_geom(name="human_head_geom", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=(0.10, 0, 0),
-                   pos=(0.0, 0.0, 0.07 + hat.length + 0.16), rgba=(0.85, 0.70, 0.60, 0.6),
-                   contype=0, conaffinity=0, group=0, mass=0.0)
+    trunk.add_geom(
+        name="human_trunk_geom",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=(0.10, 0.17, hat.length / 2),
+        pos=(0.0, 0.0, 0.07 + hat.length / 2),
+        rgba=(0.85, 0.70, 0.60, 0.6),
+        contype=0,
+        conaffinity=0,
+        group=0,
+        mass=0.0,
+    )
+    trunk.add_geom(
+        name="human_head_geom",
+        type=mujoco.mjtGeom.mjGEOM_SPHERE,
+        size=(0.10, 0, 0),
+        pos=(0.0, 0.0, 0.07 + hat.length + 0.16),
+        rgba=(0.85, 0.70, 0.60, 0.6),
+        contype=0,
+        conaffinity=0,
+        group=0,
+        mass=0.0,
+    )
     # the video camera that follows the walker: further out, to show the whole person with the trunk
     cam = spec.camera("track")
     if cam is not None:
@@ -201,7 +256,7 @@ def walking_model(exo, bws: BWSParams = BWSParams(), contact: ContactParams = Co
         if g.name == "floor" or g.name.endswith("_sole"):
             continue
         if g.parent.name in foot_bodies:
-            g.contype, g.conaffinity = 0, 0      # part of the foot: only its sole touches the floor
+            g.contype, g.conaffinity = 0, 0  # part of the foot: only its sole touches the floor
         else:
             g.contype, g.conaffinity = FALL_CONTYPE, 0
     opt = spec.option
@@ -221,14 +276,20 @@ def walking_model(exo, bws: BWSParams = BWSParams(), contact: ContactParams = Co
     act.biastype = mujoco.mjtBias.mjBIAS_AFFINE
     act.biasprm[:3] = (bws.fraction * weight, -bws.stiffness, -bws.damping)
     act.ctrllimited = mujoco.mjtLimited.mjLIMITED_FALSE
-    spec.add_sensor(name="bws_force", type=mujoco.mjtSensor.mjSENS_ACTUATORFRC, objtype=mujoco.mjtObj.mjOBJ_ACTUATOR,
-                    objname="bws")
-    for side in "lr":                      # an IMU on each foot plate: its orientation (for odometry)
-        spec.add_sensor(name=f"foot_{side}_imu_quat", type=mujoco.mjtSensor.mjSENS_FRAMEQUAT,
-                        objtype=mujoco.mjtObj.mjOBJ_XBODY, objname=f"foot_{side}")
+    spec.add_sensor(
+        name="bws_force", type=mujoco.mjtSensor.mjSENS_ACTUATORFRC, objtype=mujoco.mjtObj.mjOBJ_ACTUATOR, objname="bws"
+    )
+    for side in "lr":  # an IMU on each foot plate: its orientation (for odometry)
+        spec.add_sensor(
+            name=f"foot_{side}_imu_quat",
+            type=mujoco.mjtSensor.mjSENS_FRAMEQUAT,
+            objtype=mujoco.mjtObj.mjOBJ_XBODY,
+            objname=f"foot_{side}",
+        )
     for name in PELVIS_JOINTS:
-        spec.add_sensor(name=f"{name}_pos", type=mujoco.mjtSensor.mjSENS_JOINTPOS, objtype=mujoco.mjtObj.mjOBJ_JOINT,
-                        objname=name)
+        spec.add_sensor(
+            name=f"{name}_pos", type=mujoco.mjtSensor.mjSENS_JOINTPOS, objtype=mujoco.mjtObj.mjOBJ_JOINT, objname=name
+        )
     try:
         model = spec.compile()
     except ValueError as exc:
@@ -236,12 +297,21 @@ def walking_model(exo, bws: BWSParams = BWSParams(), contact: ContactParams = Co
     jid = [model.joint(n).id for n in PELVIS_JOINTS]
     imu = np.array([model.sensor_adr[model.sensor(f"foot_{s}_imu_quat").id] for s in "lr"], dtype=np.intp)
     foot_geoms = frozenset(g for g in range(model.ngeom) if model.body(model.geom_bodyid[g]).name in foot_bodies)
-    info = WalkModel(pelvis_qadr=model.jnt_qposadr[jid].astype(np.intp), pelvis_dofadr=model.jnt_dofadr[jid].astype(np.intp),
-                     bws_actuator=model.actuator("bws").id, floor=model.geom("floor").id,
-                     soles=(model.geom("foot_l_sole").id, model.geom("foot_r_sole").id),
-                     feet=(model.body("foot_l").id, model.body("foot_r").id), foot_geoms=foot_geoms,
-                     mass=mass, weight=weight, base_height=float(exo.options.base_height), bws=bws, contact=contact,
-                     foot_imu_adr=imu)
+    info = WalkModel(
+        pelvis_qadr=model.jnt_qposadr[jid].astype(np.intp),
+        pelvis_dofadr=model.jnt_dofadr[jid].astype(np.intp),
+        bws_actuator=model.actuator("bws").id,
+        floor=model.geom("floor").id,
+        soles=(model.geom("foot_l_sole").id, model.geom("foot_r_sole").id),
+        feet=(model.body("foot_l").id, model.body("foot_r").id),
+        foot_geoms=foot_geoms,
+        mass=mass,
+        weight=weight,
+        base_height=float(exo.options.base_height),
+        bws=bws,
+        contact=contact,
+        foot_imu_adr=imu,
+    )
     return model, info, spec
 
 

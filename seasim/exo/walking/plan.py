@@ -89,7 +89,7 @@ def _lift(u):
 
 def _min_jerk(s):
     s = np.clip(s, 0.0, 1.0)
-    return s ** 3 * (10 - 15 * s + 6 * s * s)
+    return s**3 * (10 - 15 * s + 6 * s * s)
 
 
 def cart_table_solve(p, dt: float, a: float, x_start: float, x_end: float, smooth: float = 1e-6) -> np.ndarray:
@@ -101,9 +101,9 @@ def cart_table_solve(p, dt: float, a: float, x_start: float, x_end: float, smoot
     p = np.asarray(p, float)
     n = len(p)
     eye = sparse.identity(n, format="csr")
-    D2 = sparse.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n - 2, n)) / dt ** 2
+    D2 = sparse.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n - 2, n)) / dt**2
     A_zmp = eye[1:-1] - a * D2
-    D3 = sparse.diags([-1.0, 3.0, -3.0, 1.0], [0, 1, 2, 3], shape=(n - 3, n)) * (np.sqrt(smooth) * dt ** 1.5)
+    D3 = sparse.diags([-1.0, 3.0, -3.0, 1.0], [0, 1, 2, 3], shape=(n - 3, n)) * (np.sqrt(smooth) * dt**1.5)
     w = 1e3
     idx = [0, 1, n - 1, n - 2]
     B = sparse.csr_matrix((np.full(4, w), (np.arange(4), idx)), shape=(4, n))
@@ -171,8 +171,12 @@ class _PoseTable:
     def __call__(self, q: np.ndarray) -> np.ndarray:
         out = np.repeat(self.base[None], len(q), axis=0)
         for j, (cols, spl, (lo, hi)) in enumerate(zip(self.cols, self.splines, self.ranges)):
-            check(bool(np.all((q[:, j] >= lo) & (q[:, j] <= hi))), "gait plan joint angle", SEA_ORDER[j],
-                  f"angles within the joint's range (+-0.1 rad): [{lo:.3f}, {hi:.3f}] rad")
+            check(
+                bool(np.all((q[:, j] >= lo) & (q[:, j] <= hi))),
+                "gait plan joint angle",
+                SEA_ORDER[j],
+                f"angles within the joint's range (+-0.1 rad): [{lo:.3f}, {hi:.3f}] rad",
+            )
             out[:, cols] = spl(q[:, j])
         return out
 
@@ -188,22 +192,30 @@ def _joints(geom, pelvis, feet, base_height, stance=None, ankle_max=None):
     q = np.zeros((len(pelvis), 6))
     hip_z = base_height + pelvis[:, 1]
     for leg in (0, 1):
-        q[:, 3 * leg:3 * leg + 3] = np.column_stack(leg_ik(geom, pelvis[:, 0], hip_z, pelvis[:, 2], feet[:, leg, 0],
-                                                           feet[:, leg, 1]))
+        q[:, 3 * leg : 3 * leg + 3] = np.column_stack(
+            leg_ik(geom, pelvis[:, 0], hip_z, pelvis[:, 2], feet[:, leg, 0], feet[:, leg, 1])
+        )
         if ankle_max is not None:
             swing = ~stance[:, leg]
             q[swing, 3 * leg + 2] = np.minimum(q[swing, 3 * leg + 2], ankle_max)
     return q
 
 
-def plan_walk(model, exo, walk, gait: GaitParams, rate_hz: float, plan_dt: float = 0.01,
-              iterations: int = 3) -> WalkPlan:
+def plan_walk(
+    model, exo, walk, gait: GaitParams, rate_hz: float, plan_dt: float = 0.01, iterations: int = 3
+) -> WalkPlan:
     """Plan the walk of ``gait`` for the walking model (``walk`` from :func:`~.model.walking_model`)."""
     gait = gait.validate()
     check(exo.names == SEA_ORDER, "exo SEAs", exo.names, ", ".join(SEA_ORDER))
-    check(walk.bws.fraction <= 0.9, "--bws", walk.bws.fraction, "at most 0.9 to walk (the ground must carry some weight)")
-    check(abs(walk.base_height - gait.pelvis_height) < 1e-9, "walking model base height", walk.base_height,
-          f"the planned pelvis height {gait.pelvis_height} m (build the exo with base_height = pelvis_height)")
+    check(
+        walk.bws.fraction <= 0.9, "--bws", walk.bws.fraction, "at most 0.9 to walk (the ground must carry some weight)"
+    )
+    check(
+        abs(walk.base_height - gait.pelvis_height) < 1e-9,
+        "walking model base height",
+        walk.base_height,
+        f"the planned pelvis height {gait.pelvis_height} m (build the exo with base_height = pelvis_height)",
+    )
     swings = step_schedule(gait)
     duration = float(swings[-1].t1 + gait.stand_s)
     t = np.arange(int(round(duration / plan_dt)) + 1) * plan_dt
@@ -255,5 +267,21 @@ def plan_walk(model, exo, walk, gait: GaitParams, rate_hz: float, plan_dt: float
     spl = CubicSpline(t, q, axis=0)
     q_ref, qd_ref = spl(tc), spl(tc, 1)
     tau_ff = np.column_stack([np.interp(tc, t, tau[:, j]) for j in range(6)])
-    return WalkPlan(gait, swings, duration, t, p_des, dyn, support, stance, feet, pelvis, qpos, float(rate_hz),
-                    np.ascontiguousarray(q_ref), np.ascontiguousarray(qd_ref), np.ascontiguousarray(tau_ff), errs)
+    return WalkPlan(
+        gait,
+        swings,
+        duration,
+        t,
+        p_des,
+        dyn,
+        support,
+        stance,
+        feet,
+        pelvis,
+        qpos,
+        float(rate_hz),
+        np.ascontiguousarray(q_ref),
+        np.ascontiguousarray(qd_ref),
+        np.ascontiguousarray(tau_ff),
+        errs,
+    )

@@ -76,19 +76,35 @@ class WalkSetup:
     def validate(self) -> "WalkSetup":
         resolve_sea(self.sea)
         check(isinstance(self.drive, bool), "--drive", self.drive, "True or False")
-        check(isinstance(self.swing_from_stance, bool), "WalkSetup.swing_from_stance", self.swing_from_stance,
-              "True or False")
+        check(
+            isinstance(self.swing_from_stance, bool),
+            "WalkSetup.swing_from_stance",
+            self.swing_from_stance,
+            "True or False",
+        )
         self.gait.validate()
         self.bws.validate()
         self.contact.validate()
         check(self.inner in INNER_KINDS, "--inner", self.inner, "one of " + ", ".join(INNER_KINDS))
         check(self.weights in WEIGHTS, "--weights", self.weights, "one of " + ", ".join(WEIGHTS))
-        check(isinstance(self.rate_hz, (int, float)) and 500 <= self.rate_hz <= 1e5, "--rate", self.rate_hz,
-              "a control rate in [500, 100000] Hz")
-        check(isinstance(self.record_hz, (int, float)) and 10 <= self.record_hz <= self.rate_hz, "--record-hz",
-              self.record_hz, "a rate in [10 Hz, the control rate]")
-        check(0.3 <= self.fall_height < self.gait.pelvis_height, "fall_height", self.fall_height,
-              "metres in [0.3, the planned pelvis height)")
+        check(
+            isinstance(self.rate_hz, (int, float)) and 500 <= self.rate_hz <= 1e5,
+            "--rate",
+            self.rate_hz,
+            "a control rate in [500, 100000] Hz",
+        )
+        check(
+            isinstance(self.record_hz, (int, float)) and 10 <= self.record_hz <= self.rate_hz,
+            "--record-hz",
+            self.record_hz,
+            "a rate in [10 Hz, the control rate]",
+        )
+        check(
+            0.3 <= self.fall_height < self.gait.pelvis_height,
+            "fall_height",
+            self.fall_height,
+            "metres in [0.3, the planned pelvis height)",
+        )
         return self
 
 
@@ -137,19 +153,52 @@ def walk(setup: WalkSetup, observers=(), log_states: bool = False) -> WalkRun:
     HumanDriver(model, data, exo.names, relaxed=True)
     geom = leg_geometry(model, exo)
     ankle_max = float(model.jnt_range[model.joint("ankle_l").id][1]) - ANKLE_MARGIN
-    ctrl = WalkController(model, data, exo, inner, plan, setup.gains, channels.f_max, None, (), n,
-                          foot_placement=setup.foot_placement, geometry=geom, base_height=setup.gait.pelvis_height,
-                          ankle_max=ankle_max, foot_imu_adr=wm.foot_imu_adr,
-                          swing_from_stance=setup.swing_from_stance)
+    ctrl = WalkController(
+        model,
+        data,
+        exo,
+        inner,
+        plan,
+        setup.gains,
+        channels.f_max,
+        None,
+        (),
+        n,
+        foot_placement=setup.foot_placement,
+        geometry=geom,
+        base_height=setup.gait.pelvis_height,
+        ankle_max=ankle_max,
+        foot_imu_adr=wm.foot_imu_adr,
+        swing_from_stance=setup.swing_from_stance,
+    )
     walker = ctrl
     if setup.drive:
-        ctrl = DriveController(ctrl, mount_drives(setup.sea, exo), [m.params for m in exo.mounts], 1.0 / setup.rate_hz,
-                               channels.names, n_log=n)
+        ctrl = DriveController(
+            ctrl,
+            mount_drives(setup.sea, exo),
+            [m.params for m in exo.mounts],
+            1.0 / setup.rate_hz,
+            channels.names,
+            n_log=n,
+        )
     wall = time.perf_counter()
-    trace = simulate(model, ctrl, plan.duration, setup.rate_hz, {}, channels=channels, data=data,
-                     meta={"scenario": "exo_walk", "inner": " / ".join(dict.fromkeys(labels)),
-                           "reference": "ZMP-planned walk timed by the CPG (seasim.exo.walking)"},
-                     log_states=log_states, observers=(rec, *observers), native="off")
+    trace = simulate(
+        model,
+        ctrl,
+        plan.duration,
+        setup.rate_hz,
+        {},
+        channels=channels,
+        data=data,
+        meta={
+            "scenario": "exo_walk",
+            "inner": " / ".join(dict.fromkeys(labels)),
+            "reference": "ZMP-planned walk timed by the CPG (seasim.exo.walking)",
+        },
+        log_states=log_states,
+        observers=(rec, *observers),
+        native="off",
+    )
     wall = time.perf_counter() - wall
     trace.columns.update(ctrl.columns(len(trace)))
     warnings = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
@@ -161,11 +210,19 @@ def walk(setup: WalkSetup, observers=(), log_states: bool = False) -> WalkRun:
         for name in exo.names:
             metrics["joints"][name].update(dm[name])
         metrics["drive"] = {"motor": ctrl.drives[0].motor, "mode": ctrl.drives[0].mode, **dm["max"], **dm["total"]}
-    metrics.update({"inner_loop": trace.meta["inner"], "duration_s": plan.duration, "rate_hz": setup.rate_hz,
-                    "real_time_factor": plan.duration / wall, "period_s": setup.gait.period_s,
-                    "step_length_m": setup.gait.step_length, "pelvis_height_m": setup.gait.pelvis_height,
-                    "foot_placement": setup.foot_placement,
-                    "swing_from_stance": setup.foot_placement and setup.swing_from_stance,
-                    "drive": metrics.get("drive"),
-                    "foot_placement_shift_mm": [1e3 * pl[2] for pl in getattr(walker, "placements", [])]})
+    metrics.update(
+        {
+            "inner_loop": trace.meta["inner"],
+            "duration_s": plan.duration,
+            "rate_hz": setup.rate_hz,
+            "real_time_factor": plan.duration / wall,
+            "period_s": setup.gait.period_s,
+            "step_length_m": setup.gait.step_length,
+            "pelvis_height_m": setup.gait.pelvis_height,
+            "foot_placement": setup.foot_placement,
+            "swing_from_stance": setup.foot_placement and setup.swing_from_stance,
+            "drive": metrics.get("drive"),
+            "foot_placement_shift_mm": [1e3 * pl[2] for pl in getattr(walker, "placements", [])],
+        }
+    )
     return WalkRun(trace, rec, plan, metrics, model, exo, wm)

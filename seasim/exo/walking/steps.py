@@ -44,19 +44,30 @@ class GaitParams:
     """Standing time before the first and after the last step, s."""
 
     def validate(self) -> "GaitParams":
-        check(isinstance(self.period_s, (int, float)) and 0.8 <= self.period_s <= 6.0, "--period", self.period_s,
-              "a gait cycle period in [0.8, 6] s")
-        check(isinstance(self.step_length, (int, float)) and 0.0 <= self.step_length <= 0.45, "--step-length",
-              self.step_length, "metres in [0, 0.45]")
+        check(
+            isinstance(self.period_s, (int, float)) and 0.8 <= self.period_s <= 6.0,
+            "--period",
+            self.period_s,
+            "a gait cycle period in [0.8, 6] s",
+        )
+        check(
+            isinstance(self.step_length, (int, float)) and 0.0 <= self.step_length <= 0.45,
+            "--step-length",
+            self.step_length,
+            "metres in [0, 0.45]",
+        )
         check(isinstance(self.steps, int) and 1 <= self.steps <= 200, "--steps", self.steps, "an integer in [1, 200]")
-        check(0.2 <= self.swing_fraction <= 0.48, "GaitParams.swing_fraction", self.swing_fraction,
-              "a fraction of the cycle in [0.2, 0.48]")
+        check(
+            0.2 <= self.swing_fraction <= 0.48,
+            "GaitParams.swing_fraction",
+            self.swing_fraction,
+            "a fraction of the cycle in [0.2, 0.48]",
+        )
         check(0.0 < self.clearance <= 0.15, "--clearance", self.clearance, "metres in (0, 0.15]")
         check(0.6 <= self.pelvis_height <= 1.0, "--pelvis-height", self.pelvis_height, "metres in [0.6, 1.0]")
         check(-0.06 < self.zmp_offset < 0.2, "GaitParams.zmp_offset", self.zmp_offset, "metres in (-0.06, 0.2)")
         check(0.2 <= self.stand_s <= 5.0, "GaitParams.stand_s", self.stand_s, "seconds in [0.2, 5]")
         return self
-
 
 
 @dataclass(frozen=True)
@@ -82,7 +93,7 @@ def step_schedule(p: GaitParams, dt: float = 1e-3) -> list:
     # the left leg at toe-off (phase 2 pi (1 - sf)) when the walk starts, the right half a cycle on
     phase0 = 2 * math.pi * (0.5 - sf)
     n = int(round((p.stand_s + (p.steps + 2) * 0.5 * T) / dt)) + 2
-    phi, _ = CPG(T, phase0=phase0 - math.pi).phases(n, dt)     # the CPG's clock starts at the first toe-off
+    phi, _ = CPG(T, phase0=phase0 - math.pi).phases(n, dt)  # the CPG's clock starts at the first toe-off
     t = np.arange(n) * dt
     cyc = (phi / (2 * math.pi)) % 1.0
     swinging = cyc >= 1.0 - sf
