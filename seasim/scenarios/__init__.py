@@ -53,6 +53,7 @@ __all__ = [
     "SCENARIO_MODULES",
     "get",
     "names",
+    "register",
     "run",
     "run_scenario",
     "parser_for",
@@ -87,7 +88,25 @@ SCENARIO_MODULES = tuple(SCENARIOS)
 
 
 def names() -> list[str]:
+    """The registered scenario names, in listing order."""
     return list(SCENARIOS)
+
+
+def register(scenario: Scenario) -> Scenario:
+    """Add ``scenario`` to :data:`SCENARIOS` (a scenario defined outside this package: a notebook's, a lab's).
+
+    It then runs as the built-in ones do, from Python (:func:`run`) and from the command line
+    (``seasim run NAME`` in the same process, :func:`main`). A name already taken is our error:
+    a registered scenario never replaces another.
+    """
+    if not isinstance(scenario, Scenario):
+        raise SeasimError("scenario", type(scenario).__name__, "a seasim.scenarios.Scenario")
+    if scenario.name in SCENARIOS:
+        raise SeasimError("scenario", scenario.name, "a name not yet registered (taken: " + ", ".join(SCENARIOS) + ")")
+    if not (isinstance(scenario.options, type) and issubclass(scenario.options, ScenarioOptions)):
+        raise SeasimError(f"{scenario.name} options", scenario.options, "a subclass of ScenarioOptions")
+    SCENARIOS[scenario.name] = scenario
+    return scenario
 
 
 def get(name: str) -> Scenario:
