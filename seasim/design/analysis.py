@@ -19,6 +19,7 @@ from __future__ import annotations
 import itertools
 import math
 import warnings
+from typing import Any
 
 import control
 import numpy as np
@@ -52,13 +53,13 @@ DISTURBANCE = {"amplitude": 50.0, "omega": 2.0, "t_f": 5.0, "sigma": 1.0, "durat
 """The paper's section 5 input disturbance w(t) = A exp(-(t - t_f)^2 / (2 sigma^2)) sin(omega t)."""
 
 
-def finite_or_none(x):
+def finite_or_none(x: float) -> float | None:
     """``float(x)`` if finite, else None (JSON has no infinity; None means infinite/undefined)."""
     x = float(x)
     return x if math.isfinite(x) else None
 
 
-def is_stable(sys) -> bool:
+def is_stable(sys: control.LTI) -> bool:
     """All poles strictly inside the stability region (open left half plane / unit disc)."""
     p = control.ss(sys).poles() if control.ss(sys).nstates else np.array([])
     if control.isdtime(sys, strict=True):
@@ -66,7 +67,7 @@ def is_stable(sys) -> bool:
     return bool(np.all(np.real(p) < 0.0))
 
 
-def hinf_norm(sys) -> float:
+def hinf_norm(sys: control.LTI) -> float:
     """||sys||_inf; ``inf`` if unstable.
 
     Continuous systems: :func:`control.norm` (slycot ab13dd). Discrete systems: the peak on a grid
@@ -81,7 +82,7 @@ def hinf_norm(sys) -> float:
         top = math.log10(math.pi / s.dt)
         lw = np.linspace(-3.0, top, 1500)
 
-        def mag(x):
+        def mag(x: float) -> float:
             return float(abs(complex(np.squeeze(s(np.exp(1j * 10.0**x * s.dt))))))
 
         m = np.abs(np.squeeze(s(np.exp(1j * 10.0**lw * s.dt))))
@@ -95,7 +96,7 @@ def hinf_norm(sys) -> float:
     return float(control.norm(control.ss(sys), "inf"))
 
 
-def _freqresp(sys, omega, dt=None):
+def _freqresp(sys: control.LTI, omega: np.ndarray, dt: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     sys = control.ss(sys)
     if dt:
         omega = omega[omega < math.pi / dt]
@@ -103,7 +104,7 @@ def _freqresp(sys, omega, dt=None):
     return omega, np.squeeze(sys(1j * omega))
 
 
-def loop_functions(g, k) -> dict:
+def loop_functions(g: control.LTI, k: control.LTI) -> dict[str, control.StateSpace]:
     """L = G K, S = 1/(1+L), T = L/(1+L), KS, GS for ``u = K (r - y)`` (K on e = r - y)."""
     g, k = control.ss(g), control.ss(k)
     l = g * k
@@ -117,7 +118,9 @@ def loop_functions(g, k) -> dict:
     }
 
 
-def weight_check(s_sys, ks_sys, weights: Weights, omega=OMEGA) -> dict:
+def weight_check(
+    s_sys: control.LTI, ks_sys: control.LTI, weights: Weights, omega: np.ndarray = OMEGA
+) -> dict[str, Any]:
     """Figure 7 on a dense grid: does |S| <= |W_e^-1| and |KS| <= |W_u^-1| hold everywhere?
 
     Returns the booleans and the smallest distance to each bound in dB (negative: violated).
@@ -137,7 +140,7 @@ def weight_check(s_sys, ks_sys, weights: Weights, omega=OMEGA) -> dict:
     }
 
 
-def bandwidth(t_sys, dt: float | None = None, omega=None) -> float:
+def bandwidth(t_sys: control.LTI, dt: float | None = None, omega: np.ndarray | None = None) -> float:
     """-3 dB bandwidth of ``t_sys`` relative to its DC gain, rad/s (inf if never below).
 
     The first crossing on a logarithmic grid (``omega``, default 400 points from 1e-2 rad/s to
@@ -166,7 +169,7 @@ def bandwidth(t_sys, dt: float | None = None, omega=None) -> float:
     return float(math.exp(0.5 * (lo + hi)))
 
 
-def margins(l_sys) -> dict:
+def margins(l_sys: control.LTI) -> dict[str, float]:
     """Gain margin (dB), phase margin (deg) and their frequencies, from control.stability_margins.
 
     Loops of more than 6 states are evaluated with python-control's ``frd`` method on a dense grid
@@ -194,13 +197,13 @@ def margins(l_sys) -> dict:
     }
 
 
-def _step(sys, tend, dt, n=2001):
+def _step(sys: control.LTI, tend: float, dt: float | None, n: int = 2001) -> tuple[np.ndarray, np.ndarray]:
     t = np.arange(0.0, tend, dt) if dt else np.linspace(0.0, tend, n)
     r = control.step_response(sys, t)
     return t, np.squeeze(np.asarray(r.outputs, dtype=float))
 
 
-def lti_step_metrics(t_sys, dt: float | None = None, bw: float | None = None) -> dict:
+def lti_step_metrics(t_sys: control.LTI, dt: float | None = None, bw: float | None = None) -> dict:
     """Overshoot (%), 10-90 % rise time and 2 % settling time (s) of an LTI system's unit step response.
 
     (A simulated trace's step metrics are :func:`seasim.metrics.step_metrics`.)
@@ -239,7 +242,7 @@ def lti_step_metrics(t_sys, dt: float | None = None, bw: float | None = None) ->
     }
 
 
-def disturbance_metrics(gs_sys, dt: float | None = None, simulate: bool | None = None) -> dict:
+def disturbance_metrics(gs_sys: control.LTI, dt: float | None = None, simulate: bool | None = None) -> dict:
     """Input disturbance -> output: |GS(j 2)| and the peak response to the paper's w(t).
 
     ``gs_sys`` maps the disturbance added to the motor force [N] to the regulated output. The
@@ -264,7 +267,7 @@ def corner_scales(frac: float = 0.5) -> list[tuple[float, float, float]]:
     The one source of the +-50 % corners (design reports, the step scenario, the fault table);
     order: m slowest, k fastest, minus before plus (``(0.5, 0.5, 0.5), (0.5, 0.5, 1.5), ...``).
     """
-    return [tuple(1.0 + s * frac for s in signs) for signs in itertools.product((-1, 1), repeat=3)]
+    return [(1.0 + a * frac, 1.0 + b * frac, 1.0 + c * frac) for a, b, c in itertools.product((-1, 1), repeat=3)]
 
 
 def corners(p: SEAParams, frac: float = 0.5) -> list[tuple[str, SEAParams]]:
@@ -288,7 +291,13 @@ def delay(dt: float, samples: int = 1) -> control.StateSpace:
     return control.ss(a, b, c, [[0.0]], dt)
 
 
-def sampled_loop(g_cont, k_disc, dt: float, delay_samples: int = 1, g_disc=None) -> dict:
+def sampled_loop(
+    g_cont: control.LTI,
+    k_disc: control.LTI,
+    dt: float,
+    delay_samples: int = 1,
+    g_disc: control.StateSpace | None = None,
+) -> dict[str, control.StateSpace]:
     """Loop functions of the sampled-data loop: ZOH plant, controller ``k_disc`` on e, delay.
 
     The plant is discretised exactly for a zero-order-hold input (``c2d(..., 'zoh')``); the

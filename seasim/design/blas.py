@@ -14,7 +14,9 @@ import contextlib
 import ctypes
 import functools
 import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import ParamSpec, TypeVar
 
 __all__ = ["single_thread", "single_threaded"]
 
@@ -26,6 +28,9 @@ _NAMES = (
 )
 _handles: list | None = None
 
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
 
 def _find() -> list:
     """(get, set) function pairs of the OpenBLAS libraries bundled with numpy, scipy and slycot."""
@@ -33,9 +38,10 @@ def _find() -> list:
     seen = set()
     for mod in ("numpy", "scipy", "slycot"):
         m = sys.modules.get(mod)
-        if m is None or not getattr(m, "__file__", None):
+        file = getattr(m, "__file__", None) if m is not None else None
+        if not file:
             continue
-        libs = Path(m.__file__).resolve().parent.parent / f"{mod}.libs"
+        libs = Path(file).resolve().parent.parent / f"{mod}.libs"
         for lib in sorted(libs.glob("*openblas*.so*")) if libs.is_dir() else []:
             if lib in seen:
                 continue
@@ -55,7 +61,7 @@ def _find() -> list:
 
 
 @contextlib.contextmanager
-def single_thread():
+def single_thread() -> Iterator[None]:
     """Context manager: one BLAS thread inside, previous thread counts restored after."""
     global _handles
     if _handles is None:
@@ -79,11 +85,11 @@ def single_thread():
                 pass
 
 
-def single_threaded(func):
+def single_threaded(func: Callable[_P, _R]) -> Callable[_P, _R]:
     """Decorator: run ``func`` inside :func:`single_thread`."""
 
     @functools.wraps(func)
-    def wrapper(*args, **kw):
+    def wrapper(*args: _P.args, **kw: _P.kwargs) -> _R:
         with single_thread():
             return func(*args, **kw)
 

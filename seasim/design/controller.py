@@ -3,12 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import control
 import numpy as np
 
+from ..errors import SeasimError
 from ..params import SEAParams
 from .weights import Weights
+
+if TYPE_CHECKING:
+    from .impedance import ImpedanceSpec
 
 __all__ = ["ControllerDesign", "runtime_ss", "RUNTIME_INPUTS"]
 
@@ -51,7 +56,7 @@ class ControllerDesign:
     runtime: control.StateSpace
     """Discrete controller from the raw signals (see :func:`runtime_ss`) to F_m [N]."""
 
-    spec: object = None
+    spec: ImpedanceSpec | None = None
     """The :class:`~seasim.design.impedance.ImpedanceSpec` (impedance designs), else None."""
 
     synthesis: dict = field(default_factory=dict)
@@ -74,6 +79,13 @@ class ControllerDesign:
     def order_reduced(self) -> int:
         """States of the implemented (reduced) controller."""
         return self.k_reduced.nstates
+
+    @property
+    def impedance_spec(self) -> ImpedanceSpec:
+        """:attr:`spec` of an impedance design; a force design (no spec) raises :class:`~seasim.errors.SeasimError`."""
+        if self.spec is None:
+            raise SeasimError("ControllerDesign.spec", None, "an ImpedanceSpec (an impedance design)")
+        return self.spec
 
     @property
     def inputs(self) -> tuple:

@@ -19,7 +19,9 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import control
 import numpy as np
@@ -38,11 +40,11 @@ FORMAT = "seasim-controller"
 VERSION = 1
 
 
-def _mat(m) -> list:
+def _mat(m: np.ndarray) -> list[list[float]]:
     return [[float(x) for x in row] for row in np.atleast_2d(np.asarray(m, dtype=float))]
 
 
-def _ss_dict(sys) -> dict:
+def _ss_dict(sys: control.LTI) -> dict[str, Any]:
     s = control.ss(sys)
     n, m, p = s.nstates, s.ninputs, s.noutputs
     return {
@@ -60,7 +62,13 @@ MAX_STATES = 200
 """Largest controller order a file may hold (a bound on the work of loading it)."""
 
 
-def _ss_from(d: dict, dt: float, field: str, inputs=None, outputs=None) -> control.StateSpace:
+def _ss_from(
+    d: dict,
+    dt: float,
+    field: str,
+    inputs: Sequence[str] | None = None,
+    outputs: Sequence[str] | None = None,
+) -> control.StateSpace:
     check(isinstance(d, dict), field, type(d).__name__, "a state-space object with n, m, p, A, B, C, D")
     for key in ("n", "m", "p"):
         v = d.get(key)
@@ -99,7 +107,7 @@ def _ss_from(d: dict, dt: float, field: str, inputs=None, outputs=None) -> contr
                 f"pole real part {worst:.6g}",
                 "a stable continuous controller (every pole in the left half-plane)",
             )
-    kw = {}
+    kw: dict[str, list[str]] = {}
     if inputs:
         kw["inputs"] = list(inputs)
     if outputs:
@@ -163,9 +171,10 @@ def design_from_dict(data: dict) -> ControllerDesign:
 def _design_from_dict(data: dict) -> ControllerDesign:
     check(data.get("format") == FORMAT, "format", data.get("format"), f"'{FORMAT}'")
     check(data.get("version") == VERSION, "version", data.get("version"), f"{VERSION}")
-    kind = data.get("kind")
+    # JSON values, each checked before it is used
+    kind: Any = data.get("kind")
     check(kind in RUNTIME_INPUTS, "kind", kind, "one of force, impedance")
-    rate = data.get("rate_hz")
+    rate: Any = data.get("rate_hz")
     check(
         isinstance(rate, (int, float)) and not isinstance(rate, bool) and math.isfinite(rate) and 1 <= rate <= 1e6,
         "rate_hz",

@@ -9,11 +9,14 @@ one-sample computation delay) and ``implementation`` the order/rate search.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import control
 import numpy as np
 
 from ..controllers.pid import PAPER_PID, pid_discrete
+from ..params import SEAParams
 from .analysis import (
     bandwidth,
     corners,
@@ -41,6 +44,7 @@ from .implement import (
 from .pid import pid_tf
 from .plant import augw_plant, force_tf, paper_augmented_plant
 from .synthesis import synthesize
+from .weights import Weights
 
 __all__ = [
     "REPORT_VERSION",
@@ -57,7 +61,7 @@ SMALL_OVERSHOOT_PCT = 10.0
 """What the claim "small overshoot" is checked against: at most 10 % at every +-50 % corner."""
 
 
-def clean(obj):
+def clean(obj: Any) -> Any:
     """JSON-ready copy: numpy scalars to Python, non-finite floats to None, tuples to lists."""
     if isinstance(obj, dict):
         return {str(k): clean(v) for k, v in obj.items()}
@@ -73,17 +77,19 @@ def clean(obj):
     return obj
 
 
-def poles_list(sys) -> list:
+def poles_list(sys: control.LTI) -> list[list[float]]:
     """Poles as [re, im] pairs, sorted by magnitude (rad/s, or z for discrete systems)."""
     p = control.ss(sys).poles()
     p = p[np.argsort(np.abs(p))]
     return [[float(np.real(x)), float(np.imag(x))] for x in p]
 
 
-def force_loop_metrics(g, k, weights=None, disturbance: bool = True) -> dict:
+def force_loop_metrics(
+    g: control.LTI, k: control.LTI, weights: Weights | None = None, disturbance: bool = True
+) -> dict[str, Any]:
     """Continuous loop metrics of controller ``k`` (on e) with plant ``g``."""
     lf = loop_functions(g, k)
-    out = {"stable": is_stable(lf["T"])}
+    out: dict[str, Any] = {"stable": is_stable(lf["T"])}
     if not out["stable"]:
         return out
     bw = bandwidth(lf["T"])
@@ -112,7 +118,14 @@ def force_loop_metrics(g, k, weights=None, disturbance: bool = True) -> dict:
     return out
 
 
-def _sampled_metrics(g, kd, dt, delay_samples, reference, corner_plants) -> dict:
+def _sampled_metrics(
+    g: control.LTI,
+    kd: control.StateSpace,
+    dt: float,
+    delay_samples: int,
+    reference: dict,
+    corner_plants: Sequence[tuple[str, control.LTI]],
+) -> dict[str, Any]:
     chk = implementation_check(g, kd, dt, reference, corner_plants, delay_samples)
     loops = sampled_loop(g, kd, dt, delay_samples)
     if chk["stable"]:
@@ -127,7 +140,7 @@ def _sampled_metrics(g, kd, dt, delay_samples, reference, corner_plants) -> dict
     return chk
 
 
-def _corner_table(p, k) -> list:
+def _corner_table(p: SEAParams, k: control.LTI) -> list[dict[str, Any]]:
     rows = []
     for label, pc in corners(p):
         m = force_loop_metrics(force_tf(pc), k, None, disturbance=True)
@@ -298,14 +311,15 @@ def force_report(d: ControllerDesign, implementation: bool = True) -> dict:
 
 def _impedance_implementation(d: ControllerDesign, ref: dict) -> dict:
     delay = d.synthesis.get("delay_samples", 1)
-    out = {}
+    spec = d.impedance_spec
+    out: dict[str, int | None] = {}
     reduced = {r: reduce_controller(d.k_full, r) for r in range(1, d.order + 1)}
     for rate in CONTROL_RATES_HZ:
         dt = 1.0 / rate
         out[str(rate)] = None
         for r, kr in reduced.items():
-            kd = impedance_controller(discretize(kr, dt), d.spec, dt)
-            got = impedance_analysis(d.params, kd, d.spec, None, dt, delay, robustness=False, with_margins=False)
+            kd = impedance_controller(discretize(kr, dt), spec, dt)
+            got = impedance_analysis(d.params, kd, spec, None, dt, delay, robustness=False, with_margins=False)
             if impedance_sampled_passes(ref, got):
                 out[str(rate)] = r
                 break
@@ -322,7 +336,7 @@ def _impedance_implementation(d: ControllerDesign, ref: dict) -> dict:
 @single_threaded
 def impedance_report(d: ControllerDesign, implementation: bool = True) -> dict:
     """Full report of an impedance design on the free-load plant."""
-    p, w, spec, dt = d.params, d.weights, d.spec, d.dt
+    p, w, spec, dt = d.params, d.weights, d.impedance_spec, d.dt
     delay = d.synthesis.get("delay_samples", 1)
     h = impedance_analysis(p, impedance_controller(d.k_full, spec), spec, w)
     sampled = impedance_analysis(p, d.runtime, spec, None, dt, delay)

@@ -33,12 +33,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import control
 import numpy as np
 
-from ..controllers.pid import PAPER_PID, pid_discrete
+from ..controllers.pid import PAPER_PID, PIDGains, pid_discrete
 from ..errors import check
 from ..params import SEAParams
 from .analysis import bandwidth, corners, delay, hinf_norm, is_stable, lti_step_metrics, margins, weight_check
@@ -169,7 +171,7 @@ def free_load_plant(p: SEAParams, env_stiffness: float | None = None) -> control
     )
 
 
-def _named(sys, inputs, outputs):
+def _named(sys: control.LTI, inputs: Sequence[str], outputs: Sequence[str]) -> control.StateSpace:
     s = control.ss(sys)
     return control.ss(s.A, s.B, s.C, s.D, s.dt, inputs=inputs, outputs=outputs)
 
@@ -196,7 +198,7 @@ def impedance_augmented_plant(p: SEAParams, weights: Weights, spec: ImpedanceSpe
     return control.interconnect([g, z, usum, wd, err, we, wu], inplist=["w1", "w2", "u"], outlist=["z1", "z2", "y"])
 
 
-def impedance_controller(k_err, spec: ImpedanceSpec, dt: float | None = None) -> control.StateSpace:
+def impedance_controller(k_err: control.LTI, spec: ImpedanceSpec, dt: float | None = None) -> control.StateSpace:
     """Runtime form: inputs ``(x_ref, x_l, F_l)`` [m, m, N] -> F_m [N].
 
     ``k_err`` maps the error in ``position_unit`` to F_m (continuous or discrete with ``dt``);
@@ -219,7 +221,9 @@ def impedance_controller(k_err, spec: ImpedanceSpec, dt: float | None = None) ->
     return control.ss(out.A, out.B, out.C, out.D, out.dt, inputs=["x_ref", "x_l", "F_l"], outputs=["F_m"])
 
 
-def pid_impedance_controller(spec: ImpedanceSpec, dt: float | None = None, gains=None) -> control.StateSpace:
+def pid_impedance_controller(
+    spec: ImpedanceSpec, dt: float | None = None, gains: PIDGains | None = None
+) -> control.StateSpace:
     """Baseline: the paper's PID force loop tracking F_ref = sigma (B_v s + K_v)/(tau_d s + 1) (x_l - x_ref).
 
     A perfect force loop then gives x_l = x_ref + sigma Z F_l exactly. Inputs ``(x_ref, x_l, F_l)``.
@@ -244,7 +248,7 @@ def pid_impedance_controller(spec: ImpedanceSpec, dt: float | None = None, gains
 
 
 def impedance_closed_loop(
-    p: SEAParams, controller, dt: float | None = None, delay_samples: int = 1
+    p: SEAParams, controller: control.LTI, dt: float | None = None, delay_samples: int = 1
 ) -> control.StateSpace:
     """Closed loop of the free-load plant with a runtime-form controller.
 
@@ -264,7 +268,9 @@ def impedance_closed_loop(
     return control.interconnect([g, k, usum, dl], inplist=["x_ref", "F_ext", "d"], outlist=["x_l", "F_l", "F_m"])
 
 
-def _loop_at_input(p: SEAParams, controller, dt=None, delay_samples=1):
+def _loop_at_input(
+    p: SEAParams, controller: control.LTI, dt: float | None = None, delay_samples: int = 1
+) -> control.StateSpace:
     """L_u: the loop broken at the motor-force input (negative-feedback convention)."""
     plant = free_load_plant(p)
     if dt:
@@ -283,7 +289,7 @@ def _loop_at_input(p: SEAParams, controller, dt=None, delay_samples=1):
     return -ol
 
 
-def z_fit(ratio, z, omega, mag_db: float = 3.0, phase_deg: float = 30.0) -> float:
+def z_fit(ratio: np.ndarray, z: np.ndarray, omega: np.ndarray, mag_db: float = 3.0, phase_deg: float = 30.0) -> float:
     """Highest frequency up to which ``ratio`` stays within ``mag_db`` and ``phase_deg`` of ``z`` (from omega[0]).
 
     0.0 if it already fails at ``omega[0]``; inf if it never fails on the grid.
@@ -302,14 +308,14 @@ Z_OMEGA = np.logspace(-1, 3, 400)
 
 def impedance_analysis(
     p: SEAParams,
-    controller,
+    controller: control.LTI,
     spec: ImpedanceSpec,
     weights: Weights | None = None,
     dt: float | None = None,
     delay_samples: int = 1,
     robustness: bool = True,
     with_margins: bool = True,
-) -> dict:
+) -> dict[str, Any]:
     """Metrics of an impedance controller (runtime form) on the free-load plant.
 
     ``bandwidth_rad_s`` and the step are x_ref -> x_l; S and KS are those of the loop broken at
@@ -318,7 +324,7 @@ def impedance_analysis(
     ``with_margins=False`` skips the (slow, frd-based) gain and phase margins.
     """
     cl = impedance_closed_loop(p, controller, dt, delay_samples)
-    out = {"stable": is_stable(cl)}
+    out: dict[str, Any] = {"stable": is_stable(cl)}
     if not out["stable"]:
         out.update(
             {
@@ -374,7 +380,7 @@ def impedance_analysis(
             label for label, pc in corners(p) if not is_stable(impedance_closed_loop(pc, controller, dt, delay_samples))
         ]
         out["corners_stable"] = not out["corners_unstable"]
-        loads = {}
+        loads: dict[str, bool] = {}
         for ml in spec.load_masses:
             loads[f"{ml:g}"] = is_stable(
                 impedance_closed_loop(p.replace(load_mass=float(ml)), controller, dt, delay_samples)

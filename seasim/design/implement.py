@@ -28,6 +28,8 @@ one-sample computation delay) with the continuous design and over the +-50 % cor
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import control
 
@@ -64,7 +66,7 @@ points (i.e. the step peak within 5 % of the final value) and peak sensitivity |
 inverse of the stability margin min|1 + L|) at most 5 % above the continuous loop's."""
 
 
-def check_rate(rate_hz, field: str = "rate_hz") -> float:
+def check_rate(rate_hz: float, field: str = "rate_hz") -> float:
     """Validate a control rate: a positive integer number of Hz dividing 10 kHz (``field`` names it)."""
     ok = isinstance(rate_hz, (int, float)) and not isinstance(rate_hz, bool) and math.isfinite(rate_hz)
     ok = ok and rate_hz >= 100 and float(rate_hz).is_integer() and PHYSICS_RATE_HZ % int(rate_hz) == 0
@@ -78,7 +80,7 @@ def check_rate(rate_hz, field: str = "rate_hz") -> float:
     return float(rate_hz)
 
 
-def reduce_controller(k, order: int) -> control.StateSpace:
+def reduce_controller(k: control.LTI, order: int) -> control.StateSpace:
     """Balanced reduction of ``k`` to ``order`` states keeping the DC gain (balred, matchdc)."""
     k = control.ss(k)
     check(
@@ -92,7 +94,7 @@ def reduce_controller(k, order: int) -> control.StateSpace:
     return control.balred(k, order, method="matchdc")
 
 
-def discretize(k, dt: float, method: str = DISCRETISATION_METHOD) -> control.StateSpace:
+def discretize(k: control.LTI, dt: float, method: str = DISCRETISATION_METHOD) -> control.StateSpace:
     """``control.c2d(k, dt, method)``; Tustin by default."""
     check(
         method in ("tustin", "zoh", "foh", "backward_diff", "euler"),
@@ -104,16 +106,16 @@ def discretize(k, dt: float, method: str = DISCRETISATION_METHOD) -> control.Sta
 
 
 def implementation_check(
-    g,
-    k_disc,
+    g: control.LTI,
+    k_disc: control.StateSpace,
     dt: float,
     reference: dict,
-    corner_plants=(),
+    corner_plants: Sequence[tuple[str, control.LTI]] = (),
     delay_samples: int = 1,
     tol: float = TOLERANCE,
-    _zoh=None,
+    _zoh: dict[str | None, control.StateSpace] | None = None,
     skip_corners_if_failing: bool = False,
-) -> dict:
+) -> dict[str, Any]:
     """Sampled-data loop of plant ``g`` with ``k_disc`` (on e = r - y) against the continuous design.
 
     Parameters
@@ -137,7 +139,7 @@ def implementation_check(
     zoh = _zoh or {}
     loops = sampled_loop(g, k_disc, dt, delay_samples, zoh.get(None))
     stable = is_stable(loops["T"])
-    out = {
+    out: dict[str, Any] = {
         "rate_hz": 1.0 / dt,
         "delay_samples": delay_samples,
         "stable": stable,
@@ -177,15 +179,15 @@ def implementation_check(
 
 
 def implementation_table(
-    g,
-    k_cont,
+    g: control.LTI,
+    k_cont: control.LTI,
     reference: dict,
-    rates=CONTROL_RATES_HZ,
-    orders=None,
-    corner_plants=(),
+    rates: Sequence[float] = CONTROL_RATES_HZ,
+    orders: Sequence[int] | None = None,
+    corner_plants: Sequence[tuple[str, control.LTI]] = (),
     delay_samples: int = 1,
     method: str = DISCRETISATION_METHOD,
-) -> dict:
+) -> dict[str, Any]:
     """:func:`implementation_check` for every (order, rate); minimum order and rate that pass.
 
     Returns ``{"rows": [...], "min_order": r or None, "min_rate_hz": f or None,
@@ -194,11 +196,13 @@ def implementation_table(
     k_cont = control.ss(k_cont)
     orders = orders or list(range(1, k_cont.nstates + 1))
     rows = []
-    min_order_at = {}
+    min_order_at: dict[float, int | None] = {}
     reduced = {r: reduce_controller(k_cont, r) for r in orders}
     for rate in rates:
         min_order_at[rate] = None
-        zoh = {label: control.c2d(control.ss(gc), 1.0 / rate, "zoh") for label, gc in corner_plants}
+        zoh: dict[str | None, control.StateSpace] = {
+            label: control.c2d(control.ss(gc), 1.0 / rate, "zoh") for label, gc in corner_plants
+        }
         zoh[None] = control.c2d(control.ss(g), 1.0 / rate, "zoh")
         for r in orders:
             kd = discretize(reduced[r], 1.0 / rate, method)

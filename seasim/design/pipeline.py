@@ -9,6 +9,7 @@ the PID baseline). The design itself does not need MuJoCo and caches nothing.
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import control
 
@@ -38,8 +39,8 @@ from .implement import (
 )
 from .plant import augw_plant, force_tf, paper_augmented_plant
 from .robust.design import design_robust_force, design_robust_impedance
-from .synthesis import InfeasibleDesign, synthesize
-from .weights import weight_set
+from .synthesis import HinfResult, InfeasibleDesign, synthesize
+from .weights import Weights, weight_set
 
 __all__ = ["DESIGN_RATE_HZ", "MAX_GAMMA", "design_force", "design_impedance", "design", "force_controller_from_plant"]
 
@@ -54,7 +55,9 @@ MAX_GAMMA = 1.0
 PLANTS = ("paper", "augw")
 
 
-def force_controller_from_plant(p: SEAParams, weights, plant: str = "paper", method: str = "auto"):
+def force_controller_from_plant(
+    p: SEAParams, weights: str | Weights, plant: str = "paper", method: str = "auto"
+) -> tuple[control.StateSpace, HinfResult]:
     """Synthesise on eq. 7 (``paper``) or ``augw``; return (K on e = F_ref - F_l, HinfResult).
 
     The eq. 7 controller is closed as u = K_p (F_l + w_2), so the controller on e is ``-K_p``;
@@ -68,7 +71,7 @@ def force_controller_from_plant(p: SEAParams, weights, plant: str = "paper", met
     return control.ss(k), res
 
 
-def _check_gamma(res, weights, max_gamma):
+def _check_gamma(res: HinfResult, weights: Weights, max_gamma: float) -> None:
     if not (res.gamma <= max_gamma):
         raise InfeasibleDesign("weights", weights.name, res.gamma, max_gamma)
 
@@ -76,9 +79,9 @@ def _check_gamma(res, weights, max_gamma):
 @single_threaded
 def design_force(
     params: SEAParams = PAPER_SEA,
-    weights="paper",
-    rate_hz=DESIGN_RATE_HZ,
-    order=None,
+    weights: str | Weights = "paper",
+    rate_hz: float = DESIGN_RATE_HZ,
+    order: int | None = None,
     plant: str = "paper",
     method: str = "auto",
     max_gamma: float = MAX_GAMMA,
@@ -182,9 +185,9 @@ def _with_report(d: ControllerDesign, report: dict) -> ControllerDesign:
 @single_threaded
 def design_impedance(
     params: SEAParams = PAPER_SEA,
-    weights="paper",
-    rate_hz=DESIGN_RATE_HZ,
-    order=None,
+    weights: str | Weights = "paper",
+    rate_hz: float = DESIGN_RATE_HZ,
+    order: int | None = None,
     spec: ImpedanceSpec | str | None = None,
     method: str = "auto",
     max_gamma: float = MAX_GAMMA,
@@ -264,7 +267,13 @@ def design_impedance(
     return d
 
 
-def design(kind: str, params: SEAParams = PAPER_SEA, weights="paper", rate_hz=DESIGN_RATE_HZ, **kw) -> ControllerDesign:
+def design(
+    kind: str,
+    params: SEAParams = PAPER_SEA,
+    weights: str | Weights = "paper",
+    rate_hz: float = DESIGN_RATE_HZ,
+    **kw: Any,
+) -> ControllerDesign:
     """:func:`design_force` or :func:`design_impedance` by ``kind``."""
     check(kind in ("force", "impedance"), "kind", kind, "one of force, impedance")
     f = design_force if kind == "force" else design_impedance

@@ -22,12 +22,17 @@ Two augmented plants are built, with inputs ``[w, u]`` and outputs ``[z1, z2, y]
 from __future__ import annotations
 
 import warnings
+from typing import TYPE_CHECKING
 
 import control
 import numpy as np
+import numpy.typing as npt
 
 from ..params import PAPER_SEA, SEAParams
 from .weights import Weights
+
+if TYPE_CHECKING:
+    from ..drive import DriveParams
 
 __all__ = ["force_tf", "winding_force_tf", "force_frf", "sea_state_space", "paper_augmented_plant", "augw_plant"]
 
@@ -38,7 +43,7 @@ def force_tf(p: SEAParams = PAPER_SEA) -> control.TransferFunction:
     return control.tf([1.0], [p.m_m / p.k_s, p.b_m / p.k_s, 1.0])
 
 
-def winding_force_tf(p: SEAParams, drive) -> control.TransferFunction:
+def winding_force_tf(p: SEAParams, drive: DriveParams) -> control.TransferFunction:
     """Eq. 5 with the motor winding's inductance: F_l over the voltage-mode command F_m.
 
     In voltage mode the plant's ``b_m`` holds the electrical damping ``b_el`` (the back-EMF through
@@ -61,7 +66,7 @@ def winding_force_tf(p: SEAParams, drive) -> control.TransferFunction:
     return control.tf([p.k_s], den)
 
 
-def force_frf(p: SEAParams, w) -> np.ndarray:
+def force_frf(p: SEAParams, w: npt.ArrayLike) -> np.ndarray:
     """Eq. 5 (:func:`force_tf`) at s = j w, ``w`` in rad/s: the complex F_l/F_m, one per frequency."""
     w = np.asarray(w, float)
     return np.atleast_1d(np.squeeze(force_tf(p)(1j * w)))

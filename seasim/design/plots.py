@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import control
 import numpy as np
@@ -20,14 +21,17 @@ from .impedance import _loop_at_input, impedance_closed_loop, impedance_controll
 from .plant import force_tf
 from .weights import Weights
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 __all__ = ["figure5", "figure7", "write_plots"]
 
 
-def _db(sys, omega=OMEGA):
+def _db(sys: control.LTI, omega: np.ndarray = OMEGA) -> np.ndarray:
     return 20 * np.log10(np.maximum(np.abs(np.squeeze(control.ss(sys)(1j * omega))), 1e-300))
 
 
-def _save(fig, path) -> Path:
+def _save(fig: Figure, path: os.PathLike) -> Path:
     fig.tight_layout()
     return Path(save_figure(fig, path))
 
@@ -45,18 +49,18 @@ def figure5(weights: Weights, path: os.PathLike, title: str = "") -> Path:
     return _save(fig, path)
 
 
-def _s_ks(design: ControllerDesign):
+def _s_ks(design: ControllerDesign) -> tuple[control.StateSpace, control.StateSpace, str]:
     if design.kind == "force":
         lf = loop_functions(force_tf(design.params), design.k_full)
         return lf["S"], lf["KS"], "N/N"
     k_full = control.ss(design.k_full)
     # the robust cascade is already in runtime form (x_ref, x_l, F_l); the others act on the error
-    k = k_full if k_full.ninputs == 3 else impedance_controller(k_full, design.spec)
+    k = k_full if k_full.ninputs == 3 else impedance_controller(k_full, design.impedance_spec)
     lu = _loop_at_input(design.params, k)
     s = control.feedback(control.ss([], [], [], [[1.0]]), lu)
     cl = impedance_closed_loop(design.params, k)
-    ks = control.ss(cl.A, cl.B[:, :1], cl.C[2:3, :], cl.D[2:3, :1]) * design.spec.position_unit
-    return s, ks, "N/mm" if design.spec.position_unit == 1e-3 else "N/unit"
+    ks = control.ss(cl.A, cl.B[:, :1], cl.C[2:3, :], cl.D[2:3, :1]) * design.impedance_spec.position_unit
+    return s, ks, "N/mm" if design.impedance_spec.position_unit == 1e-3 else "N/unit"
 
 
 def figure7(design: ControllerDesign, path: os.PathLike) -> Path:

@@ -25,7 +25,7 @@ def _delay(dt: float, delay_samples: int) -> control.StateSpace:
     return control.ss(z.A, z.B, z.C, z.D, dt, inputs=["u"], outputs=["F_m"], name="delay")
 
 
-def _sum(dt: float):
+def _sum(dt: float) -> control.StateSpace:
     return control.summing_junction(inputs=["F_m", "w"], output="u_tot", dt=dt, name="sum")
 
 

@@ -105,7 +105,7 @@ def bisect_gamma(
     """
     tries = 0
 
-    def admissible(g):
+    def admissible(g: float) -> control.StateSpace | None:
         nonlocal tries
         tries += 1
         return fixed_gamma(plant, g, nmeas, ncon)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import control
 
@@ -123,7 +124,7 @@ class Weights:
         check(0 <= self.w_d <= 1e6, "Weights.w_d", self.w_d, "a disturbance gain 0 <= w_d <= 1e6")
         return self
 
-    def replace(self, **changes) -> "Weights":
+    def replace(self, **changes: Any) -> "Weights":
         """A validated copy with ``changes`` applied."""
         return dataclasses.replace(self, **changes).validate()
 
@@ -183,7 +184,7 @@ IMPEDANCE_WEIGHT_SETS = {"paper": PAPER_WEIGHTS, "tuned": TUNED_IMPEDANCE_WEIGHT
 """Impedance-control weight sets by name (the paper reuses Table 1 for the impedance design)."""
 
 
-def weight_set(name, kind: str = "force") -> Weights:
+def weight_set(name: str | Weights, kind: str = "force") -> Weights:
     """The weight set ``name`` (``"paper"``/``"tuned"``/``"robust"``) for ``kind`` (``"force"``/``"impedance"``).
 
     A :class:`Weights` instance is validated and returned unchanged.

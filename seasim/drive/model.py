@@ -28,6 +28,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import Any
 
 from ..errors import check
 from ..params import SEAParams
@@ -281,7 +282,7 @@ class DriveParams:
         self.thermal.validate()
         return self
 
-    def replace(self, **changes) -> "DriveParams":
+    def replace(self, **changes: Any) -> "DriveParams":
         """A validated copy with ``changes`` applied."""
         return dataclasses.replace(self, **changes).validate()
 

@@ -17,6 +17,7 @@ Reference, document 752380, "Performance data"); the output voltage is at most 0
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, TypedDict
 
 from .model import DriveParams, ThermalParams
 
@@ -126,7 +127,18 @@ MOTORS = {
 }
 """The real motors ``seasim size`` may propose (keys are its ``--motor`` names)."""
 
-EPOS_70_10 = {
+
+class PowerStage(TypedDict):
+    """The figures of a power stage that :func:`drive_for` uses (SI units)."""
+
+    name: str
+    supply_V: tuple[float, float]
+    continuous_current_A: float
+    peak_current_A: float
+    max_duty: float
+
+
+EPOS_70_10: PowerStage = {
     "name": "maxon EPOS 70/10",
     "supply_V": (11.0, 70.0),
     "continuous_current_A": 10.0,
@@ -144,7 +156,7 @@ def drive_for(
     screw_efficiency: float = 0.9,
     viscous_friction_Nms_per_rad: float = 6.77e-5,
     mode: str = "voltage",
-    **changes,
+    **changes: Any,
 ) -> DriveParams:
     """A :class:`DriveParams` for ``motor`` on a ball screw of ``lead_m`` behind an EPOS 70/10.
 

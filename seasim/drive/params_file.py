@@ -24,7 +24,11 @@ naming the file and the key. :func:`write_sea_file` writes such a file atomicall
 from __future__ import annotations
 
 import dataclasses
+import os
+import sys
+from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from ..atomic import write_text
 from ..errors import SeasimError, check
@@ -37,10 +41,14 @@ TABLES = ("sea", "drive", "joint")
 """The top-level tables of an SEA file."""
 
 
-def _toml(path, option: str) -> dict:
-    try:
+PathLike = str | os.PathLike[str]
+"""A file path: a string or a :class:`pathlib.Path`."""
+
+
+def _toml(path: PathLike, option: str) -> dict[str, Any]:
+    if sys.version_info >= (3, 11):
         import tomllib
-    except ModuleNotFoundError:  # pragma: no cover - Python 3.10
+    else:  # pragma: no cover - Python 3.10
         import tomli as tomllib
     p = Path(path)
     check(p.is_file(), option, str(path), "an existing SEA parameter file (.toml; see examples/sea/paper.toml)")
@@ -52,7 +60,7 @@ def _toml(path, option: str) -> dict:
         raise SeasimError(option, str(path), f"valid TOML ({exc})") from None
 
 
-def _sea(base: SEAParams, table, where: str) -> SEAParams:
+def _sea(base: SEAParams, table: Any, where: str) -> SEAParams:
     """``base`` with the fields of ``table`` (every value a number); one-line errors naming ``where.key``."""
     check(isinstance(table, dict), where, table, "a table of SEAParams fields")
     known = {f.name for f in dataclasses.fields(SEAParams)}
@@ -70,7 +78,7 @@ def _sea(base: SEAParams, table, where: str) -> SEAParams:
         raise SeasimError(f"{where}: {exc.field}", exc.value, exc.allowed) from None
 
 
-def _parse(path, option: str):
+def _parse(path: PathLike, option: str) -> tuple[SEAParams, DriveParams, dict[str, Any]]:
     data = _toml(path, option)
     name = Path(path).name
     for key in data:
@@ -97,7 +105,7 @@ def _parse(path, option: str):
     return sea, drive, joints
 
 
-def load_sea_file(path, option: str = "--sea-params") -> tuple:
+def load_sea_file(path: PathLike, option: str = "--sea-params") -> tuple[SEAParams, DriveParams]:
     """``(SEAParams, DriveParams)`` of the SEA file ``path``; bad content raises a one-line error.
 
     Fields missing from ``[sea]`` keep the paper's values (:data:`seasim.params.PAPER_SEA`), fields
@@ -108,7 +116,7 @@ def load_sea_file(path, option: str = "--sea-params") -> tuple:
     return sea, drive
 
 
-def load_sea_joints(path, joints, option: str = "--sea-params") -> dict:
+def load_sea_joints(path: PathLike, joints: Sequence[str], option: str = "--sea-params") -> dict[str, SEAParams]:
     """Joint name -> :class:`SEAParams` for ``joints`` (``seasim import-urdf``): ``[sea]`` for every SEA,
     then the fields of a ``[joint.NAME]`` table for that joint's SEA only."""
     sea, _, per_joint = _parse(path, option)
@@ -118,7 +126,7 @@ def load_sea_joints(path, joints, option: str = "--sea-params") -> dict:
     return {j: _sea(sea, per_joint[j], f"{name}: joint.{j}") if j in per_joint else sea for j in joints}
 
 
-def _value(v) -> str:
+def _value(v: bool | str | float) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
@@ -137,6 +145,6 @@ def dumps_sea_file(sea: SEAParams, drive: DriveParams, comment: str = "") -> str
     return "\n".join(lines) + "\n"
 
 
-def write_sea_file(path, sea: SEAParams, drive: DriveParams, comment: str = "") -> Path:
+def write_sea_file(path: PathLike, sea: SEAParams, drive: DriveParams, comment: str = "") -> Path:
     """Write :func:`dumps_sea_file` to ``path`` atomically; returns the path."""
     return write_text(Path(path), dumps_sea_file(sea, drive, comment))

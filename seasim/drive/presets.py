@@ -6,7 +6,7 @@ from ..errors import check
 from ..params import SEA_PRESETS, SEAParams
 from .model import DriveParams
 from .motors import MOTORS, PAPER_DRIVE, drive_for
-from .params_file import load_sea_file
+from .params_file import PathLike, load_sea_file
 
 __all__ = ["GAIT_DRIVE", "DRIVE_PRESETS", "resolve_sea", "drive_for_sea"]
 
@@ -19,7 +19,7 @@ DRIVE_PRESETS = {"paper": PAPER_DRIVE, "gait": GAIT_DRIVE}
 """Drive of each :data:`seasim.params.SEA_PRESETS` entry."""
 
 
-def resolve_sea(text: str, sea_params=None) -> tuple:
+def resolve_sea(text: str, sea_params: PathLike | None = None) -> tuple[str, SEAParams, DriveParams]:
     """``(label, SEAParams, DriveParams)`` for ``--sea TEXT [--sea-params FILE]``.
 
     ``TEXT`` is a preset name or a path to an SEA TOML file (:func:`~.params_file.load_sea_file`);

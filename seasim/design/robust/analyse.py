@@ -19,20 +19,29 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
+import control
 import numpy as np
 
-from ...params import PAPER_SEA
+from ...params import PAPER_SEA, SEAParams
 from ..blas import single_threaded
 from .loop import controller_parts, frequency_grid, rp_matrix, rs_matrix
 from .margin import lower_bound_search
 from .mu import complex_upper, mixed_upper_curve
-from .uncertainty import DEFAULT_PCT, force_uncertain_plant, impedance_uncertain_plant
+from .uncertainty import DEFAULT_PCT, UncertainPlant, force_uncertain_plant, impedance_uncertain_plant
+
+if TYPE_CHECKING:
+    from ..impedance import ImpedanceSpec
+    from ..weights import Weights
 
 __all__ = ["uncertain_plant_for", "robust_analysis"]
 
 
-def uncertain_plant_for(kind: str, params=PAPER_SEA, pct: float = DEFAULT_PCT, spec=None):
+def uncertain_plant_for(
+    kind: str, params: SEAParams = PAPER_SEA, pct: float = DEFAULT_PCT, spec: ImpedanceSpec | None = None
+) -> UncertainPlant:
     """The LFT plant of ``kind`` (impedance: loads 0-20 kg, k_e in [0, 2 K_v] of ``spec``)."""
     if kind == "force":
         return force_uncertain_plant(params, pct)
@@ -40,7 +49,9 @@ def uncertain_plant_for(kind: str, params=PAPER_SEA, pct: float = DEFAULT_PCT, s
     return impedance_uncertain_plant(params, pct, env_range=(0.0, 2.0 * kv))
 
 
-def _refine(fn, omega, values, hi_limit):
+def _refine(
+    fn: Callable[[float], float], omega: np.ndarray, values: np.ndarray, hi_limit: float
+) -> tuple[float, float]:
     """Golden-section refinement of the peak of ``fn`` between the grid neighbours of the maximum."""
     i = int(np.nanargmax(values))
     lo = math.log(omega[max(i - 1, 0)])
@@ -68,16 +79,16 @@ def _refine(fn, omega, values, hi_limit):
 @single_threaded
 def robust_analysis(
     kind: str,
-    runtime,
-    weights=None,
-    spec=None,
-    params=PAPER_SEA,
+    runtime: control.StateSpace,
+    weights: Weights | None = None,
+    spec: ImpedanceSpec | None = None,
+    params: SEAParams = PAPER_SEA,
     pct: float = DEFAULT_PCT,
     delay_samples: int = 1,
     n_omega: int = 40,
     with_complex: bool = True,
     n_random: int = 24,
-) -> dict:
+) -> dict[str, Any]:
     """mu analysis of the runtime controller ``runtime`` (see the module doc) as a JSON-ready dict.
 
     ``weights`` (:class:`~seasim.design.weights.Weights`) enables robust performance; ``spec`` is
@@ -96,12 +107,12 @@ def robust_analysis(
     n_rs = rs_matrix(up, parts, omega, delay_samples)
     mu_rs = mixed_upper_curve(n_rs, blocks)
 
-    def rs_at(w):
+    def rs_at(w: float) -> float:
         return float(mixed_upper_curve(rs_matrix(up, parts, [w], delay_samples), blocks)[0])
 
     w_peak, mu_peak = _refine(rs_at, omega, mu_rs, nyq)
     alpha = lb["alpha"]
-    out = {
+    out: dict[str, Any] = {
         "kind": kind,
         "uncertainty_pct": pct,
         "delay_samples": delay_samples,

@@ -12,7 +12,7 @@ from ..controller import ControllerDesign
 from ..impedance import IMPEDANCE_SPECS
 from ..implement import check_rate
 from ..plant import paper_augmented_plant
-from ..weights import weight_set
+from ..weights import Weights, weight_set
 from .report import robust_force_report, robust_impedance_report
 from .synthesis import (
     ROBUST_FORCE_GAINS,
@@ -27,7 +27,11 @@ __all__ = ["design_robust_force", "design_robust_impedance"]
 
 
 def design_robust_force(
-    params: SEAParams = PAPER_SEA, weights=None, rate_hz=10000, gains: TwoDofGains | None = None, analyse: bool = True
+    params: SEAParams = PAPER_SEA,
+    weights: str | Weights | None = None,
+    rate_hz: float = 10000,
+    gains: TwoDofGains | None = None,
+    analyse: bool = True,
 ) -> ControllerDesign:
     """The 2-DOF multi-model force law at ``rate_hz``.
 
@@ -70,7 +74,11 @@ def design_robust_force(
 
 
 def design_robust_impedance(
-    params: SEAParams = PAPER_SEA, weights=None, rate_hz=10000, gains: TwoDofGains | None = None, analyse: bool = True
+    params: SEAParams = PAPER_SEA,
+    weights: str | Weights | None = None,
+    rate_hz: float = 10000,
+    gains: TwoDofGains | None = None,
+    analyse: bool = True,
 ) -> ControllerDesign:
     """The impedance cascade (Z^-1 outer filter, 2-DOF force law inside) at ``rate_hz``."""
     p = params.validate()

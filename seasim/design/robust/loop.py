@@ -17,12 +17,17 @@ the discrete controller and the delay), so a destabilising parameter set is a re
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import control
 import numpy as np
+import numpy.typing as npt
 import scipy.linalg
 
 from .uncertainty import UncertainPlant
+
+if TYPE_CHECKING:
+    from ..impedance import ImpedanceSpec
 
 __all__ = ["controller_parts", "effective_controller", "rs_matrix", "rp_matrix", "sampled_stability", "frequency_grid"]
 
@@ -46,7 +51,7 @@ def controller_parts(runtime: control.StateSpace, kind: str) -> dict:
     }
 
 
-def _kfreq(parts: dict, omega: np.ndarray) -> tuple:
+def _kfreq(parts: dict, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """K_r(e^{jwT}), K_y(e^{jwT}) times the fixed delay/hold factor: arrays (n_omega, 1, n)."""
     dt = parts["dt"]
     nk = parts["A"].shape[0]
@@ -73,7 +78,7 @@ def effective_factor(w: float, dt: float, delay_samples: int = 1) -> complex:
     return np.exp(-1j * x * delay_samples) * hold
 
 
-def effective_controller(parts: dict, omega) -> tuple:
+def effective_controller(parts: dict, omega: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
     """(K_r, K_y) of :func:`_kfreq` on the grid ``omega``."""
     return _kfreq(parts, np.atleast_1d(np.asarray(omega, float)))
 
@@ -83,14 +88,16 @@ def frequency_grid(dt: float, n: int = 60, low: float = 0.1) -> np.ndarray:
     return np.logspace(math.log10(low), math.log10(0.98 * math.pi / dt), n)
 
 
-def _solve(up: UncertainPlant, parts: dict, omega, delay_samples: int):
+def _solve(
+    up: UncertainPlant, parts: dict, omega: npt.ArrayLike, delay_samples: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     parts = dict(parts, delay=delay_samples)
     m = up.freq(omega)
     kr, ky = _kfreq(parts, np.atleast_1d(np.asarray(omega, float)))
     return m, kr, ky
 
 
-def rs_matrix(up: UncertainPlant, parts: dict, omega, delay_samples: int = 1) -> np.ndarray:
+def rs_matrix(up: UncertainPlant, parts: dict, omega: npt.ArrayLike, delay_samples: int = 1) -> np.ndarray:
     """N(j omega) from w_Delta to z_Delta with the loop closed: array (n_delta, n_delta, n_omega)."""
     m, _kr, ky = _solve(up, parts, omega, delay_samples)
     n = up.n_delta
@@ -104,7 +111,14 @@ def rs_matrix(up: UncertainPlant, parts: dict, omega, delay_samples: int = 1) ->
 
 
 def rp_matrix(
-    up: UncertainPlant, parts: dict, omega, we, wu, w_d: float = 1.0, delay_samples: int = 1, spec=None
+    up: UncertainPlant,
+    parts: dict,
+    omega: npt.ArrayLike,
+    we: control.LTI,
+    wu: control.LTI,
+    w_d: float = 1.0,
+    delay_samples: int = 1,
+    spec: ImpedanceSpec | None = None,
 ) -> np.ndarray:
     """Closed loop from [w_Delta, w_1, r] to [z_Delta, W_e e, W_u u] (robust performance).
 
@@ -142,7 +156,7 @@ def rp_matrix(
     return out
 
 
-def _zoh(a: np.ndarray, b: np.ndarray, dt: float) -> tuple:
+def _zoh(a: np.ndarray, b: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     n, m = a.shape[0], b.shape[1]
     big = np.zeros((n + m, n + m))
     big[:n, :n] = a
@@ -151,7 +165,9 @@ def _zoh(a: np.ndarray, b: np.ndarray, dt: float) -> tuple:
     return e[:n, :n], e[:n, n:]
 
 
-def sampled_stability(up: UncertainPlant, parts: dict, delta, delay_samples: int = 1) -> tuple:
+def sampled_stability(
+    up: UncertainPlant, parts: dict, delta: npt.ArrayLike, delay_samples: int = 1
+) -> tuple[float, float]:
     """Exact sampled-data loop at ``delta``: (spectral radius, frequency of the largest pole in rad/s).
 
     ZOH plant u -> y at the parameters of ``delta``, the discrete controller's feedback part, and

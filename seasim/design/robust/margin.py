@@ -22,6 +22,7 @@ import itertools
 import math
 
 import numpy as np
+import numpy.typing as npt
 
 from .loop import sampled_stability
 from .uncertainty import UncertainPlant
@@ -34,25 +35,30 @@ ALPHA_CAP = 4.0
 _MARGIN = 1e-9
 
 
-def _unstable(up, parts, delta, delay):
+def _unstable(up: UncertainPlant, parts: dict, delta: npt.ArrayLike, delay: int) -> bool:
     rad, _w = sampled_stability(up, parts, delta, delay)
     return rad >= 1.0 - _MARGIN
 
 
 def first_instability(
-    up: UncertainPlant, parts: dict, direction, delay_samples: int = 1, alpha_cap: float = ALPHA_CAP, steps: int = 40
+    up: UncertainPlant,
+    parts: dict,
+    direction: npt.ArrayLike,
+    delay_samples: int = 1,
+    alpha_cap: float = ALPHA_CAP,
+    steps: int = 40,
 ) -> float:
     """Smallest alpha on the ray alpha * ``direction`` with an unstable sampled loop (inf if none)."""
-    direction = np.asarray(direction, float)
-    top = min(alpha_cap, 0.999 * up.max_scale(direction))
+    ray = np.asarray(direction, float)
+    top = min(alpha_cap, 0.999 * up.max_scale(ray))
     grid = np.linspace(0.0, top, steps + 1)[1:]
     prev = 0.0
     for a in grid:
-        if _unstable(up, parts, a * direction, delay_samples):
+        if _unstable(up, parts, a * ray, delay_samples):
             lo, hi = prev, a
             while hi - lo > 1e-4 * hi:
                 mid = 0.5 * (lo + hi)
-                if _unstable(up, parts, mid * direction, delay_samples):
+                if _unstable(up, parts, mid * ray, delay_samples):
                     hi = mid
                 else:
                     lo = mid
@@ -97,7 +103,8 @@ def lower_bound_search(
         v = rng.uniform(-1.0, 1.0, n)
         v[rng.integers(n)] = rng.choice((-1.0, 1.0))
         rays.append(v)
-    best, best_dir = math.inf, None
+    best = math.inf
+    best_dir: np.ndarray | None = None
     for v in rays:
         a = first_instability(up, parts, v, delay_samples, min(alpha_cap, best))
         if a < best:

@@ -16,13 +16,14 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable, Sequence
 
 import numpy as np
 
 __all__ = ["MixedMuLMI"]
 
 
-def _embed(h):
+def _embed(h: np.ndarray) -> np.ndarray:
     """Real symmetric embedding [[Re, -Im], [Im, Re]] of a Hermitian matrix."""
     return np.block([[h.real, -h.imag], [h.imag, h.real]])
 
@@ -30,7 +31,7 @@ def _embed(h):
 class MixedMuLMI:
     """A compiled mixed-mu LMI for one block structure (``[("real", 1) | ("complex", n), ...]``)."""
 
-    def __init__(self, blocks):
+    def __init__(self, blocks: Sequence[tuple[str, int]]) -> None:
         import cvxpy as cp
 
         self.blocks = list(blocks)
@@ -53,7 +54,7 @@ class MixedMuLMI:
         # always feasible (t free): beta is admissible iff the optimal t < 0
         self.problem = cp.Problem(cp.Minimize(self.t), cons)
 
-    def _selectors(self):
+    def _selectors(self) -> list[np.ndarray]:
         out = []
         for i in range(len(self.blocks)):
             e = np.zeros(self.n)
@@ -61,7 +62,7 @@ class MixedMuLMI:
             out.append(np.diag(e))
         return out
 
-    def _feasible(self, m, beta):
+    def _feasible(self, m: np.ndarray, beta: float) -> tuple[np.ndarray, np.ndarray] | None:
         import cvxpy as cp
 
         es = self._selectors()
@@ -86,7 +87,14 @@ class MixedMuLMI:
             return None
         return np.asarray(self.d.value, float), (np.asarray(self.g.value, float) if self.real else np.zeros(0))
 
-    def bound(self, m, top: float, verify, rtol: float = 1e-3, max_steps: int = 16) -> float:
+    def bound(
+        self,
+        m: np.ndarray,
+        top: float,
+        verify: Callable[[np.ndarray, np.ndarray], float],
+        rtol: float = 1e-3,
+        max_steps: int = 16,
+    ) -> float:
         """Bisect beta in (0, ``top``]; return the best *verified* bound (``top`` if none better).
 
         ``verify(d, g)`` recomputes the bound of a candidate scaling exactly.

@@ -25,19 +25,29 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Literal, overload
 
 import numpy as np
+import numpy.typing as npt
 from scipy.optimize import minimize
+
+if TYPE_CHECKING:
+    from .mixed_lmi import MixedMuLMI
 
 __all__ = ["mixed_upper", "mixed_upper_curve", "complex_upper", "rank_one_real_mu", "scaled_beta"]
 
+Blocks = Sequence[tuple[str, int]]
+"""A block structure: ``("real", 1)`` or ``("complex", n)`` per block, in the order of M's rows."""
 
-def _sizes(blocks):
+
+def _sizes(blocks: Blocks) -> list[int]:
     return [int(n) for _kind, n in blocks]
 
 
-def _expand(blocks, dvec, gvec):
-    d, g = [], []
+def _expand(blocks: Blocks, dvec: np.ndarray, gvec: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    d: list[float] = []
+    g: list[float] = []
     gi = 0
     for (kind, n), dv in zip(blocks, dvec):
         d += [dv] * n
@@ -60,7 +70,37 @@ def _beta(m: np.ndarray, d: np.ndarray, g: np.ndarray) -> float:
     return math.sqrt(max(lam, 0.0))
 
 
-def mixed_upper(m: np.ndarray, blocks, use_g: bool = True, tries: int = 2, start=None, return_scaling: bool = False):
+@overload
+def mixed_upper(
+    m: np.ndarray,
+    blocks: Blocks,
+    use_g: bool = True,
+    tries: int = 2,
+    start: npt.ArrayLike | None = None,
+    return_scaling: Literal[False] = False,
+) -> float: ...
+
+
+@overload
+def mixed_upper(
+    m: np.ndarray,
+    blocks: Blocks,
+    use_g: bool = True,
+    tries: int = 2,
+    start: npt.ArrayLike | None = None,
+    *,
+    return_scaling: Literal[True],
+) -> tuple[float, np.ndarray]: ...
+
+
+def mixed_upper(
+    m: np.ndarray,
+    blocks: Blocks,
+    use_g: bool = True,
+    tries: int = 2,
+    start: npt.ArrayLike | None = None,
+    return_scaling: bool = False,
+) -> float | tuple[float, np.ndarray]:
     """Upper bound of mu_Delta(M) for the block structure ``blocks`` (see the module doc).
 
     ``use_g=False`` restricts to G = 0 (the complex-mu D bound). ``start``: a scaling vector
@@ -79,7 +119,7 @@ def mixed_upper(m: np.ndarray, blocks, use_g: bool = True, tries: int = 2, start
     logd0 = np.log(coln / rown)  # D^(1/2) M D^(-1/2) balancing: d_i ~ col_i / row_i
     logd0 = logd0 - logd0[-1]
 
-    def f(x):
+    def f(x: np.ndarray) -> float:
         logd = np.concatenate([x[: nb - 1], [0.0]])
         gv = x[nb - 1 :] if use_g else np.zeros(nr)
         d, g = _expand(blocks, np.exp(np.clip(logd, -60, 60)), gv)
@@ -115,7 +155,7 @@ def mixed_upper(m: np.ndarray, blocks, use_g: bool = True, tries: int = 2, start
     return (best, x) if return_scaling else best
 
 
-def scaled_beta(m: np.ndarray, blocks, d_blocks, g_real) -> float:
+def scaled_beta(m: np.ndarray, blocks: Blocks, d_blocks: npt.ArrayLike, g_real: npt.ArrayLike) -> float:
     """The (D, G) bound beta of ``m`` for block scalings ``d_blocks`` (> 0) and real-block ``g_real``."""
     d_blocks = np.asarray(d_blocks, float)
     if np.any(d_blocks <= 0):
@@ -124,10 +164,10 @@ def scaled_beta(m: np.ndarray, blocks, d_blocks, g_real) -> float:
     return _beta(np.asarray(m, complex), d, g)
 
 
-_LMI_CACHE: dict = {}
+_LMI_CACHE: dict[tuple[tuple[str, int], ...], MixedMuLMI] = {}
 
 
-def mixed_upper_curve(n_omega: np.ndarray, blocks, use_g: bool = True, lmi: bool = True) -> np.ndarray:
+def mixed_upper_curve(n_omega: np.ndarray, blocks: Blocks, use_g: bool = True, lmi: bool = True) -> np.ndarray:
     """The mixed-mu upper bound at every frequency of ``n_omega`` (shape (n, n, n_omega)).
 
     The balanced complex bound ||D0^1/2 M D0^-1/2|| (:func:`_balance`) is the top of a bisection
@@ -150,7 +190,7 @@ def mixed_upper_curve(n_omega: np.ndarray, blocks, use_g: bool = True, lmi: bool
             v = mixed_upper(m, blocks, use_g, tries=1)
         else:
 
-            def verify(dv, gv, m=m):
+            def verify(dv: np.ndarray, gv: np.ndarray, m: np.ndarray = m) -> float:
                 return scaled_beta(m, blocks, dv, gv if use_g else np.zeros_like(gv))
 
             v = min(v, solver.bound(m, v, verify))
@@ -158,7 +198,7 @@ def mixed_upper_curve(n_omega: np.ndarray, blocks, use_g: bool = True, lmi: bool
     return np.array(out)
 
 
-def _balance(m: np.ndarray, blocks, iterations: int = 20) -> np.ndarray:
+def _balance(m: np.ndarray, blocks: Blocks, iterations: int = 20) -> np.ndarray:
     """D^1/2 M D^-1/2 with a block-diagonal D balancing the block row and column norms (Osborne).
 
     mu is invariant under this similarity; it only makes the LMI well scaled.
@@ -180,7 +220,7 @@ def _balance(m: np.ndarray, blocks, iterations: int = 20) -> np.ndarray:
     return x
 
 
-def complex_upper(n_omega: np.ndarray, blocks) -> np.ndarray:
+def complex_upper(n_omega: np.ndarray, blocks: Blocks) -> np.ndarray:
     """dkpy's LMI upper bound with every block complex (real scalars as complex 1x1 full blocks).
 
     Each frequency is balanced first (:func:`_balance`, mu-invariant) and solved on its own;

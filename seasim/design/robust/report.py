@@ -7,23 +7,30 @@ the paper PID's discrete law on the same plant.
 
 from __future__ import annotations
 
+from typing import Any
+
 import control
 
 from ...controllers.pid import PAPER_PID, pid_runtime_ss
+from ...params import SEAParams
 from ..analysis import corners, hinf_norm, is_stable, margins, sampled_loop, weight_check
 from ..blas import single_threaded
+from ..controller import ControllerDesign
 from ..evaluation import REPORT_VERSION, SMALL_OVERSHOOT_PCT, clean, poles_list
 from ..impedance import impedance_analysis, pid_impedance_controller
 from ..implement import CONTROL_RATES_HZ
 from ..plant import force_tf
 from ..prediction import sampled_force_loop
+from ..weights import Weights
 from .synthesis import TwoDofGains, force_2dof, force_2dof_runtime, impedance_cascade
 from .targets import force_loop_targets
 
 __all__ = ["robust_force_report", "robust_impedance_report", "force_target_table"]
 
 
-def force_target_table(runtime, p, pid_runtime=None) -> list:
+def force_target_table(
+    runtime: control.StateSpace, p: SEAParams, pid_runtime: control.StateSpace | None = None
+) -> list[dict[str, Any]]:
     """Targets at the nominal plant and the 8 corners, for the law and the PID on the same plant."""
     pid_runtime = pid_runtime if pid_runtime is not None else pid_runtime_ss(PAPER_PID, runtime.dt)
     rows = []
@@ -45,7 +52,7 @@ def force_target_table(runtime, p, pid_runtime=None) -> list:
     return rows
 
 
-def _feedback_metrics(p, ky_d, weights, dt) -> dict:
+def _feedback_metrics(p: SEAParams, ky_d: control.StateSpace, weights: Weights, dt: float) -> dict[str, float]:
     g = force_tf(p)
     lf = sampled_loop(g, ky_d, dt, 1)
     m = margins(lf["L"])
@@ -59,7 +66,7 @@ def _feedback_metrics(p, ky_d, weights, dt) -> dict:
 
 
 @single_threaded
-def robust_force_report(d) -> dict:
+def robust_force_report(d: ControllerDesign) -> dict:
     """Report of a ``robust`` force design (2-DOF law, see :mod:`~seasim.design.robust.synthesis`)."""
     p, w, dt = d.params, d.weights, d.dt
     table = force_target_table(d.runtime, p)
@@ -70,7 +77,7 @@ def robust_force_report(d) -> dict:
     _kr, ky = force_2dof(gains)
     lf_c = {"S": control.feedback(1, force_tf(p) * ky), "KS": control.feedback(ky, force_tf(p))}
     wc = weight_check(lf_c["S"], lf_c["KS"], w)
-    rates = {}
+    rates: dict[str, bool] = {}
     for rate in CONTROL_RATES_HZ:
         rt = force_2dof_runtime(gains, 1.0 / rate)
         rates[str(rate)] = all(is_stable(sampled_force_loop(pc, rt, 1)) for _l, pc in [("nominal", p)] + corners(p))
@@ -168,9 +175,9 @@ def robust_force_report(d) -> dict:
 
 
 @single_threaded
-def robust_impedance_report(d) -> dict:
+def robust_impedance_report(d: ControllerDesign) -> dict:
     """Report of a ``robust`` impedance design (cascade, see :mod:`~seasim.design.robust.synthesis`)."""
-    p, spec, dt, w = d.params, d.spec, d.dt, d.weights
+    p, spec, dt, w = d.params, d.impedance_spec, d.dt, d.weights
     h = impedance_analysis(p, d.runtime, spec, None, dt, 1)
     pid = impedance_analysis(p, pid_impedance_controller(spec, dt), spec, None, dt, 1)
     ok_rates = []

@@ -26,12 +26,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 import control
 import numpy as np
+import numpy.typing as npt
 
 from ...errors import check
 from ...params import PAPER_SEA, SEAParams
+
+if TYPE_CHECKING:
+    from ..impedance import ImpedanceSpec
 
 __all__ = [
     "TwoDofGains",
@@ -81,9 +86,11 @@ class TwoDofGains:
         return asdict(self)
 
     @classmethod
-    def from_vector(cls, x) -> "TwoDofGains":
+    def from_vector(cls, x: npt.ArrayLike) -> "TwoDofGains":
         """From the optimiser's vector [log kp, log ki, log kd, log tau_d, b]."""
-        return cls(*(float(math.exp(v)) for v in x[:4]), float(x[4])).validate()
+        v = np.asarray(x)
+        kp, ki, kd, tau_d = (float(math.exp(e)) for e in v[:4])
+        return cls(kp, ki, kd, tau_d, float(v[4])).validate()
 
     def vector(self) -> np.ndarray:
         return np.array([math.log(self.kp), math.log(self.ki), math.log(self.kd), math.log(self.tau_d), self.b])
@@ -104,7 +111,7 @@ ROBUST_IMPEDANCE_GAINS = TwoDofGains(
 """Inner force-law gains of the impedance cascade, found by :func:`optimise_impedance_gains`."""
 
 
-def force_2dof(g: TwoDofGains = ROBUST_FORCE_GAINS) -> tuple:
+def force_2dof(g: TwoDofGains = ROBUST_FORCE_GAINS) -> tuple[control.TransferFunction, control.TransferFunction]:
     """Continuous (K_r, K_y) as transfer functions from F_ref and F_l to F_m."""
     g.validate()
     s = control.tf("s")
@@ -113,7 +120,9 @@ def force_2dof(g: TwoDofGains = ROBUST_FORCE_GAINS) -> tuple:
     return control.minreal(kr, verbose=False), control.minreal(ky, verbose=False)
 
 
-def force_2dof_runtime(g: TwoDofGains = ROBUST_FORCE_GAINS, dt: float = 1e-4, method: str = "tustin"):
+def force_2dof_runtime(
+    g: TwoDofGains = ROBUST_FORCE_GAINS, dt: float = 1e-4, method: str = "tustin"
+) -> control.StateSpace:
     """Discrete runtime law, inputs (F_ref, F_l) -> F_m, one state space (Tustin)."""
     kr, ky = force_2dof(g)
     k = control.ss(control.tf([[kr.num[0][0], (-ky).num[0][0]]], [[kr.den[0][0], (-ky).den[0][0]]]))
@@ -122,7 +131,9 @@ def force_2dof_runtime(g: TwoDofGains = ROBUST_FORCE_GAINS, dt: float = 1e-4, me
     return control.ss(kd.A, kd.B, kd.C, kd.D, dt, inputs=["F_ref", "F_l"], outputs=["F_m"])
 
 
-def impedance_cascade(spec, g: TwoDofGains = ROBUST_FORCE_GAINS, dt: float | None = None):
+def impedance_cascade(
+    spec: ImpedanceSpec, g: TwoDofGains = ROBUST_FORCE_GAINS, dt: float | None = None
+) -> control.StateSpace:
     """Runtime impedance law (x_ref, x_l, F_l) -> F_m: Z^-1 outer filter, the 2-DOF force law inside.
 
     F_ref = sigma (B_v s + K_v)/(tau_d s + 1) (x_l - x_ref) (as the PID cascade of
@@ -143,7 +154,21 @@ def impedance_cascade(spec, g: TwoDofGains = ROBUST_FORCE_GAINS, dt: float | Non
     return control.ss(out.A, out.B, out.C, out.D, out.dt, inputs=["x_ref", "x_l", "F_l"], outputs=["F_m"])
 
 
-def force_targets_cost(g: TwoDofGains, p: SEAParams = PAPER_SEA, dt: float = 1e-4, details: bool = False):
+@overload
+def force_targets_cost(
+    g: TwoDofGains, p: SEAParams = PAPER_SEA, dt: float = 1e-4, details: Literal[False] = False
+) -> float: ...
+
+
+@overload
+def force_targets_cost(
+    g: TwoDofGains, p: SEAParams = PAPER_SEA, dt: float = 1e-4, *, details: Literal[True]
+) -> tuple[float, dict[str, dict[str, Any]]]: ...
+
+
+def force_targets_cost(
+    g: TwoDofGains, p: SEAParams = PAPER_SEA, dt: float = 1e-4, details: bool = False
+) -> float | tuple[float, dict[str, dict[str, Any]]]:
     """The multi-model cost of :func:`optimise_force_gains` (0 when every target holds with margin)."""
     from ...controllers.pid import PAPER_PID, pid_runtime_ss
     from ..analysis import corners
@@ -152,12 +177,14 @@ def force_targets_cost(g: TwoDofGains, p: SEAParams = PAPER_SEA, dt: float = 1e-
     plants = [("nominal", p)] + corners(p)
     rt = force_2dof_runtime(g, dt)
     pid = pid_runtime_ss(PAPER_PID, dt)
-    cost, rows = 0.0, {}
+    cost = 0.0
+    rows: dict[str, dict[str, Any]] = {}
     for label, pc in plants:
         m, r = force_loop_targets(rt, pc), force_loop_targets(pid, pc)
         rows[label] = {"design": m, "pid": r}
         if m is None:
             return (math.inf, rows) if details else math.inf
+        assert r is not None, f"the paper PID's sampled loop is unstable at {label}"
         cost += (
             10 * max(0.0, m["overshoot_pct"] - 8)
             + 100 * max(0.0, m["rise_time_s"] / r["rise_time_s"] - 0.9)
@@ -168,7 +195,7 @@ def force_targets_cost(g: TwoDofGains, p: SEAParams = PAPER_SEA, dt: float = 1e-
     return (cost, rows) if details else cost
 
 
-def optimise_force_gains(start: TwoDofGains | None = None, maxfev: int = 500) -> tuple:
+def optimise_force_gains(start: TwoDofGains | None = None, maxfev: int = 500) -> tuple[TwoDofGains, float]:
     """Nelder-Mead on :func:`force_targets_cost` from ``start`` (default: the paper PID, b = 1).
 
     Returns ``(gains, cost)``. Slow (minutes): each evaluation runs 18 sampled-data loops.
@@ -179,7 +206,7 @@ def optimise_force_gains(start: TwoDofGains | None = None, maxfev: int = 500) ->
 
     x0 = (start or TwoDofGains(PAPER_PID.kp, PAPER_PID.ki, PAPER_PID.kd, PAPER_PID.tau_d, 1.0)).vector()
 
-    def f(x):
+    def f(x: np.ndarray) -> float:
         try:
             return force_targets_cost(TwoDofGains.from_vector(x))
         except Exception:  # noqa: BLE001 - an invalid point of the search (negative b, ...)
@@ -189,7 +216,7 @@ def optimise_force_gains(start: TwoDofGains | None = None, maxfev: int = 500) ->
     return TwoDofGains.from_vector(res.x), float(res.fun)
 
 
-def impedance_stability_cost(g: TwoDofGains, spec, dt: float = 1e-4) -> float:
+def impedance_stability_cost(g: TwoDofGains, spec: ImpedanceSpec, dt: float = 1e-4) -> float:
     """Multi-model cost of the impedance cascade: the exact sampled loop's spectral radius at the 43
     points (32 vertices, 10 face centres, the centre) of the 5-parameter box of
     :func:`~seasim.design.robust.uncertainty.impedance_uncertain_plant` must stay <= 0.9985, the
@@ -218,13 +245,15 @@ def impedance_stability_cost(g: TwoDofGains, spec, dt: float = 1e-4) -> float:
     return max(worst - 0.9985, 0.0) * 1e6 + 100 * max(0.0, 1 - zf / 35) + 100 * max(0.0, 2 * dt / g.tau_d - 1)
 
 
-def optimise_impedance_gains(spec, start: TwoDofGains | None = None, maxfev: int = 500) -> tuple:
+def optimise_impedance_gains(
+    spec: ImpedanceSpec, start: TwoDofGains | None = None, maxfev: int = 500
+) -> tuple[TwoDofGains, float]:
     """Nelder-Mead on :func:`impedance_stability_cost` from ``start`` (default :data:`ROBUST_FORCE_GAINS`)."""
     from scipy.optimize import minimize
 
     x0 = (start or ROBUST_FORCE_GAINS).vector()
 
-    def f(x):
+    def f(x: np.ndarray) -> float:
         try:
             return impedance_stability_cost(TwoDofGains.from_vector(x), spec)
         except Exception:  # noqa: BLE001 - an invalid point of the search

@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import control
 import numpy as np
 
+from ...params import SEAParams
 from ..analysis import bandwidth, disturbance_metrics, is_stable, lti_step_metrics
 from ..prediction import sampled_force_loop
 
 __all__ = ["force_loop_targets"]
 
 
-def force_loop_targets(runtime, p, delay_samples: int = 1, disturbance_peak: bool = False) -> dict | None:
+def force_loop_targets(
+    runtime: control.StateSpace, p: SEAParams, delay_samples: int = 1, disturbance_peak: bool = False
+) -> dict[str, Any] | None:
     """Bandwidth, overshoot, rise time, disturbance gain (and peak) and motor force of one loop.
 
     ``runtime``: discrete law (F_ref, F_l) -> F_m; ``p``: the true plant. The loop is the runtime's

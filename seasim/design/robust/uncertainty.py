@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from ...errors import check
 from ...params import PAPER_SEA, SEAParams
@@ -100,7 +101,7 @@ class UncertainPlant:
         """Number of real scalar uncertainty blocks."""
         return len(self.params)
 
-    def max_scale(self, direction) -> float:
+    def max_scale(self, direction: npt.ArrayLike) -> float:
         """Largest alpha for which alpha * ``direction`` keeps every parameter > 0 (inf if none shrinks)."""
         out = math.inf
         for p, dlt in zip(self.params, np.asarray(direction, float)):
@@ -108,7 +109,7 @@ class UncertainPlant:
                 out = min(out, 1.0 / (p.rel * -dlt))
         return out
 
-    def closed_delta(self, delta) -> tuple:
+    def closed_delta(self, delta: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(A, B, C, D) of u -> y with Delta = diag(``delta``) closed (the physical plant)."""
         n = self.n_delta
         dl = np.diag(np.asarray(delta, float))
@@ -118,7 +119,7 @@ class UncertainPlant:
         x = np.linalg.solve(np.eye(n) - d11 @ dl, np.eye(n))  # (I - D11 Delta)^-1
         return (a + b1 @ dl @ x @ c1, b2 + b1 @ dl @ x @ d12, c2 + d21 @ dl @ x @ c1, d22 + d21 @ dl @ x @ d12)
 
-    def freq(self, omega) -> np.ndarray:
+    def freq(self, omega: npt.ArrayLike) -> np.ndarray:
         """M(j omega) for each frequency: array (n_out, n_in, n_omega)."""
         omega = np.atleast_1d(np.asarray(omega, float))
         nx = self.a.shape[0]
@@ -127,7 +128,7 @@ class UncertainPlant:
             out[:, :, i] = self.c @ np.linalg.solve(1j * w * np.eye(nx) - self.a, self.b) + self.d
         return out
 
-    def sea_params(self, delta) -> SEAParams:
+    def sea_params(self, delta: npt.ArrayLike) -> SEAParams:
         """The :class:`~seasim.params.SEAParams` at ``delta`` (for MuJoCo and the exact sampled loop)."""
         vals = {p.name: p.value(dl) for p, dl in zip(self.params, np.asarray(delta, float))}
         base = self.base
@@ -144,7 +145,7 @@ class UncertainPlant:
             changes["env_stiffness"] = max(vals["k_e"], 0.0)
         return base.replace(**changes)
 
-    def describe(self, delta) -> dict:
+    def describe(self, delta: npt.ArrayLike) -> dict[str, dict[str, float | str]]:
         """Parameter values at ``delta`` by name, with their delta, for reports."""
         return {
             p.name: {
@@ -157,7 +158,7 @@ class UncertainPlant:
         }
 
 
-def check_pct(pct, field: str = "uncertainty") -> float:
+def check_pct(pct: float, field: str = "uncertainty") -> float:
     """Validate an uncertainty in % (0 < pct < 100); the error names ``field``."""
     check(
         isinstance(pct, (int, float)) and not isinstance(pct, bool) and math.isfinite(pct) and 0 < pct < 100,
@@ -191,7 +192,10 @@ def force_uncertain_plant(p: SEAParams = PAPER_SEA, pct: float = DEFAULT_PCT) ->
 
 
 def impedance_uncertain_plant(
-    p: SEAParams = PAPER_SEA, pct: float = DEFAULT_PCT, load_range=DEFAULT_LOAD_RANGE, env_range=(0.0, 120000.0)
+    p: SEAParams = PAPER_SEA,
+    pct: float = DEFAULT_PCT,
+    load_range: tuple[float, float] = DEFAULT_LOAD_RANGE,
+    env_range: tuple[float, float] = (0.0, 120000.0),
 ) -> UncertainPlant:
     """The free-load plant with m_m, b_m, K_s (+-``pct`` %), m_L and k_e uncertain.
 
