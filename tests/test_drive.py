@@ -22,16 +22,17 @@ from seasim.drive import (
 )
 from seasim.errors import SeasimError
 from seasim.params import GAIT_SEA, PAPER_SEA
+from seasim.runtime import ControllerBase
 
 
-class _Const:
+class _Const(ControllerBase):
     """A runtime controller that commands ``value`` newtons on every SEA (inputs: F_l only)."""
 
     inputs = ("F_l",)
     n_states = 0
 
-    def __init__(self, value):
-        self.value = value
+    def __init__(self, value, n=1):
+        self.value, self.n = value, n
 
     def reset(self):
         pass

@@ -14,16 +14,17 @@ from seasim.exo import load_exo
 from seasim.exo.builder import pose_qpos
 from seasim.exo.control import ExoController, gravity_torque
 from seasim.exo.gait import CPG, gait_reference
-from seasim.runtime import SEAChannels, simulate
+from seasim.runtime import ControllerBase, SEAChannels, simulate
 
 
-class Recorder:
+class Recorder(ControllerBase):
     """An inner force loop that records its inputs and answers 2 * F_ref."""
 
     inputs = ("F_ref", "F_l")
     n_states = 0
 
     def __init__(self, n):
+        self.n = n
         self.v = np.zeros((n, 2))
         self.seen = None
 
@@ -95,13 +96,14 @@ def test_zero_force_and_unpowered_modes(bare):
         ExoController(m, d, exo, Recorder(6), -1.0, 10, np.zeros(6))
 
 
-class Passthrough:
+class Passthrough(ControllerBase):
     """An inner loop that allocates nothing itself: F_m = F_ref."""
 
     inputs = ("F_ref", "F_l")
     n_states = 0
 
     def __init__(self, n):
+        self.n = n
         self.v = np.zeros((n, 2))
         self.col = self.v[:, 0]
 

@@ -18,7 +18,7 @@ from seasim.exo.builder import pose_qpos
 from seasim.exo.control import ExoController, actuator_reference
 from seasim.exo.loops import ConditionedForceLoop, GroupedController, force_loops, sea_groups
 from seasim.params import PAPER_SEA
-from seasim.runtime import LinearController
+from seasim.runtime import ControllerBase, LinearController
 
 RATE = 10000.0
 
@@ -114,11 +114,12 @@ def test_actuator_reference_is_the_chain_extension_sensor(bare):
     np.testing.assert_allclose(shift, 6.0 / exo.arms.r(q) / 60000.0)  # x_ref -= sigma F_ff / K_v
 
 
-class Recorder3:
+class Recorder3(ControllerBase):
     inputs = ("x_ref", "x_l", "F_l")
     n_states = 0
 
     def __init__(self, n):
+        self.n = n
         self.v = np.zeros((n, 3))
         self.seen = None
 

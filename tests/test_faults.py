@@ -12,12 +12,13 @@ from seasim.design.laws import force_law
 from seasim.errors import SeasimError
 from seasim.params import PAPER_SEA
 from seasim.rig.force_run import run_force
+from seasim.runtime import ControllerBase
 
 K_S = 1000.0
 DT = 1e-3
 
 
-class Echo:
+class Echo(ControllerBase):
     """Inner controller that outputs the F_l it sees (so the test reads the faulty reading)."""
 
     inputs = ("F_ref", "F_l")

@@ -17,7 +17,7 @@ from seasim.exo.loops import force_loops
 from seasim.native.build import find_compiler
 from seasim.params import PAPER_SEA
 from seasim.rig.model import load_rig
-from seasim.runtime import SEAChannels, simulate
+from seasim.runtime import ControllerBase, SEAChannels, simulate
 
 pytestmark = pytest.mark.skipif(find_compiler() is None, reason="no C compiler on PATH")
 
@@ -140,8 +140,8 @@ def test_rig_drive_around_faulty_sensor():
 
 
 def test_drive_without_native_inner_falls_back():
-    class Const:
-        inputs, n_states = ("F_l",), 0
+    class Const(ControllerBase):
+        inputs, n = ("F_l",), 1
 
         def reset(self):
             pass

@@ -39,11 +39,16 @@ passes unchanged (bit for bit): the physics is the MJCF's, as before.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
-from ..drive.model import COPPER_ALPHA_PER_K
+from ..drive.model import COPPER_ALPHA_PER_K, DriveParams
 from ..errors import check
+from ..native.callback import NativeUpdate
+from ..params import SEAParams
+from ..runtime import Controller, ControllerWrapper
+from ..trace import Trace
 from .windup import DriveConditioning
 
 __all__ = ["DriveController", "drive_metrics", "DRIVE_COLUMNS"]
@@ -52,13 +57,13 @@ DRIVE_COLUMNS = ("current_A", "voltage_V", "winding_temp_C", "housing_temp_C", "
 """Trace columns the drive adds per SEA (``<sea>/<column>``)."""
 
 
-class DriveController:
+class DriveController(ControllerWrapper):
     """Wrap ``inner`` with the drives of its ``n`` SEAs.
 
     Parameters
     ----------
-    inner
-        Runtime controller (``inputs``, ``update(v, out)``, ``reset()``, ``n_states``, ``state_vector``).
+    inner : Controller
+        The runtime controller whose command the drive delivers.
     drives : sequence of DriveParams
         One per SEA (same order as the loop's SEAs).
     seas : sequence of SEAParams
@@ -76,10 +81,21 @@ class DriveController:
         law conditions on its own limit +-F_max only.
     """
 
+    kind = "drive"
+
     def __init__(
-        self, inner, drives, seas, dt: float, names=None, powered: bool = True, n_log: int = 0, condition: bool = False
-    ):
-        self.inner, self.dt, self.powered = inner, float(dt), bool(powered)
+        self,
+        inner: Controller,
+        drives: Sequence[DriveParams],
+        seas: Sequence[SEAParams],
+        dt: float,
+        names: Sequence[str] | None = None,
+        powered: bool = True,
+        n_log: int = 0,
+        condition: bool = False,
+    ) -> None:
+        super().__init__(inner)
+        self.dt, self.powered = float(dt), bool(powered)
         check(self.dt > 0, "dt", dt, "a control period > 0 s")
         self.drives = tuple(d.validate() for d in drives)
         self.seas = tuple(seas)
@@ -133,25 +149,16 @@ class DriveController:
             self.cond = None
         self._cmd, self._target = np.zeros(n), np.zeros(n)
         self.i_end = np.zeros(n)  # the winding's current at the end of the last sample (winding_lag)
+        self._trips = inner if inner.can_trip else None  # resolved once: who can switch the motors off
         self.reset()
 
-    @property
-    def n_states(self) -> int:
-        return self.inner.n_states
-
-    @property
-    def tripped(self) -> bool:
-        return bool(getattr(self.inner, "tripped", False))
-
     def reset(self) -> None:
+        """Forget the inner controller's state, the current and the logs."""
         self.inner.reset()
         self.i = np.zeros(self.n)
         self.i_end[:] = 0.0
         self.log_lim[:] = 0.0
         self.k = 0
-
-    def state_vector(self, out: np.ndarray) -> None:
-        self.inner.state_vector(out)
 
     # ------------------------------------------------------------------ the drive
     def _unpowered(self, v_m: np.ndarray) -> np.ndarray:
@@ -170,13 +177,15 @@ class DriveController:
         return F
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
+        """One sample: the inner command, then what the drive delivers of it (see module docstring)."""
         v_m = v[:, self.i_vm]
         self.v_inner[:] = v[:, : self.n_inner]
         self.inner.update(self.v_inner, out)
         k = self.k
         log = k < self.n_log
         i = self.log_i[k] if log else self._i_scr
-        powered = self.powered and not self.tripped
+        trips = self._trips
+        powered = self.powered and not (trips is not None and trips.tripped)
         if not powered:
             out[:] = self._unpowered(v_m)
             np.multiply(self.b_el, v_m, out=self._bv)
@@ -245,7 +254,7 @@ class DriveController:
                 self.log_lim[k] = self._lim
         self.k = k + 1
 
-    def native_update(self):
+    def native_update(self) -> NativeUpdate | str | None:
         """This drive (and its inner controller) as C for the native control loop
         (:func:`seasim.controllers.native_drive.drive_update`), or a one-line reason why it runs on
         the Python path."""
@@ -278,9 +287,9 @@ class DriveController:
         return {"voltage_V": u, "winding_temp_C": T_w, "housing_temp_C": T_h, "copper_W": p}
 
     # ------------------------------------------------------------------ results
-    def columns(self, k: int) -> dict:
+    def columns(self, k: int) -> dict[str, np.ndarray]:
         """The inner controller's columns and the drive's (:data:`DRIVE_COLUMNS`), ``k`` rows."""
-        cols = self.inner.columns(k) if hasattr(self.inner, "columns") else {}
+        cols = self.inner.columns(k)
         m = min(k, self.n_log, self.k)
         th = self.thermal(m)
         tables = {
@@ -298,12 +307,8 @@ class DriveController:
                 cols[f"{sea}/{name}"] = col
         return cols
 
-    def annotate(self, trace):
-        """Pass a trace to the inner controller's ``annotate`` (the safety layer's), if it has one."""
-        return self.inner.annotate(trace) if hasattr(self.inner, "annotate") else trace
 
-
-def drive_metrics(trace, names, drives) -> dict:
+def drive_metrics(trace: Trace, names: Sequence[str], drives: Sequence[DriveParams]) -> dict:
     """Per SEA: ``peak_current_A``, ``rms_current_A``, ``winding_temp_rise_K``, ``copper_loss_J``
     (trapezoid of R(T) i^2 over the trace), ``peak_voltage_V``, ``drive_limited_pct``, and the limits."""
     out = {}

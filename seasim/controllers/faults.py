@@ -19,8 +19,11 @@ import math
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import SeasimError, check
+from ..native.callback import NativeUpdate
+from ..runtime import Controller, ControllerWrapper
 
 __all__ = ["SensorFaults", "FaultyController", "FAULT_PRESETS", "parse_faults"]
 
@@ -157,13 +160,13 @@ def parse_faults(text: str) -> SensorFaults:
     return replace(base, **changes).validate()
 
 
-class FaultyController:
+class FaultyController(ControllerWrapper):
     """Wrap a runtime controller so that it sees a faulty potentiometer and drives a weaker motor.
 
     Parameters
     ----------
-    inner
-        Controller with ``inputs`` containing ``"F_l"``, ``update(v, out)``.
+    inner : Controller
+        Controller with ``inputs`` containing ``"F_l"``.
     faults : SensorFaults
     k_s : array_like
         Spring stiffness per SEA (N/m), to turn F_l into the deflection the ADC reads and back.
@@ -171,12 +174,15 @@ class FaultyController:
         Control period, s.
     """
 
-    def __init__(self, inner, faults: SensorFaults, k_s, dt: float):
-        self.inner, self.faults, self.dt = inner, faults.validate(), float(dt)
+    kind = "faults"
+
+    def __init__(self, inner: Controller, faults: SensorFaults, k_s: ArrayLike, dt: float) -> None:
+        super().__init__(inner)
+        self.faults, self.dt = faults.validate(), float(dt)
         check("F_l" in inner.inputs, "controller inputs", inner.inputs, "a controller that reads F_l")
         self.inputs = inner.inputs
         self.j = inner.inputs.index("F_l")
-        self.n = getattr(inner, "n", np.size(k_s))
+        self.n = inner.n
         self.k_s = np.broadcast_to(np.asarray(k_s, float), (self.n,)).copy()
         self.rng = np.random.default_rng(faults.seed)
         self.noise = np.zeros(self.n)
@@ -188,11 +194,8 @@ class FaultyController:
         self.k1 = self.k0 + int(round(faults.dropout_duration_s / dt))
         self.k = 0
 
-    @property
-    def n_states(self) -> int:
-        return self.inner.n_states
-
     def reset(self) -> None:
+        """Forget the inner controller's state, the delay line and the noise draws."""
         self.inner.reset()
         self.rng = np.random.default_rng(self.faults.seed)
         self.ring[:] = 0.0
@@ -200,6 +203,7 @@ class FaultyController:
         self.k = 0
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
+        """One sample: corrupt F_l as the faulty sensor reads it (in ``v``), the inner law, the weaker motor."""
         f = self.faults
         d = self.defl
         np.divide(v[:, self.j], self.k_s, out=d)
@@ -225,10 +229,7 @@ class FaultyController:
             np.clip(out, -f.f_max_N, f.f_max_N, out=out)
         self.k += 1
 
-    def state_vector(self, out: np.ndarray) -> None:
-        self.inner.state_vector(out)
-
-    def native_update(self):
+    def native_update(self) -> NativeUpdate | str | None:
         """This wrapper as C for the native control loop (:func:`seasim.controllers.native.faults_update`),
         or a one-line reason why it runs on the Python path."""
         from .native import faults_update

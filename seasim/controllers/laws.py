@@ -11,15 +11,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import control
+from numpy.typing import ArrayLike
 
 from ..params import PAPER_SEA
-from ..runtime import LinearController
-from .pid import PAPER_PID, PIDController
+from ..runtime import Controller, LinearController
+from .registry import KINDS
 
 __all__ = ["ForceLaw", "ImpedanceLaw", "KINDS", "SCENARIO_RATE_HZ"]
-
-KINDS = ("hinf", "pid")
-"""Controller kinds a law can be: the H-infinity design or the paper's PID."""
 
 SCENARIO_RATE_HZ = 2000.0
 """Default control rate of the laws the scenarios run, Hz (the physics runs at 10 kHz). Not the
@@ -31,7 +29,7 @@ class ForceLaw:
     """A discrete force controller, F_m = K(F_ref, F_l)."""
 
     kind: str
-    """``"hinf"`` or ``"pid"``."""
+    """A key of :data:`seasim.controllers.registry.KINDS` (``"hinf"``, ``"pid"``)."""
 
     weights: str | None
     """H-infinity weight set (a key of :data:`seasim.design.weights.WEIGHT_SETS`); None for the PID."""
@@ -44,13 +42,13 @@ class ForceLaw:
 
     @property
     def label(self) -> str:
-        return "PID" if self.kind == "pid" else f"H-inf ({self.weights})"
+        """The kind's label, with the weight set of a design (``"PID"``, ``"H-inf (tuned)"``)."""
+        label = KINDS[self.kind].label
+        return f"{label} ({self.weights})" if self.weights is not None else label
 
-    def runtime(self, n: int = 1, f_max=PAPER_SEA.f_max):
-        """A fresh runtime controller for ``n`` SEAs (the PID with its anti-windup)."""
-        if self.kind == "pid":
-            return PIDController(n, 1.0 / self.rate_hz, f_max, PAPER_PID)
-        return LinearController(self.ss, ("F_ref", "F_l"), n)
+    def runtime(self, n: int = 1, f_max: ArrayLike = PAPER_SEA.f_max) -> Controller:
+        """A fresh runtime controller for ``n`` SEAs, made by the kind's maker (the PID with its anti-windup)."""
+        return KINDS[self.kind].make(self, n, f_max)
 
 
 @dataclass(frozen=True)
@@ -72,7 +70,9 @@ class ImpedanceLaw:
 
     @property
     def label(self) -> str:
-        return f"{'H-inf' if self.kind == 'hinf' else 'PID'} impedance ({self.weights})"
+        """``"<kind's label> impedance (<weights>)"``."""
+        return f"{KINDS[self.kind].label} impedance ({self.weights})"
 
     def runtime(self, n: int = 1) -> LinearController:
+        """A fresh :class:`~seasim.runtime.LinearController` for ``n`` SEAs (the law is LTI for both kinds)."""
         return LinearController(self.ss, ("x_ref", "x_l", "F_l"), n)

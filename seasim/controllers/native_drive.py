@@ -22,6 +22,7 @@ torque off is decided per sample in Python).
 from __future__ import annotations
 
 import ctypes
+from typing import Any
 
 import numpy as np
 
@@ -29,6 +30,7 @@ from ..drive.model import TERMINALS
 from ..native.callback import NativeUpdate
 from ..native.cstruct import Struct
 from ..native.loop_source import GROUP
+from ..runtime import Controller
 from .native import linear_group_fields
 
 __all__ = ["DRIVE", "drive_update"]
@@ -230,25 +232,24 @@ void seasim_drive_update(void *ctx, mjData *d, int64_t k_loop, const double *v, 
 """
 
 
-def _inner_update(inner, n: int):
+def _inner_update(inner: Controller, n: int) -> tuple[NativeUpdate, Any] | str:
     """``(NativeUpdate, group struct or None)`` of the inner controller, or a one-line reason why not."""
-    make = getattr(inner, "native_update", None)
-    if callable(make):
-        upd = make()
-        return (upd, None) if isinstance(upd, NativeUpdate) else (upd or "no native law")
     fields = linear_group_fields(inner, np.arange(n))
     if fields is None:
-        return f"the drive's inner controller {type(inner).__name__} has no native law"
+        upd = inner.native_update()
+        if isinstance(upd, NativeUpdate):
+            return upd, None
+        return upd or f"the drive's inner controller {type(inner).__name__} has no native law"
     keep: list = []
     group = GROUP.make(keep, **fields)
     keep.append(group)
     return NativeUpdate({}, "seasim_drive_group", lambda lib: ctypes.addressof(group), keep=keep), group
 
 
-def drive_update(dc):
-    """``dc`` (a DriveController whose ``update`` is its own) as a :class:`NativeUpdate`, or a one-line
+def drive_update(dc: Any) -> NativeUpdate | str:
+    """``dc`` (a :class:`~seasim.controllers.drive.DriveController` whose ``update`` is its own) as a :class:`NativeUpdate`, or a one-line
     reason why not."""
-    if hasattr(dc.inner, "tripped"):
+    if dc.inner.can_trip:
         return (
             f"the drive's inner controller {type(dc.inner).__name__} can trip (safe torque off), "
             f"which the native drive does not follow"

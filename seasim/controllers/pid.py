@@ -22,9 +22,10 @@ from dataclasses import dataclass
 
 import control
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import check
-from ..runtime import LinearCore
+from ..runtime import ConditionedLaw, ControllerBase, LinearCore
 
 __all__ = ["PIDGains", "PAPER_PID", "pid_discrete", "pid_runtime_ss", "PIDController"]
 
@@ -49,13 +50,14 @@ class PIDGains:
     """Anti-windup tracking time constant, s. Not in the paper: sqrt(T_i T_d) with T_i = kp/ki, T_d = kd/kp."""
 
     def validate(self) -> "PIDGains":
-        for name in ("kp", "ki", "kd", "tau_d", "t_t"):
-            value = getattr(self, name)
+        """Check every gain (finite, >= 0, time constants > 0); returns self."""
+        values = {"kp": self.kp, "ki": self.ki, "kd": self.kd, "tau_d": self.tau_d, "t_t": self.t_t}
+        for name, value in values.items():
             check(
                 isinstance(value, (int, float)) and math.isfinite(value), f"PIDGains.{name}", value, "a finite number"
             )
         for name in ("kp", "ki", "kd"):
-            check(getattr(self, name) >= 0, f"PIDGains.{name}", getattr(self, name), "a number >= 0")
+            check(values[name] >= 0, f"PIDGains.{name}", values[name], "a number >= 0")
         check(self.tau_d > 0, "PIDGains.tau_d", self.tau_d, "a time constant > 0 s")
         check(self.t_t > 0, "PIDGains.t_t", self.t_t, "a time constant > 0 s")
         return self
@@ -64,7 +66,7 @@ class PIDGains:
 PAPER_PID = PIDGains().validate()
 
 
-def _coefficients(g: PIDGains, dt: float):
+def _coefficients(g: PIDGains, dt: float) -> tuple[float, float]:
     a = g.tau_d / (g.tau_d + dt)  # derivative filter pole (backward Euler)
     gd = g.kd / (g.tau_d + dt)  # derivative gain per unit error change
     return a, gd
@@ -93,7 +95,7 @@ def pid_runtime_ss(gains: PIDGains = PAPER_PID, dt: float = 5e-4) -> control.Sta
     return control.ss(K.A, np.hstack([K.B, -K.B]), K.C, np.hstack([K.D, -K.D]), dt)
 
 
-class PIDController:
+class PIDController(ControllerBase):
     """The PID of :func:`pid_discrete` for ``n`` SEAs at once, with back-calculation anti-windup.
 
     Inputs per SEA: ``(F_ref, F_l)``; output: the motor force command F_m [N]. ``u_max`` is the
@@ -105,9 +107,10 @@ class PIDController:
     runs only in samples where some command exceeds its limit (it is exactly zero otherwise).
     """
 
+    kind = "pid"
     inputs = ("F_ref", "F_l")
 
-    def __init__(self, n: int, dt: float, u_max, gains: PIDGains = PAPER_PID):
+    def __init__(self, n: int, dt: float, u_max: ArrayLike, gains: PIDGains = PAPER_PID) -> None:
         g = gains.validate()
         self.n, self.dt, self.gains = n, dt, g
         self.a, self.gd = _coefficients(g, dt)
@@ -134,9 +137,11 @@ class PIDController:
 
     @property
     def n_states(self) -> int:
+        """States per SEA: (I, D, e_prev)."""
         return 3
 
     def reset(self) -> None:
+        """Zero the states."""
         self.x[:] = 0.0
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
@@ -160,7 +165,7 @@ class PIDController:
         """Write the states (n, 3) = (I, D, e_prev) into ``out``."""
         out[:] = self.x.reshape(self.n, 3)
 
-    def linear_core(self):
+    def linear_core(self) -> LinearCore | None:
         """The update as a :class:`seasim.runtime.LinearCore` that the control loop fuses with its
         own (None for a subclass that redefines ``update``)."""
         if type(self).update is not PIDController.update:
@@ -172,6 +177,13 @@ class PIDController:
             self._anti_windup,
             {"offset": 0, "stride": 3, "gain": self.aw, "u_max": self.u_max},
         )
+
+    def conditioned_laws(self, idx: np.ndarray) -> list[ConditionedLaw]:
+        """The back-calculation on the integrators (gain dt / t_t, limit u_max), for a drive to condition
+        (none for a subclass, which may change the law)."""
+        if type(self) is not PIDController:
+            return []
+        return [(self.x.reshape(self.n, 3)[:, :1], np.array([self.aw], float), idx, self.u_max)]
 
     def _anti_windup(self, x_next: np.ndarray, u: np.ndarray) -> None:
         """Back-calculation on the next state's integrators (zero where |u| <= u_max)."""

@@ -26,12 +26,17 @@ recording when, which SEA (or cuff) and why. The checks read only hardware signa
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
+from typing import Protocol
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import check
 from ..params import SEAParams
+from ..runtime import Controller, ControllerWrapper
+from ..trace import Trace
 
 __all__ = ["SafetyLimits", "SafeController", "REASONS"]
 
@@ -113,13 +118,21 @@ class SafetyLimits:
         return asdict(self)
 
 
-class SafeController:
+class Monitor(Protocol):
+    """Extra checks a :class:`SafeController` runs every sample (:class:`seasim.exo.monitor.ExoMonitor`)."""
+
+    def check(self) -> tuple[str, str, dict] | None:
+        """``(reason, who, values)`` of a violation, or None."""
+        ...
+
+
+class SafeController(ControllerWrapper):
     """Wrap ``inner`` with the checks of :class:`SafetyLimits` and a latching safe torque off.
 
     Parameters
     ----------
-    inner
-        Runtime controller (``inputs``, ``update(v, out)``, ``reset()``, ``n_states``, ``state_vector``).
+    inner : Controller
+        The runtime controller the layer guards.
     limits : SafetyLimits
     k_s : array_like
         Calibrated spring stiffness per SEA, N/m (turns F_l back into the potentiometer's deflection).
@@ -143,14 +156,25 @@ class SafeController:
     """
 
     REASONS = REASONS
+    kind = "safety"
 
-    def __init__(self, inner, limits: SafetyLimits, k_s, dt: float, names=None, monitor=None, f_max=None):
-        self.inner, self.limits, self.dt = inner, limits.validate(), float(dt)
+    def __init__(
+        self,
+        inner: Controller,
+        limits: SafetyLimits,
+        k_s: ArrayLike,
+        dt: float,
+        names: Sequence[str] | None = None,
+        monitor: Monitor | None = None,
+        f_max: ArrayLike | None = None,
+    ) -> None:
+        super().__init__(inner)
+        self.limits, self.dt = limits.validate(), float(dt)
         check(self.dt > 0, "dt", dt, "a control period > 0 s")
         self.inputs = tuple(inner.inputs) + tuple(i for i in EXTRA_INPUTS if i not in inner.inputs)
         self.n_inner = len(inner.inputs)
         self.idx = {name: self.inputs.index(name) for name in EXTRA_INPUTS}
-        self.n = getattr(inner, "n", np.size(k_s))
+        self.n = inner.n
         self.names = tuple(names) if names is not None else tuple(f"sea{i}" for i in range(self.n))
         self.k_s = np.broadcast_to(np.asarray(k_s, float), (self.n,)).copy()
         self.monitor = monitor
@@ -162,24 +186,32 @@ class SafeController:
         self.reset()
 
     @property
-    def n_states(self) -> int:
-        return self.inner.n_states
+    def can_trip(self) -> bool:
+        """The layer switches the motors off on a violation."""
+        return True
+
+    @property
+    def tripped(self) -> bool:
+        """The safe torque off is latched (until :meth:`reset`)."""
+        return self._tripped
 
     def reset(self) -> None:
+        """Forget the inner controller's state and the trip."""
         self.inner.reset()
         self.sat_avg[:] = 0.0
-        self.tripped = False
+        self._tripped = False
         self.trip = None
         self.k = 0
 
     def _trip(self, reason: str, who: str, values: dict, out: np.ndarray) -> None:
-        self.tripped = True
+        self._tripped = True
         self.trip = {"time_s": self.k * self.dt, "sample": self.k, "sea": who, "reason": reason, **values}
         out[:] = 0.0
         self.k += 1
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
-        if self.tripped:
+        """One sample: the checks, then the inner controller's command (0 once tripped)."""
+        if self._tripped:
             out[:] = 0.0
             self.k += 1
             return
@@ -219,21 +251,16 @@ class SafeController:
         self.sat_avg += (1.0 - self.sat_decay) * self.saturated
         self.k += 1
 
-    def state_vector(self, out: np.ndarray) -> None:
-        self.inner.state_vector(out)
-
-    def columns(self, k: int) -> dict:
+    def columns(self, k: int) -> dict[str, np.ndarray]:
         """The inner controller's own trace columns (e.g. :meth:`seasim.exo.control.ExoController.columns`),
         ``k`` rows: the samples after a trip, which the inner controller never ran, are NaN."""
-        if not hasattr(self.inner, "columns"):
-            return {}
         cols = self.inner.columns(k)
         for name, col in cols.items():
             if len(col) < k:
                 cols[name] = np.concatenate([np.asarray(col, float), np.full(k - len(col), np.nan)])
         return cols
 
-    def annotate(self, trace):
+    def annotate(self, trace: Trace) -> Trace:
         """Log the trip in ``trace``: column ``safety/tripped`` and ``meta["safety_trip"]``; returns it.
 
         ``trip["time_s"]`` is controller time; the trace's own time of the trip sample is added

@@ -19,11 +19,11 @@ states ``X`` the law conditions, with the gains ``g`` (``b / d`` or ``dt / t_t``
 did not limit, ``delta`` is zero and nothing changes; without a drive nothing here runs, so the rig
 (bench) results are untouched.
 
-The laws are found by walking the wrapped controller (``inner`` of a wrapper such as the safety
-layer or the exo cascade, ``parts`` of a grouped controller, whose rows map to the SEAs): a
-:class:`~seasim.controllers.pid.PIDController`, or any Hanus-conditioned error law exposing its
-states ``x`` (n, nx), the gains ``b`` (nx,) and ``d`` (the error feedthrough) and its limit ``f_max``
-(n,) (:class:`seasim.exo.loops.ConditionedForceLoop`). Laws without anti-windup (a plain linear
+The laws are the wrapped controller's :meth:`~seasim.runtime.Controller.conditioned_laws` (a wrapper
+such as the safety layer or the exo cascade forwards to ``inner``, a grouped controller maps its
+parts' rows to the SEAs): a :class:`~seasim.controllers.pid.PIDController`, or a Hanus-conditioned
+error law with its states ``x`` (n, nx), the gains ``b`` (nx,) and ``d`` (the error feedthrough) and its
+limit ``f_max`` (n,) (:class:`seasim.exo.loops.ConditionedForceLoop`). Laws without anti-windup (a plain linear
 law, an impedance law) are left alone. It assumes the command reaching the drive is the law's
 output (the exo cascade and the untripped safety layer pass it unchanged).
 """
@@ -31,45 +31,22 @@ output (the exo cascade and the untripped safety layer pass it unchanged).
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from .pid import PIDController
+from ..runtime import ConditionedLaw, Controller
 
 __all__ = ["DriveConditioning", "conditioned_laws"]
 
 
-def _is_hanus(c) -> bool:
-    x, b, f_max = getattr(c, "x", None), getattr(c, "b", None), getattr(c, "f_max", None)
-    return (
-        isinstance(x, np.ndarray)
-        and x.ndim == 2
-        and isinstance(b, np.ndarray)
-        and b.shape == (x.shape[1],)
-        and isinstance(getattr(c, "d", None), float)
-        and isinstance(f_max, np.ndarray)
-        and f_max.shape == (x.shape[0],)
-        and tuple(getattr(c, "inputs", ())) == ("F_ref", "F_l")
-    )
-
-
-def conditioned_laws(ctrl, idx) -> list:
+def conditioned_laws(ctrl: Controller, idx: ArrayLike) -> list[ConditionedLaw]:
     """``[(X, g, sea_idx, a)]`` of the anti-windup laws inside ``ctrl`` serving the SEAs ``idx``.
 
     ``X`` (rows, m) is a view of the states the law conditions, ``g`` (m,) their gains per newton of
-    command change, ``sea_idx`` (rows,) the SEA of each row, ``a`` (rows,) the law's own limit, N.
+    command change, ``sea_idx`` (rows,) the SEA of each row, ``a`` (rows,) the law's own limit, N
+    (:meth:`seasim.runtime.Controller.conditioned_laws`: a wrapper forwards to its inner controller, a
+    grouped controller maps its parts' rows to the SEAs).
     """
-    idx = np.asarray(idx, np.intp)
-    if type(ctrl) is PIDController:
-        return [(ctrl.x.reshape(ctrl.n, 3)[:, :1], np.array([ctrl.aw], float), idx, ctrl.u_max)]
-    if _is_hanus(ctrl):
-        return [(ctrl.x, ctrl.b / ctrl.d, idx, ctrl.f_max)]
-    parts = getattr(ctrl, "parts", None)
-    if isinstance(parts, (list, tuple)):
-        out = []
-        for part in parts:
-            out += conditioned_laws(part[0], idx[np.asarray(part[1], np.intp)])
-        return out
-    inner = getattr(ctrl, "inner", None)
-    return conditioned_laws(inner, idx) if inner is not None else []
+    return ctrl.conditioned_laws(np.asarray(idx, np.intp))
 
 
 class DriveConditioning:
@@ -85,7 +62,7 @@ class DriveConditioning:
         (n,) bool: a law conditions this SEA.
     """
 
-    def __init__(self, inner, n: int):
+    def __init__(self, inner: Controller, n: int) -> None:
         self.n = n
         self.laws = conditioned_laws(inner, np.arange(n))
         self.a = np.full(n, np.inf)

@@ -34,7 +34,8 @@ import mujoco
 import numpy as np
 
 from ..errors import check
-from ..runtime import element_ids, sensor_addresses
+from ..native.callback import NativeUpdate
+from ..runtime import Controller, ControllerWrapper, element_ids, sensor_addresses
 from .builder import pose_qpos
 
 __all__ = [
@@ -73,7 +74,7 @@ def _table(value, n: int, name: str) -> np.ndarray:
     return np.ascontiguousarray(a)
 
 
-class ExoController:
+class ExoController(ControllerWrapper):
     """Cascaded joint impedance / SEA force controller for the ``n`` SEAs of an exo model.
 
     Parameters
@@ -82,9 +83,8 @@ class ExoController:
         The exo (the controller reads its joint sensors from ``data`` as hardware reads encoders).
     exo : seasim.exo.builder.ExoModel
         For the SEA order, names and the moment arms r(q).
-    inner : object
-        Force controller for ``n`` SEAs with inputs ``("F_ref", "F_l")`` and the runtime's
-        ``update(v, out)``/``reset()``/``n_states``/``state_vector`` (e.g.
+    inner : Controller
+        Force controller for ``n`` SEAs with inputs ``("F_ref", "F_l")`` (e.g.
         ``force_law("pid").runtime(6, f_max)``).
     stiffness, damping : float or array (n,)
         Desired joint impedance K [N m/rad] and B [N m s/rad].
@@ -109,6 +109,7 @@ class ExoController:
         Samples to record (preallocated).
     """
 
+    kind = "exo"
     inputs = ("F_l",)
 
     def __init__(
@@ -130,16 +131,14 @@ class ExoController:
         x_ref=None,
     ):
         check(mode in MODES, "mode", mode, "one of " + ", ".join(MODES))
+        check(isinstance(inner, Controller), "inner controller", type(inner).__name__, "a runtime Controller")
+        super().__init__(inner)
         n = len(exo.mounts)
-        self.n, self.mode, self.exo, self.inner, self.world, self.data = n, mode, exo, inner, world, data
+        self.n, self.mode, self.exo, self.world, self.data = n, mode, exo, world, data
+        self.dt = inner.dt
         sea = mode == "sea_impedance"
         want = ("x_ref", "x_l", "F_l") if sea else ("F_ref", "F_l")
-        check(
-            tuple(getattr(inner, "inputs", ())) == want,
-            "inner controller inputs",
-            getattr(inner, "inputs", None),
-            str(want),
-        )
+        check(tuple(inner.inputs) == want, "inner controller inputs", inner.inputs, str(want))
         check(not sea or x_ref is not None, "x_ref", None, "an actuator reference table for mode sea_impedance")
         # what the control loop measures for this controller: F_l (and x_l = <prefix>ee_pos)
         self.inputs = ("F_l", "x_l") if sea else ("F_l",)
@@ -160,7 +159,7 @@ class ExoController:
         self.sensordata = data.sensordata
         # the loop writes F_l here; the inner controller's inputs are written into its own array
         self.v = np.zeros((n, len(self.inputs)))
-        iv = getattr(inner, "v", None)
+        iv = inner.v
         ni = len(want)
         self._iv = iv if isinstance(iv, np.ndarray) and iv.shape == (n, ni) else np.zeros((n, ni))
         self._iv_ref, self._iv_fl, self._v_fl = self._iv[:, 0], self._iv[:, ni - 1], self.v[:, 0]
@@ -196,18 +195,10 @@ class ExoController:
         r /= L
 
     # ------------------------------------------------------------ runtime interface
-    @property
-    def n_states(self) -> int:
-        return self.inner.n_states
-
     def reset(self) -> None:
         """Forget all state (the inner loop's too); the next update is sample 0."""
         self.inner.reset()
         self.k = 0
-
-    def state_vector(self, out: np.ndarray) -> None:
-        """The inner force controller's states."""
-        self.inner.state_vector(out)
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
         """One sample: ``v`` (n, 1) = F_l of each SEA -> motor force commands ``out`` (n,)."""
@@ -258,7 +249,7 @@ class ExoController:
                 sd.take(self.x_adr, out=self.log_x[k], mode="clip")
         self.k = k + 1
 
-    def native_update(self):
+    def native_update(self) -> NativeUpdate | str | None:
         """This cascade as C for the native control loop (:func:`seasim.exo.native.exo_update`),
         or a one-line reason why it runs on the Python path."""
         from .native import exo_update
@@ -271,7 +262,7 @@ class ExoController:
         return exo_update(self, worlds[type(self.world)], MODES.index(self.mode))
 
     # ------------------------------------------------------------ results
-    def columns(self, k: int) -> dict:
+    def columns(self, k: int) -> dict[str, np.ndarray]:
         """Trace columns of the first ``k`` samples: joint angles, references, torques, logged sensors."""
         k = min(k, self.n_log, self.k)
         cols = {}

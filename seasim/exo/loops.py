@@ -18,9 +18,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..controllers.registry import KINDS
 from ..design.laws import force_law, impedance_law
+from ..design.weights import WEIGHT_SETS
 from ..errors import check
-from ..runtime import LinearController
+from ..runtime import ConditionedLaw, ControllerBase, LinearController
 
 __all__ = [
     "INNER_KINDS",
@@ -32,8 +34,11 @@ __all__ = [
     "sea_groups",
 ]
 
-INNER_KINDS = ("hinf", "pid")
-WEIGHTS = ("tuned", "paper")
+INNER_KINDS = KINDS
+"""The inner force loops: the registry of controller kinds (:data:`seasim.controllers.registry.KINDS`)."""
+WEIGHTS = tuple(w for w in WEIGHT_SETS if w != "robust")
+"""The H-infinity weight sets of the exo's loops: :data:`seasim.design.weights.WEIGHT_SETS` without the
+multi-model ``robust`` design."""
 
 
 def sea_groups(exo) -> list:
@@ -44,7 +49,7 @@ def sea_groups(exo) -> list:
     return [(p, np.array(idx, dtype=np.intp)) for p, idx in groups.items()]
 
 
-class ConditionedForceLoop:
+class ConditionedForceLoop(ControllerBase):
     """An error-driven discrete force law ``u = K(F_ref - F_l)`` with anti-windup, for ``n`` SEAs.
 
     Hanus self-conditioning: with the law x+ = A x + b e, u = c x + d e (d != 0),
@@ -65,6 +70,7 @@ class ConditionedForceLoop:
         Command limit, N.
     """
 
+    kind = "conditioned"
     inputs = ("F_ref", "F_l")
 
     def __init__(self, ss, n: int, f_max):
@@ -125,10 +131,15 @@ class ConditionedForceLoop:
         np.copyto(out, u)
 
     def state_vector(self, out: np.ndarray) -> None:
+        """Write the states (n, nx) into ``out``."""
         out[:] = self.x
 
+    def conditioned_laws(self, idx: np.ndarray) -> list[ConditionedLaw]:
+        """The Hanus conditioning: states ``x``, gains ``b / d``, limit ``f_max`` (for a drive to condition)."""
+        return [(self.x, self.b / self.d, idx, self.f_max)]
 
-class GroupedController:
+
+class GroupedController(ControllerBase):
     """Runtime controllers for subsets of the ``n`` SEAs behind one ``update(v, out)``.
 
     Parameters
@@ -139,6 +150,8 @@ class GroupedController:
     n : int
         Number of SEAs.
     """
+
+    kind = "grouped"
 
     def __init__(self, parts, n: int):
         parts = [(c, np.asarray(idx, dtype=np.intp)) for c, idx in parts]
@@ -151,7 +164,7 @@ class GroupedController:
             [c.inputs for c, _ in parts],
             "the same inputs for every group",
         )
-        self.n = n
+        self.n, self.dt = n, parts[0][0].dt
         self.parts = [(c, idx, np.zeros(len(idx)), np.zeros((len(idx), max(c.n_states, 1)))) for c, idx in parts]
         self.v = np.zeros((n, len(self.inputs)))
         self._nx = max(c.n_states for c, _ in parts)
@@ -170,6 +183,13 @@ class GroupedController:
             np.take(v, idx, axis=0, out=c.v)
             c.update(c.v, o)
             np.put(out, idx, o)
+
+    def conditioned_laws(self, idx: np.ndarray) -> list[ConditionedLaw]:
+        """The laws of every part, each part's rows mapped to its SEAs."""
+        out: list[ConditionedLaw] = []
+        for c, part_idx, _, _ in self.parts:
+            out += c.conditioned_laws(idx[np.asarray(part_idx, np.intp)])
+        return out
 
     def state_vector(self, out: np.ndarray) -> None:
         out.fill(0.0)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from types import SimpleNamespace
+from typing import Callable
 
 import mujoco
 import numpy as np
@@ -21,6 +22,7 @@ from ..controllers.safety import SafeController, SafetyLimits
 from ..drive import TERMINALS
 from ..drive.presets import drive_for_sea, resolve_sea
 from ..errors import check
+from ..runtime import Controller
 from . import load_exo
 from .builder import CUFFS, pose_qpos
 from .control import ExoController, actuator_reference
@@ -56,8 +58,6 @@ DEFAULT_DAMPING = (60.0, 30.0, 6.0)
 """Desired joint damping of hip, knee, ankle, N m s/rad (about critical with the limb inertias)."""
 EXO_RATE_HZ = 10000.0
 """Default control rate of the exo runs, Hz (one update per 1e-4 s physics step)."""
-OUTER_KINDS = ("joint_impedance", "impedance_hinf")
-"""Outer loops: joint impedance over the force loops, or the paper's H-infinity impedance law per SEA."""
 EXO_SATURATION = {"saturation_s": 0.2, "saturation_duty": 0.9}
 """The exo's saturation trip: 90 % of the time saturated, averaged over 0.2 s. A gait's swing phase
 saturates the knee and hip motors in bursts (up to about half the time over 50 ms at the start):
@@ -185,6 +185,26 @@ def build_exo(q_poses, clearance: float, sea=None, **options):
     return load_exo(person=True, sea=sea, base_height=float(base), **options)
 
 
+def _joint_impedance(control: ExoControl, exo, q_ref, tau_ff) -> tuple[Controller, list[str], None]:
+    """Joint impedance over the force loops of ``control.inner`` (the cascade's inner loops, labels)."""
+    inner, labels = force_loops(exo, control.inner, control.weights, control.rate_hz, control.anti_windup)
+    return inner, labels, None
+
+
+def _impedance_hinf(control: ExoControl, exo, q_ref, tau_ff) -> tuple[Controller, list[str], np.ndarray]:
+    """The paper's H-infinity impedance law per SEA on the actuator-space reference x_ref."""
+    inner, laws = impedance_loops(exo, control.weights, control.rate_hz)
+    return inner, [laws[0].label], actuator_reference(exo, q_ref, tau_ff, laws)
+
+
+OUTER_KINDS: dict[str, Callable[..., tuple[Controller, list[str], np.ndarray | None]]] = {
+    "joint_impedance": _joint_impedance,
+    "impedance_hinf": _impedance_hinf,
+}
+"""Outer loops by name -> ``make(control, exo, q_ref, tau_ff) -> (inner, labels, x_ref or None)``: joint
+impedance over the force loops, or the paper's H-infinity impedance law per SEA (mode ``sea_impedance``)."""
+
+
 def make_controller(
     control: ExoControl,
     model,
@@ -206,13 +226,10 @@ def make_controller(
     (mode ``"sea_impedance"``). ``law.label`` names what runs.
     """
     control.validate()
-    x_ref = None
-    if mode == "impedance" and control.outer == "impedance_hinf":
-        inner, laws = impedance_loops(exo, control.weights, control.rate_hz)
-        x_ref = actuator_reference(exo, q_ref, tau_ff, laws)
-        mode, labels = "sea_impedance", [laws[0].label]
-    else:
-        inner, labels = force_loops(exo, control.inner, control.weights, control.rate_hz, control.anti_windup)
+    outer = control.outer if mode == "impedance" else "joint_impedance"
+    inner, labels, x_ref = OUTER_KINDS[outer](control, exo, q_ref, tau_ff)
+    if x_ref is not None:
+        mode = "sea_impedance"
     law = SimpleNamespace(label=" / ".join(dict.fromkeys(labels)))
     K = per_joint(control.stiffness, "stiffness")
     B = per_joint(control.damping, "damping")

@@ -153,13 +153,14 @@ def attach(loop, mode: str):
     ctrl = loop.ctrl
     update = None
     if loop.core is None:
-        make = getattr(ctrl, "native_update", None)
-        update = make() if callable(make) else f"{type(ctrl).__name__} has no native law"
+        update = ctrl.native_update()
+        if update is None:
+            update = f"{type(ctrl).__name__} has no native law"
         if not isinstance(update, NativeUpdate):
             return None, _note(f"native control loop: {update or 'no native law'}, this run uses the Python path")
         if loop.log_states and update.log_states is None:
             return None, _note(f"native control loop: state logging of {type(ctrl).__name__} runs on the Python path")
-    elif loop.core.on_saturation is not None and getattr(loop.core, "native_anti_windup", None) is None:
+    elif loop.core.on_saturation is not None and loop.core.native_anti_windup is None:
         return None, _note(
             f"native control loop: {type(ctrl).__name__}'s saturation handling has no "
             f"native form, this run uses the Python path"
@@ -220,7 +221,7 @@ class NativeLoop:
             uses_refs=int(loop.uses_refs),
         )
         if core is not None:
-            aw = getattr(core, "native_anti_windup", None)
+            aw = core.native_anti_windup
             vals.update(M_f=loop.M_f, core_limit=float(core.limit))
             if aw is not None:
                 vals.update(

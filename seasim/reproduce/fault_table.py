@@ -16,6 +16,7 @@ import math
 import numpy as np
 
 from ..controllers.faults import FAULT_PRESETS
+from ..controllers.registry import KINDS as REGISTERED_KINDS
 from ..design.analysis import corner_scales
 from ..design.laws import force_law
 from ..errors import SimulationDiverged, check
@@ -28,7 +29,8 @@ from ..sweep import run_many
 __all__ = ["fault_table", "fault_task", "disturbance_task", "CORNERS", "format_table"]
 
 CORNERS = corner_scales()
-KINDS = ("hinf", "pid")
+KINDS = tuple(REGISTERED_KINDS)
+"""The controller kinds the table compares: those registered when it is imported (hinf, pid)."""
 
 
 def disturbance_task(

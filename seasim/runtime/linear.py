@@ -2,45 +2,17 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Callable
-
 import control
 import numpy as np
 from scipy.linalg import block_diag
 
 from ..errors import check
+from .protocol import ControllerBase, LinearCore
 
 __all__ = ["LinearCore", "LinearController"]
 
 
-@dataclass(frozen=True)
-class LinearCore:
-    """The linear part of a controller's update, which :class:`ControlLoop` fuses into its own.
-
-    One sample is ``[x_next; u] = M @ [x; v]`` (``v`` the inputs, SEA-major, as ``update``
-    receives them); ``on_saturation(x_next, u)``, if given, corrects ``x_next`` in place in the
-    samples where some ``|u|`` exceeds ``limit`` (a PID's anti-windup).
-    """
-
-    M: np.ndarray
-    """``(n_x + n, n_x + n * n_inputs)``: rows ``[x_next; u]``, columns ``[x; v]``."""
-
-    x: np.ndarray
-    """The controller's state vector ``(n_x,)``, written back when the loop ends."""
-
-    limit: float = float("inf")
-    """Commands within +-limit need no correction."""
-
-    on_saturation: Callable[[np.ndarray, np.ndarray], None] | None = None
-    """``(x_next, u)``: correct the next state in place after a sample with ``|u| > limit``."""
-
-    native_anti_windup: dict | None = None
-    """``on_saturation`` as data, for the native loop: ``{"offset", "stride", "gain", "u_max"}`` means
-    ``x_next[offset + stride i] += gain (clip(u_i, +-u_max_i) - u_i)`` (None: no native form)."""
-
-
-class LinearController:
+class LinearController(ControllerBase):
     """A discrete LTI controller, the same for every SEA, run as one block-diagonal update.
 
     Parameters
@@ -53,7 +25,9 @@ class LinearController:
         Number of SEAs.
     """
 
-    def __init__(self, ss: control.StateSpace, inputs: tuple[str, ...], n: int = 1):
+    kind = "linear"
+
+    def __init__(self, ss: control.StateSpace, inputs: tuple[str, ...], n: int = 1) -> None:
         check(
             ss.dt not in (None, 0) and ss.dt is not True,
             "controller.dt",
@@ -83,9 +57,11 @@ class LinearController:
 
     @property
     def n_states(self) -> int:
+        """States per SEA."""
         return self.nx
 
     def reset(self) -> None:
+        """Zero the states (and the inputs)."""
         self.z[:] = 0.0
 
     def update(self, v: np.ndarray, out: np.ndarray) -> None:
@@ -97,6 +73,7 @@ class LinearController:
         out[:] = self._w_u
 
     def state_vector(self, out: np.ndarray) -> None:
+        """Write the states (n, nx) into ``out``."""
         out[:] = self.x.reshape(self.n, self.nx)
 
     def linear_core(self) -> LinearCore | None:

@@ -29,10 +29,11 @@ import mujoco
 import numpy as np
 
 from ..errors import PicklableError, check
-from ..native.callback import attach
+from ..native.callback import NativeLoop, attach
 from ..trace import Trace
 from .channels import MEASUREMENTS, REF_UNITS, SEAChannels
 from .linear import LinearCore
+from .protocol import Controller
 
 __all__ = ["ControlLoop", "ControllerError"]
 
@@ -51,11 +52,11 @@ class ControlLoop:
     Parameters
     ----------
     model, data : mujoco.MjModel, mujoco.MjData
-    controller : LinearController or PIDController
-        Anything with ``inputs``, ``n_states``, ``reset()``, ``update(v, out)``, ``state_vector(out)``.
-        If it has an attribute ``v`` (a C-contiguous ``(n, n_inputs)`` array), the loop writes the
-        inputs there and passes it as ``v`` (no copy). A controller whose ``linear_core()``
-        returns a :class:`LinearCore` is fused into the loop (see Notes).
+    controller : Controller
+        The :class:`~seasim.runtime.Controller` of all SEAs. If its ``v`` is a C-contiguous
+        ``(n, n_inputs)`` array, the loop writes the inputs there and passes it as ``v`` (no copy).
+        A controller whose ``linear_core()`` returns a :class:`LinearCore` is fused into the loop
+        (see Notes); else ``native_update()`` gives the native loop its C form.
     channels : SEAChannels
     rate_hz : float
         Control rate; the control period must be a whole number of physics steps.
@@ -92,9 +93,9 @@ class ControlLoop:
 
     def __init__(
         self,
-        model,
-        data,
-        controller,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        controller: Controller,
         channels: SEAChannels,
         rate_hz: float,
         references: dict,
@@ -177,7 +178,7 @@ class ControlLoop:
                 "a reference given to the loop or a measurement: " + ", ".join(self.sig_names),
             )
         ni = len(controller.inputs)
-        v = getattr(controller, "v", None)
+        v = controller.v
         if not (isinstance(v, np.ndarray) and v.shape == (n, ni) and v.flags.c_contiguous and v.dtype == float):
             v = np.zeros((n, ni))
         self.v, self.v_flat = v, v.reshape(-1)
@@ -197,7 +198,7 @@ class ControlLoop:
         self.dist_ids = np.asarray(channels.disturbance_ids)
 
         # a linear controller is fused: [u_k; x_{k+1}] = M_f @ [x_k; window_k; r_k]
-        core = controller.linear_core() if hasattr(controller, "linear_core") else None
+        core = controller.linear_core()
         self.core: LinearCore | None = core
         nr = n * ni if self.uses_refs else 0
         if core is not None:
@@ -222,6 +223,7 @@ class ControlLoop:
         self._state = [0.0, 0, 0, False, 0.0, np.zeros(n)]  # see reset()
         self._callback = self._build_callback()
         self._installed = False
+        self.native: NativeLoop | None = None
         self.native, self.native_note = attach(self, native)  # the C callback, or None
         self.reset()
 
@@ -235,7 +237,7 @@ class ControlLoop:
         # [next sample instant - tol, k_next, updates, rk4 armed, t0, command applied after the delay]
         self._state[:] = [t0 - self.tol, 0, 0, False, t0, np.zeros(self.ch.n)]
         self.error: ControllerError | None = None
-        if getattr(self, "native", None) is not None:  # (None while __init__ runs)
+        if self.native is not None:
             self.native.push()
 
     @property

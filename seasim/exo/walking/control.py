@@ -73,8 +73,13 @@ class WalkGains:
         self.swing_stiffness = np.asarray(swing_stiffness, float)
         self.swing_damping = np.asarray(swing_damping, float)
         self.blend_s = float(blend_s)
-        for name in ("stance_stiffness", "stance_damping", "swing_stiffness", "swing_damping"):
-            a = getattr(self, name)
+        tables = {
+            "stance_stiffness": self.stance_stiffness,
+            "stance_damping": self.stance_damping,
+            "swing_stiffness": self.swing_stiffness,
+            "swing_damping": self.swing_damping,
+        }
+        for name, a in tables.items():
             check(
                 a.shape == (3,) and bool(np.all(np.isfinite(a) & (a >= 0))),
                 f"--{name.replace('_', '-')}",
@@ -120,6 +125,8 @@ class WalkController(ExoController):
     swing_from_stance : bool
         With ``foot_placement``: solve the swing leg's reference from the hip's odometry (module docstring).
     """
+
+    kind = "walk"
 
     def __init__(
         self,
