@@ -18,7 +18,7 @@ ROOT_MODULES = ("__init__", "errors", "params", "signals", "metrics", "trace", "
 LAYERS = {
     # level: folders (or root modules) of that layer; an import may go to the same or a lower level
     0: ROOT_MODULES,
-    1: ("viz", "drive"),  # figures, video, recordings; the motor drive as data (both: vocabulary only)
+    1: ("viz", "drive", "model"),  # figures, video, recordings; the motor drive as data; the MjSpec model layer
     2: ("runtime", "native"),  # the control loop (native: its compiled callback)
     3: ("controllers",),
     4: ("design",),

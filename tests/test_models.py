@@ -78,3 +78,12 @@ def test_fixture_holds_the_load():
     assert abs(d.sensor("ee_pos").data[0]) < 1e-6
     d = _step_without_warnings(load_rig(opts=RigOptions(load="free")), seconds=0.05, ctrl=[500.0, 0.0, 0.0])
     assert d.sensor("ee_pos").data[0] > 1e-4
+
+
+def test_committed_exo_model_is_what_the_generator_writes():
+    # regenerate with seasim.exo.write_exo_models()
+    from seasim.exo import EXO_DIR, load_exo
+    from seasim.exo.builder import scene_xml as exo_scene_xml
+
+    assert (EXO_DIR / "exo.xml").read_text() == load_exo()[1].xml
+    assert (EXO_DIR / "scene.xml").read_text() == exo_scene_xml("exo.xml")

@@ -3,8 +3,8 @@
 One concept per module: :mod:`.urdf` (loading and validation with yourdfpy; raw-XML checks in
 :mod:`.urdf_raw`, frame links merged by :mod:`.fixed_links`), :mod:`.mount` (where each SEA is
 pinned), :mod:`.moment_arm` (r(q)), :mod:`.anthropometry` (the person, Winter 2009),
-:mod:`.builder` (the MJCF as an XML tree: :mod:`.tree` the links, :mod:`.sea_chain` the SEAs,
-:mod:`.person_tree` the person and cuffs, :mod:`.scene` floor and poses, :mod:`.mjcf` helpers),
+:mod:`.builder` (the model as an MjSpec on :mod:`seasim.model`: :mod:`.tree` the links, :mod:`.sea_chain` the SEAs,
+:mod:`.person_tree` the person and cuffs, :mod:`.scene` floor and poses, :mod:`.mjcf` the URDF's <mujoco> block),
 :mod:`.checks` (locked-joint response, static torque), :mod:`.joint_limits` (a run's end stops), :mod:`.importer` (``seasim import-urdf``,
 with :mod:`.meshes`, :mod:`.floor`; SEA files: :mod:`seasim.drive.params_file`) and :mod:`.model_dir` (an import folder
 as the exo scenarios' ``--model DIR``).

@@ -1,10 +1,10 @@
-"""URDF + mount specification (+ person) -> MJCF, with one bench SEA chain per mounted joint.
+"""URDF + mount specification (+ person) -> a :class:`mujoco.MjSpec`, with one bench SEA chain per mounted joint.
 
-The model is built as an XML tree (:mod:`xml.etree.ElementTree`, helpers in :mod:`.mjcf`), one
-section per module: the robot's bodies (:mod:`.tree`), the SEA chains and their equalities,
-motors and sensors (:mod:`.sea_chain`), the person and the cuffs (:mod:`.person_tree`), and the
-default classes (here). Names from the URDF are attribute values of tree elements, so the
-serializer escapes them: they can never become markup.
+One section per module: the robot's bodies (:mod:`.tree`), the SEA chains and their equalities,
+motors and sensors (:mod:`.sea_chain`, on the model layer's :mod:`seasim.model`), the person and
+the cuffs (:mod:`.person_tree`), the URDF's ``<mujoco>`` block (:mod:`.mjcf`) and the
+default classes (here). Names from the URDF are attribute values of spec elements: they can
+never become markup; the text (``ExoModel.xml``) is MuJoCo's ``to_xml``, which escapes them.
 
 The nut's zero is the actuator length at mid joint range (the nut joint's ``ref`` holds the
 offset at q = 0), so x_m stays within the nut travel over the whole range.
@@ -13,15 +13,16 @@ offset at q = 0), so x_m stays within the nut travel over the whole range.
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 
+import mujoco
 import numpy as np
 
 from ..errors import check
+from ..model import add_sea_classes, new_spec, spec_text
 from ..rig.model import DEFAULT_TIMESTEP, INTEGRATORS
 from .anthropometry import Anthropometry
-from .mjcf import comment, num, sub, to_string, vec
+from .mjcf import add_passthrough
 from .moment_arm import MomentArm
 from .mount import moment_arms
 from .person_tree import (
@@ -157,10 +158,10 @@ class ExoOptions:
 
 @dataclass(frozen=True)
 class ExoModel:
-    """The generated MJCF and what is needed to interpret it."""
+    """The built robot (a :class:`mujoco.MjSpec`) and what is needed to interpret it."""
 
-    xml: str
-    """The robot MJCF (no floor, light or camera: see :func:`scene_xml`)."""
+    spec: mujoco.MjSpec
+    """The robot (no floor, light or camera: see :func:`compile_model`); copy it before editing."""
     kin: Kinematics
     """The URDF it came from."""
     mounts: tuple
@@ -175,6 +176,11 @@ class ExoModel:
     """Mid-range joint angle of each SEA's joint (where x_m = 0), rad."""
 
     @property
+    def xml(self) -> str:
+        """The robot as MJCF text (``MjSpec.to_xml``)."""
+        return spec_text(self.spec)
+
+    @property
     def names(self) -> tuple:
         return tuple(m.name for m in self.mounts)
 
@@ -187,110 +193,42 @@ class ExoModel:
         return self.options.person is not None
 
 
-def _exo_defaults(default, options, screw_ratio: float) -> None:
-    ts = options.timestep
-    exo = sub(default, "default", {"class": "exo"})
-    sub(exo, "joint", type="hinge", damping=num(options.joint_damping))
-    sub(
-        sub(exo, "default", {"class": "visual"}),
-        "geom",
-        contype="0",
-        conaffinity="0",
-        group="2",
-        rgba="0.6 0.62 0.66 1",
-        mass="0",
-    )
-    comment(exo, "Soles touch only the floor (contype 2 / conaffinity 1 vs the floor's 1 / 2).")
-    sub(
-        sub(exo, "default", {"class": "sole"}),
-        "geom",
-        contype="2",
-        conaffinity="1",
-        condim="3",
-        friction="1 0.005 0.0001",
-        group="3",
-        rgba="0.2 0.2 0.2 1",
-        mass="0",
-    )
-    sub(sub(exo, "default", {"class": "marker"}), "site", size="0.006", rgba="0.9 0.2 0.2 1", group="4")
-    sea = sub(default, "default", {"class": "sea"})
-    comment(sea, "Exact constraints (facts measured for the bench): time constant 2*timestep, impedance 0.9999.")
-    sub(sea, "equality", solref=f"{num(2 * ts)} 1", solimp="0.9999 0.9999 0.001 0.5 2")
-    sub(sea, "geom", contype="0", conaffinity="0", group="1", mass="0")
-    sub(sea, "site", size="0.004", rgba="0.9 0.9 0.2 1", group="4")
-    sub(sub(sea, "default", {"class": "pin"}), "joint", type="hinge", damping="0")
-    sub(sub(sea, "default", {"class": "housing"}), "geom", type="cylinder", rgba="0.35 0.37 0.40 1")
-    comment(sea, f"Rotor + screw: J = (m_m - m_nut) c^2, damping b_m c^2, c = lead / 2 pi = {screw_ratio:.6e} m/rad.")
-    rotor = sub(sea, "default", {"class": "rotor"})
-    sub(rotor, "joint", type="hinge", axis="1 0 0")
-    sub(rotor, "geom", type="cylinder", rgba="0.80 0.45 0.10 1")
-    nut = sub(sea, "default", {"class": "nut"})
-    sub(nut, "joint", type="slide", axis="1 0 0")
-    sub(nut, "geom", type="box", rgba="0.20 0.45 0.80 1")
-    comment(
-        sea,
-        "The spring pair as one slide of stiffness K_s, limited to the spring travel: the springs bottom out "
-        "on a hard stop (the exact-constraint settings, not MuJoCo's soft default) at K_s x travel, "
-        "which can be below F_max (the paper's SEA: 2367 N < 2600 N).",
-    )
-    sub(
-        sub(sea, "default", {"class": "spring"}),
-        "joint",
-        type="slide",
-        axis="1 0 0",
-        limited="true",
-        solreflimit=f"{num(2 * ts)} 1",
-        solimplimit="0.9999 0.9999 0.001 0.5 2",
-    )
-    sub(sub(sea, "default", {"class": "end_effector"}), "geom", type="cylinder", rgba="0.20 0.65 0.35 1")
-    comment(sea, "The rod eye's axial freedom along pin B (no stiffness: the rod pin's out-of-plane row holds it).")
-    sub(sub(sea, "default", {"class": "rod_eye"}), "joint", type="slide", damping="0")
-    sub(sub(sea, "default", {"class": "motor"}), "motor")
+def _exo_defaults(spec: mujoco.MjSpec, options) -> None:
+    exo = spec.add_default("exo", spec.default)
+    exo.joint.type = mujoco.mjtJoint.mjJNT_HINGE
+    exo.joint.damping = [float(options.joint_damping), 0.0, 0.0]
+    visual = spec.add_default("visual", exo)
+    visual.geom.contype, visual.geom.conaffinity, visual.geom.group, visual.geom.mass = 0, 0, 2, 0.0
+    visual.geom.rgba = [0.6, 0.62, 0.66, 1.0]
+    sole = spec.add_default("sole", exo)  # soles touch only the floor (2 / 1 against its 1 / 2)
+    sole.geom.contype, sole.geom.conaffinity, sole.geom.condim = 2, 1, 3
+    sole.geom.friction = [1.0, 0.005, 0.0001]
+    sole.geom.group, sole.geom.mass = 3, 0.0
+    sole.geom.rgba = [0.2, 0.2, 0.2, 1.0]
+    marker = spec.add_default("marker", exo)
+    marker.site.size, marker.site.rgba, marker.site.group = [0.006, 0.005, 0.005], [0.9, 0.2, 0.2, 1.0], 4
+    add_sea_classes(spec, options.timestep, hard_spring_stop=True)
 
 
-def _header(root, kin, options) -> None:
-    comment(
-        root,
-        f'Generated by seasim.exo.builder.build from the URDF "{kin.name}" and a mount specification: '
-        "edit those, not this file. Derivation of every number: models/exo/README.md.",
-    )
-    sub(root, "compiler", angle="radian", autolimits="true")
-    comment(
-        root,
-        "The bench's settings: implicitfast, 1e-4 s (resolves K_s on the 0.3 kg end-effector), and "
-        "diagexact, without which the screw coupling is ~109 dB wrong.",
-    )
-    opt = sub(root, "option", timestep=num(options.timestep), integrator=options.integrator)
-    sub(opt, "flag", diagexact="enable")
+def _assets(spec: mujoco.MjSpec, assets: dict) -> None:
+    for name, (fname, scale) in sorted(assets.items()):
+        mesh = spec.add_mesh(name=name, file=fname)
+        if scale is not None:
+            mesh.scale = [float(x) for x in scale]
 
 
-def _assets(root, assets: dict) -> None:
-    if assets:
-        asset = sub(root, "asset")
-        for name, (fname, scale) in sorted(assets.items()):
-            sub(asset, "mesh", name=name, file=fname, scale=None if scale is None else vec(scale))
-
-
-def _urdf_equalities(equality, kin) -> None:
-    comment(equality, "Joint locks for the physics checks (inactive; q = polycoef[0] when active).")
+def _urdf_equalities(spec: mujoco.MjSpec, kin) -> None:
+    """Joint locks for the physics checks (inactive; q = polycoef[0] when active), and URDF mimics."""
+    sea = spec.find_default("sea")
     for jn in kin.movable():
-        sub(
-            equality,
-            "joint",
-            {"name": f"lock_{jn}", "class": "sea", "joint1": jn, "polycoef": "0 0 0 0 0", "active": "false"},
-        )
+        eq = spec.add_equality(default=sea, name=f"lock_{jn}", type=mujoco.mjtEq.mjEQ_JOINT, name1=jn)
+        eq.data = [0.0] * 10 + [1.0, 0.0]
+        eq.active = False
     for mj in kin.mimics:
-        comment(equality, f"URDF mimic: {mj.joint} = {mj.offset} + {mj.multiplier} * {mj.target}.")
-        sub(
-            equality,
-            "joint",
-            {
-                "name": f"mimic_{mj.joint}",
-                "joint1": mj.joint,
-                "joint2": mj.target,
-                "polycoef": f"{num(mj.offset)} {num(mj.multiplier)} 0 0 0",
-            },
-        )
+        eq = spec.add_equality(name=f"mimic_{mj.joint}", type=mujoco.mjtEq.mjEQ_JOINT, name1=mj.joint, name2=mj.target)
+        data = [float(x) for x in eq.data]
+        data[:5] = [float(mj.offset), float(mj.multiplier), 0.0, 0.0, 0.0]
+        eq.data = data
 
 
 def build(
@@ -300,8 +238,9 @@ def build(
     meshes: dict | None = None,
     assets: dict | None = None,
     primitives: dict | None = None,
+    files: dict | None = None,
 ) -> ExoModel:
-    """Generate the MJCF of ``kin`` with an SEA on each mount.
+    """Build the spec of ``kin`` with an SEA on each mount.
 
     Parameters
     ----------
@@ -316,6 +255,8 @@ def build(
         Mesh asset name -> (file name relative to the MJCF, scale (3,) or None).
     primitives : dict, optional
         Geom name -> replacement :class:`~seasim.exo.urdf.GeomInfo` for meshes that were not.
+    files : dict, optional
+        File name (as in ``assets``) -> bytes of the mesh files (the spec's assets).
 
     Raises
     ------
@@ -333,7 +274,7 @@ def build(
     lims = [(kin.joints[m.joint].lower, kin.joints[m.joint].upper) for m in mounts]
     q_mid = np.array([0.5 * (lo + hi) if lo is not None else 0.0 for lo, hi in lims])
     zero = np.zeros(len(mounts))
-    L0, r0 = arms.length(zero), arms.r(zero)
+    L0 = arms.length(zero)
     nut_ref = L0 - arms.length(q_mid)
     person = options.person
     if person is not None:
@@ -344,46 +285,39 @@ def build(
         by_parent.setdefault(kin.joints[m.joint].parent, []).append(i)
         by_child.setdefault(kin.joints[m.joint].child, []).append(i)
 
+    spec = new_spec(options.name, options.timestep, options.integrator)
+    spec.assets = dict(files or {})
+    _assets(spec, dict(assets or {}))
+    _exo_defaults(spec, options)
+    if person is not None:
+        person_defaults(spec, options)
+    marker = spec.find_default("marker")
+
     def extras(body, name: str, is_root: bool) -> None:
         for i in by_child.get(name, []):
-            sub(
-                body, "site", {"name": f"{mounts[i].prefix}distal_pin", "class": "marker", "pos": vec(mounts[i].distal)}
-            )
+            body.add_site(default=marker, name=f"{mounts[i].prefix}distal_pin", pos=list(map(float, mounts[i].distal)))
         for i in by_parent.get(name, []):
-            sub(
-                body,
-                "site",
-                {"name": f"{mounts[i].prefix}proximal_pin", "class": "marker", "pos": vec(mounts[i].proximal)},
+            body.add_site(
+                default=marker, name=f"{mounts[i].prefix}proximal_pin", pos=list(map(float, mounts[i].proximal))
             )
-            sea_body(body, kin, mounts[i], float(L0[i]), float(r0[i]), float(nut_ref[i]))
+            sea_body(spec, body, kin, mounts[i], float(L0[i]), float(nut_ref[i]))
         if person is not None and name.rsplit("_", 1)[0] in CUFFS:
-            cuff_body(body, kin, name, options.cuff)
+            cuff_body(spec, body, kin, name, options.cuff)
         if person is not None and is_root:
-            human_tree(body, kin, person, options.knee_misalignment)
+            human_tree(spec, body, kin, person, options.knee_misalignment)
 
-    root = ET.Element("mujoco", model=options.name)
-    _header(root, kin, options)
-    _assets(root, dict(assets or {}))
-    default = sub(root, "default")
-    _exo_defaults(default, options, mounts[0].params.screw_ratio)
+    kinematic_tree(spec, kin, options, dict(meshes or {}), dict(primitives or {}), extras)
+    sea_equalities(spec, mounts)
+    _urdf_equalities(spec, kin)
     if person is not None:
-        person_defaults(default, options)
-    kinematic_tree(sub(root, "worldbody"), kin, options, dict(meshes or {}), dict(primitives or {}), extras)
-    equality = sub(root, "equality")
-    sea_equalities(equality, mounts)
-    _urdf_equalities(equality, kin)
+        person_equalities(spec, options.cuff)
+    sea_tendons(spec, mounts)
+    sea_actuators(spec, mounts)
     if person is not None:
-        person_equalities(equality, options.cuff)
-    sea_tendons(sub(root, "tendon"), mounts)
-    actuator = sub(root, "actuator")
-    sea_actuators(actuator, mounts)
+        person_actuators(spec)
+    sea_sensors(spec, mounts)
     if person is not None:
-        person_actuators(actuator)
-    sensor = sub(root, "sensor")
-    sea_sensors(sensor, mounts)
-    if person is not None:
-        person_sensors(sensor, options.cuff)
+        person_sensors(spec, options.cuff)
     for extra in kin.mujoco_extra:
-        comment(root, "Passed through from the URDF's <mujoco> block.")
-        root.append(ET.fromstring(extra))
-    return ExoModel(to_string(root), kin, mounts, arms, options, nut_ref, q_mid)
+        add_passthrough(spec, extra)
+    return ExoModel(spec, kin, mounts, arms, options, nut_ref, q_mid)

@@ -31,10 +31,12 @@ import numpy as np
 from ..atomic import write_bytes, write_json, write_text
 from ..drive.params_file import load_sea_joints
 from ..errors import SeasimError, check
+from ..model import add_home_key, spec_text
 from .builder import ExoOptions, build, pose_qpos, scene_xml
 from .floor import check_above_floor, lowest_point
 from .meshes import MeshOptions, mesh_geom_count, plan_meshes
 from .mount import auto_mounts, check_on_links
+from .scene import scene_spec
 from .tree import BASES
 from .urdf import load_urdf
 from .urdf_raw import expand_xacro, xacro_marker
@@ -187,11 +189,16 @@ def _roles(opts: ImportOptions) -> dict:
 
 def _compile(exo, files: dict, label: str, home=None) -> mujoco.MjModel:
     try:
-        return mujoco.MjModel.from_xml_string(
-            scene_xml("robot.xml", home_qpos=home), {"robot.xml": exo.xml.encode(), **files}
-        )
+        return scene_spec(exo, 1280, 720, home_qpos=home, assets=files).compile()
     except ValueError as exc:
         raise SeasimError("urdf", label, f"a robot MuJoCo compiles ({exc})") from None
+
+
+def _robot_text(exo, home) -> str:
+    """``robot.xml``: the robot with its ``home`` keyframe (the scene file includes it)."""
+    spec = exo.spec.copy()
+    add_home_key(spec, home)
+    return spec_text(spec)
 
 
 def home_qpos(model, exo) -> np.ndarray:
@@ -265,6 +272,7 @@ def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, w
             plan.meshes,
             plan.assets,
             plan.primitives,
+            plan.files,
         )
         home = home_qpos(_compile(exo, plan.files, label), exo)
         model = _compile(exo, plan.files, label, home)
@@ -316,8 +324,8 @@ def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, w
         files.append(write_bytes(out / rel, data_bytes))
     files += [
         write_text(out / "source.urdf", urdf_text),
-        write_text(out / "robot.xml", exo.xml),
-        write_text(out / "scene.xml", scene_xml("robot.xml", home_qpos=home)),
+        write_text(out / "robot.xml", _robot_text(exo, home)),
+        write_text(out / "scene.xml", scene_xml("robot.xml")),
         write_json(out / "seasim.json", meta),
     ]
     return ImportResult(tuple(files), tuple(notes), model, len(plan.meshes), mesh_geom_count(kin))

@@ -1,76 +1,90 @@
-"""Small helpers to build MJCF as an :mod:`xml.etree.ElementTree` tree.
+"""MJCF text that reaches the exo from outside: the URDF's ``<mujoco>`` block, read by MuJoCo on its own.
 
-Every name and number reaches the file as an attribute value of a tree element, so the
-serializer escapes it: a URDF name such as ``x"/><include file="..."/>`` stays a (strange)
-name and can never become markup. Numbers are written with ``repr`` (shortest round trip),
-so the compiled model holds exactly the values computed here.
+A pass-through section (``<equality>``, ``<contact>``, ``<tendon>``, checked by
+:func:`seasim.exo.urdf_raw.mujoco_block`) is parsed by :meth:`mujoco.MjSpec.from_string` as a
+model of its own, and its elements are copied attribute by attribute into the exo's spec: the
+text is never pasted into the exo's text, so it cannot become markup there, and what MuJoCo
+cannot parse is a one-line error naming the section.
 """
 
 from __future__ import annotations
 
-import sys
 import xml.etree.ElementTree as ET
 
 import mujoco
-import numpy as np
 
-__all__ = ["num", "vec", "sub", "comment", "to_string", "mat2quat"]
+from ..errors import SeasimError
+from ..model import mat2quat
 
+__all__ = ["add_passthrough", "mat2quat"]
 
-def num(x) -> str:
-    """A float as MJCF text (shortest repr that round-trips)."""
-    return repr(float(x))
-
-
-def vec(xs) -> str:
-    """A sequence of floats as MJCF text."""
-    return " ".join(num(x) for x in xs)
-
-
-def sub(parent: ET.Element, tag: str, attrs: dict | None = None, **kw) -> ET.Element:
-    """Append ``<tag>`` to ``parent`` with ``attrs`` then ``kw`` (in that order; ``None`` values skipped).
-
-    ``attrs`` exists for attribute names that are Python keywords (``class``).
-    """
-    el = ET.SubElement(parent, tag)
-    for key, val in list((attrs or {}).items()) + list(kw.items()):
-        if val is not None:
-            el.set(key, str(val))
-    return el
-
-
-def comment(parent: ET.Element, text: str) -> None:
-    """Append an XML comment (``--`` is not allowed inside one and is replaced)."""
-    parent.append(ET.Comment(" " + str(text).replace("--", "- -") + " "))
+_EQUALITY = ("name", "type", "objtype", "name1", "name2", "data", "solref", "solimp", "active")
+_EXCLUDE = ("name", "bodyname1", "bodyname2")
+_PAIR = ("name", "geomname1", "geomname2", "condim", "friction", "solref", "solreffriction", "solimp", "gap", "margin")
+_TENDON = (
+    "name",
+    "stiffness",
+    "damping",
+    "springlength",
+    "frictionloss",
+    "armature",
+    "limited",
+    "range",
+    "margin",
+    "solref_limit",
+    "solimp_limit",
+    "solref_friction",
+    "solimp_friction",
+    "width",
+    "rgba",
+    "group",
+)
 
 
-def _depth(root: ET.Element) -> int:
-    depth, level = 0, [root]
-    while level:
-        depth += 1
-        level = [c for el in level for c in el]
-    return depth
+def _copy(src, dst, fields) -> None:
+    for f in fields:
+        setattr(dst, f, getattr(src, f))
 
 
-def to_string(root: ET.Element) -> str:
-    """The tree as indented XML text, ending with a newline.
-
-    ElementTree indents and serializes recursively: for a deep tree (a URDF chain of a
-    thousand links) the recursion limit is raised for the call, by the depth it needs.
-    """
-    need = 4 * _depth(root) + 200
-    old = sys.getrecursionlimit()
+def _section(text: str) -> mujoco.MjSpec:
+    """``text`` (one section element) parsed as a model of its own."""
+    root = ET.Element("mujoco", {"model": "passthrough"})
+    root.append(ET.fromstring(text))
     try:
-        if need > old:
-            sys.setrecursionlimit(need)
-        ET.indent(root, space="  ")
-        return ET.tostring(root, encoding="unicode") + "\n"
-    finally:
-        sys.setrecursionlimit(old)
+        return mujoco.MjSpec.from_string(ET.tostring(root, encoding="unicode"))
+    except ValueError as exc:
+        raise SeasimError("urdf <mujoco> block", root[0].tag, f"a section MuJoCo reads ({exc})") from None
 
 
-def mat2quat(R) -> tuple:
-    """Rotation matrix -> quaternion (w, x, y, z)."""
-    q = np.zeros(4)
-    mujoco.mju_mat2Quat(q, np.ascontiguousarray(R, float).ravel())
-    return tuple(float(x) for x in q)
+def add_passthrough(spec: mujoco.MjSpec, text: str) -> None:
+    """Copy the equalities, contact pairs and excludes, and tendons of section ``text`` into ``spec``.
+
+    Parameters
+    ----------
+    spec : mujoco.MjSpec
+    text : str
+        One ``<equality>``, ``<contact>`` or ``<tendon>`` element of the URDF's ``<mujoco>`` block.
+    """
+    src = _section(text)
+    for e in src.equalities:
+        _copy(e, spec.add_equality(), _EQUALITY)
+    for p in src.pairs:
+        _copy(p, spec.add_pair(), _PAIR)
+    for x in src.excludes:
+        _copy(x, spec.add_exclude(), _EXCLUDE)
+    for t in src.tendons:
+        _copy_tendon(t, spec.add_tendon())
+
+
+def _copy_tendon(src, dst) -> None:
+    _copy(src, dst, _TENDON)
+    for w in src.path:
+        kind = w.type
+        if kind == mujoco.mjtWrap.mjWRAP_JOINT:
+            dst.wrap_joint(w.target.name, w.coef)
+        elif kind == mujoco.mjtWrap.mjWRAP_SITE:
+            dst.wrap_site(w.target.name)
+        elif kind == mujoco.mjtWrap.mjWRAP_PULLEY:
+            dst.wrap_pulley(w.divisor)
+        else:
+            raise SeasimError("urdf <mujoco><tendon>", src.name or "tendon", "joint, site and pulley wraps")

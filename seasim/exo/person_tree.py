@@ -3,7 +3,7 @@
 Human segments are a second tree under the pelvis (rigid harness: the pelvis is held by the
 body-weight-support frame), with their own hinges aligned with the exo's, and each exo thigh,
 shank and foot holds a cuff: a small body on slide springs (the strap and soft tissue)
-pinned to the human segment by a ``connect``. The in-plane springs' deflections are the sensed
+pinned to the human segment by a ``connect``. Built in a :class:`mujoco.MjSpec`. The in-plane springs' deflections are the sensed
 interaction forces. The third, lateral spring (along the joint axes) is the strap's lateral
 compliance: without it the connect's lateral row would act on no joint (every joint of both legs
 is a hinge about that axis), a redundant row carrying an arbitrary force.
@@ -11,10 +11,13 @@ is a hinge about that axis), a redundant row carrying an arbitrary force.
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
 from ..errors import check
-from .mjcf import comment, mat2quat, num, sub, vec
+from ..model import exact_solref, mat2quat, set_inertial
+from ..model.classes import EXACT_SOLIMP
+from ..model.sea_elements import add_sensor
 
 __all__ = [
     "HUMAN_SEGMENTS",
@@ -53,30 +56,39 @@ def cuff_point(kin, link: str) -> tuple:
     return (0.0, 0.0, -0.5 * length)
 
 
-def human_tree(parent, kin, person, knee_misalignment=(0.0, 0.0)) -> None:
+_HINGE = mujoco.mjtJoint.mjJNT_HINGE
+_SLIDE = mujoco.mjtJoint.mjJNT_SLIDE
+
+
+def _floats(xs) -> list[float]:
+    return [float(x) for x in xs]
+
+
+def human_tree(spec: mujoco.MjSpec, parent: mujoco.MjsBody, kin, person, knee_misalignment=(0.0, 0.0)) -> None:
     """The person's pelvis (rigid to the exo pelvis) and two legs of hinged Winter segments.
 
-    ``knee_misalignment`` (x, z, m, thigh frame) moves the person's knee axis off the exo's; the
-    person's shank cuff site and ankle are moved back by as much, so that at q = 0 they sit where
-    the exo's are (the cuffs relaxed) and only flexion reveals the misalignment."""
-    P = person
-    comment(
-        parent,
-        f"The person: Winter (2009) table 4.1 scaled to {P.mass} kg, {P.height} m. The pelvis "
-        f"({P.pelvis_mass:.2f} kg) is strapped rigidly to the exo pelvis (harness).",
-    )
-    pelvis = sub(parent, "body", name="human_pelvis", childclass="human")
-    sub(pelvis, "inertial", pos="0 0 0.05", mass=num(P.pelvis_mass), diaginertia="0.1 0.1 0.1")
-    sub(
-        pelvis,
-        "geom",
-        {"name": "human_pelvis_geom", "class": "human", "type": "box", "size": "0.08 0.13 0.07", "pos": "0 0 0.05"},
+    The person: Winter (2009) table 4.1 scaled to the person's mass and height; the pelvis is
+    strapped rigidly to the exo pelvis (harness). ``knee_misalignment`` (x, z, m, thigh frame)
+    moves the person's knee axis off the exo's; the person's shank cuff site and ankle are moved
+    back by as much, so that at q = 0 they sit where the exo's are (the cuffs relaxed) and only
+    flexion reveals the misalignment."""
+    human = spec.find_default("human")
+    pelvis = parent.add_body(name="human_pelvis")
+    pelvis.childclass = "human"
+    set_inertial(pelvis, person.pelvis_mass, (0.1, 0.1, 0.1), (0.0, 0.0, 0.05))
+    pelvis.add_geom(
+        default=human,
+        name="human_pelvis_geom",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[0.08, 0.13, 0.07],
+        pos=[0.0, 0.0, 0.05],
     )
     for side in _SIDES:
-        _human_leg(pelvis, kin, P, side, knee_misalignment)
+        _human_leg(spec, pelvis, kin, person, side, knee_misalignment)
 
 
-def _human_leg(parent, kin, P, side: str, knee_misalignment=(0.0, 0.0)) -> None:
+def _human_leg(spec, parent, kin, P, side: str, knee_misalignment=(0.0, 0.0)) -> None:
+    human = spec.find_default("human")
     body = parent
     d_thigh = np.array([knee_misalignment[0], 0.0, knee_misalignment[1]], float)
     d_shank = kin.joint_of_child(f"shank_{side}").rot.T @ d_thigh  # the same offset in the shank frame
@@ -85,116 +97,114 @@ def _human_leg(parent, kin, P, side: str, knee_misalignment=(0.0, 0.0)) -> None:
         j = kin.joint_of_child(link)
         seg = P.segment(HUMAN_SEGMENTS[stem])
         pos = np.asarray(j.pos, float) + (d_thigh if stem == "shank" else -d_shank if stem == "foot" else 0.0)
-        if stem == "shank" and d_thigh.any():
-            comment(
-                body, f"Knee axis misaligned by ({num(d_thigh[0])}, {num(d_thigh[2])}) m from the exo's (thigh frame)."
-            )
-        body = sub(body, "body", name=f"human_{link}", pos=vec(pos), quat=vec(mat2quat(j.rot)))
+        body = body.add_body(name=f"human_{link}", pos=_floats(pos), quat=list(mat2quat(j.rot)))
         if stem == "foot":
             com = (seg.length * 0.5 - 0.06 * P.height / 1.75, 0.0, -0.6 * P.ankle_height)
-            geom = {"type": "box", "size": vec((seg.length / 2, P.foot_width / 2, P.ankle_height / 3)), "pos": vec(com)}
             inertia = (seg.inertia[2], seg.inertia[0], seg.inertia[1])  # long axis is x for the foot
         else:
             com = (0.0, 0.0, -seg.com)
-            geom = {"type": "capsule", "size": "0.05", "fromto": f"0 0 -0.03 0 0 {num(-seg.length + 0.03)}"}
             inertia = seg.inertia
-        sub(body, "inertial", pos=vec(com), mass=num(seg.mass), diaginertia=vec(inertia))
-        sub(
-            body,
-            "joint",
-            {
-                "name": f"human_{j.name}",
-                "class": "human",
-                "axis": vec(j.axis),
-                "range": f"{num(j.lower - 0.2)} {num(j.upper + 0.2)}",
-            },
+        set_inertial(body, seg.mass, inertia, com)
+        body.add_joint(
+            default=human, name=f"human_{j.name}", axis=_floats(j.axis), range=[j.lower - 0.2, j.upper + 0.2]
         )
-        sub(body, "geom", {"name": f"human_{link}_geom", "class": "human", **geom})
+        geom = body.add_geom(default=human, name=f"human_{link}_geom")
+        if stem == "foot":
+            geom.type = mujoco.mjtGeom.mjGEOM_BOX
+            geom.size = _floats((seg.length / 2, P.foot_width / 2, P.ankle_height / 3))
+            geom.pos = _floats(com)
+        else:
+            geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+            geom.size = [0.05, 0.0, 0.0]
+            geom.fromto = [0.0, 0.0, -0.03, 0.0, 0.0, -seg.length + 0.03]
         site = np.asarray(cuff_point(kin, link), float) - (d_shank if stem == "shank" else 0.0)
-        sub(body, "site", name=f"human_{link}_cuff", pos=vec(site))
+        body.add_site(default=human, name=f"human_{link}_cuff", pos=_floats(site))
 
 
-def cuff_body(parent, kin, link: str, cuff) -> None:
-    """The cuff on exo link ``link``: a strap body on two in-plane slide springs and a lateral one."""
+def cuff_body(spec: mujoco.MjSpec, parent: mujoco.MjsBody, kin, link: str, cuff) -> None:
+    """The cuff on exo link ``link``: a strap body on two in-plane slide springs and a lateral one.
+
+    The lateral spring (along the joint axes) is held by the bind's lateral row; with rotational
+    stiffness the bind is a weld and each of its rotation rows holds one of three hinges
+    (no redundant row)."""
+    d_cuff = spec.find_default("cuff")
     cn = f"cuff_{link}"
-    body = sub(parent, "body", name=cn, pos=vec(cuff_point(kin, link)), childclass="cuff")
-    sub(body, "inertial", pos="0 0 0", mass=num(cuff.mass), diaginertia="1e-5 1e-5 1e-5")
-    sub(body, "joint", {"name": f"{cn}_x", "class": "cuff", "axis": "1 0 0"})
-    sub(body, "joint", {"name": f"{cn}_z", "class": "cuff", "axis": "0 0 1"})
-    comment(body, "Lateral strap compliance (along the joint axes): the bind's lateral row holds this joint.")
-    sub(body, "joint", {"name": f"{cn}_y", "class": "cuff", "axis": "0 1 0"})
+    body = parent.add_body(name=cn, pos=_floats(cuff_point(kin, link)))
+    body.childclass = "cuff"
+    set_inertial(body, cuff.mass, (1e-5, 1e-5, 1e-5))
+    for ax, axis in (("x", (1, 0, 0)), ("z", (0, 0, 1)), ("y", (0, 1, 0))):
+        body.add_joint(default=d_cuff, name=f"{cn}_{ax}", axis=_floats(axis))
     if cuff.welded:
-        comment(
-            body,
-            f"Rotational compliance, {cuff.rot_stiffness} N m/rad about each axis: the bind is a weld, and "
-            "each of its rotation rows holds one of these hinges (no redundant row).",
-        )
-        for ax, vec_ in (("ry", "0 1 0"), ("rx", "1 0 0"), ("rz", "0 0 1")):
-            sub(body, "joint", {"name": f"{cn}_{ax}", "class": "cuff_rot", "axis": vec_})
-    sub(body, "geom", {"name": f"{cn}_strap", "class": "cuff", "size": "0.06 0.012"})
-    sub(body, "site", name=f"{cn}_pin", pos="0 0 0")
+        d_rot = spec.find_default("cuff_rot")
+        for ax, axis in (("ry", (0, 1, 0)), ("rx", (1, 0, 0)), ("rz", (0, 0, 1))):
+            body.add_joint(default=d_rot, name=f"{cn}_{ax}", axis=_floats(axis))
+    geom = body.add_geom(default=d_cuff, name=f"{cn}_strap")
+    geom.size = [0.06, 0.012, 0.0]
+    body.add_site(default=d_cuff, name=f"{cn}_pin")
 
 
-def person_defaults(default, options) -> None:
-    """Default classes ``human`` and ``cuff``."""
+def person_defaults(spec: mujoco.MjSpec, options) -> None:
+    """Default classes ``human`` (joints, the person's "muscle" servos for exo_transparency) and
+    ``cuff`` (strap + soft tissue: assumptions, README step 5)."""
     cp, ts = options.cuff, options.timestep
     kp, kv = options.human_servo
-    human = sub(default, "default", {"class": "human"})
-    sub(human, "joint", type="hinge", damping=num(options.human_joint_damping))
-    sub(human, "geom", contype="0", conaffinity="0", group="0", rgba="0.85 0.70 0.60 0.6", mass="0")
-    sub(human, "site", size="0.005", rgba="0.2 0.8 0.8 1", group="4")
-    comment(human, f'The person\'s "muscles" for exo_transparency: a joint servo, {kp} N m/rad, {kv} N m s/rad.')
-    sub(human, "position", kp=num(kp), kv=num(kv), ctrlrange="-3 3", forcerange="-200 200")
-    cuff = sub(default, "default", {"class": "cuff"})
-    comment(cuff, f"Strap + soft tissue: {cp.stiffness} N/m, {cp.damping} N s/m (assumptions, README step 5).")
-    sub(cuff, "joint", type="slide", stiffness=num(cp.stiffness), damping=num(cp.damping))
-    sub(cuff, "geom", type="cylinder", contype="0", conaffinity="0", group="1", rgba="0.1 0.3 0.7 0.5", mass="0")
-    sub(cuff, "site", size="0.005", rgba="0.2 0.2 0.9 1", group="4")
-    sub(cuff, "equality", solref=f"{num(2 * ts)} 1", solimp="0.9999 0.9999 0.001 0.5 2")
+    human = spec.add_default("human", spec.default)
+    human.joint.type = _HINGE
+    human.joint.damping = [float(options.human_joint_damping), 0.0, 0.0]
+    human.geom.contype, human.geom.conaffinity, human.geom.group, human.geom.mass = 0, 0, 0, 0.0
+    human.geom.rgba = [0.85, 0.70, 0.60, 0.6]
+    human.site.size, human.site.rgba, human.site.group = [0.005] * 3, [0.2, 0.8, 0.8, 1.0], 4
+    human.actuator.set_to_position(kp=float(kp), kv=float(kv))
+    human.actuator.ctrlrange = [-3.0, 3.0]
+    human.actuator.forcerange = [-200.0, 200.0]
+    cuff = spec.add_default("cuff", spec.default)
+    cuff.joint.type = _SLIDE
+    cuff.joint.stiffness = [float(cp.stiffness), 0.0, 0.0]
+    cuff.joint.damping = [float(cp.damping), 0.0, 0.0]
+    cuff.geom.type = mujoco.mjtGeom.mjGEOM_CYLINDER
+    cuff.geom.contype, cuff.geom.conaffinity, cuff.geom.group, cuff.geom.mass = 0, 0, 1, 0.0
+    cuff.geom.rgba = [0.1, 0.3, 0.7, 0.5]
+    cuff.site.size, cuff.site.rgba, cuff.site.group = [0.005] * 3, [0.2, 0.2, 0.9, 1.0], 4
+    cuff.equality.solref = exact_solref(ts)
+    cuff.equality.solimp = EXACT_SOLIMP
     if cp.welded:
-        sub(
-            sub(cuff, "default", {"class": "cuff_rot"}),
-            "joint",
-            type="hinge",
-            stiffness=num(cp.rot_stiffness),
-            damping=num(cp.rot_damping),
-        )
+        rot = spec.add_default("cuff_rot", cuff)
+        rot.joint.type = _HINGE
+        rot.joint.stiffness = [float(cp.rot_stiffness), 0.0, 0.0]
+        rot.joint.damping = [float(cp.rot_damping), 0.0, 0.0]
 
 
-def person_equalities(equality, cuff=None) -> None:
+def person_equalities(spec: mujoco.MjSpec, cuff=None) -> None:
     """Each cuff pinned (``connect``) or, with rotational stiffness, welded to its human segment."""
-    kind = "weld" if cuff is not None and cuff.welded else "connect"
+    kind = mujoco.mjtEq.mjEQ_WELD if cuff is not None and cuff.welded else mujoco.mjtEq.mjEQ_CONNECT
+    d_cuff = spec.find_default("cuff")
     for side in _SIDES:
         for stem in CUFFS:
-            sub(
-                equality,
-                kind,
-                {
-                    "name": f"cuff_{stem}_{side}_bind",
-                    "class": "cuff",
-                    "site1": f"cuff_{stem}_{side}_pin",
-                    "site2": f"human_{stem}_{side}_cuff",
-                },
+            eq = spec.add_equality(default=d_cuff, name=f"cuff_{stem}_{side}_bind", type=kind)
+            eq.objtype = mujoco.mjtObj.mjOBJ_SITE
+            eq.name1, eq.name2 = f"cuff_{stem}_{side}_pin", f"human_{stem}_{side}_cuff"
+            eq.data = [0.0] * 10 + [1.0, 0.0]
+
+
+def person_actuators(spec: mujoco.MjSpec) -> None:
+    """The person's joint servos (off unless exo_transparency drives them)."""
+    human = spec.find_default("human")
+    for side in _SIDES:
+        for jt in _JOINTS:
+            spec.add_actuator(
+                default=human, name=f"human_{jt}_{side}", target=f"human_{jt}_{side}", trntype=mujoco.mjtTrn.mjTRN_JOINT
             )
 
 
-def person_actuators(actuator) -> None:
-    """The person's joint servos (off unless exo_transparency drives them)."""
-    for side in _SIDES:
-        for jt in _JOINTS:
-            sub(actuator, "position", {"name": f"human_{jt}_{side}", "class": "human", "joint": f"human_{jt}_{side}"})
-
-
-def person_sensors(sensor, cuff=None) -> None:
-    """Cuff load cells (strap deflection and rate; with rotational stiffness the sagittal rotation ``ry``
-    too) and the person's joint angles."""
-    comment(sensor, "Cuff load cells: strap deflection (force = -k * deflection) and its rate.")
+def person_sensors(spec: mujoco.MjSpec, cuff=None) -> None:
+    """Cuff load cells (strap deflection, force = -k * deflection, and rate; with rotational stiffness
+    the sagittal rotation ``ry`` too) and the person's joint angles."""
     axes = ("x", "z", "ry") if cuff is not None and cuff.welded else ("x", "z")
     for side in _SIDES:
         for stem in CUFFS:
             for ax in axes:
-                sub(sensor, "jointpos", name=f"cuff_{stem}_{side}_{ax}_pos", joint=f"cuff_{stem}_{side}_{ax}")
-                sub(sensor, "jointvel", name=f"cuff_{stem}_{side}_{ax}_vel", joint=f"cuff_{stem}_{side}_{ax}")
+                add_sensor(spec, f"cuff_{stem}_{side}_{ax}_pos", "jointpos", f"cuff_{stem}_{side}_{ax}")
+                add_sensor(spec, f"cuff_{stem}_{side}_{ax}_vel", "jointvel", f"cuff_{stem}_{side}_{ax}")
     for side in _SIDES:
         for jt in _JOINTS:
-            sub(sensor, "jointpos", name=f"human_{jt}_{side}_pos", joint=f"human_{jt}_{side}")
+            add_sensor(spec, f"human_{jt}_{side}_pos", "jointpos", f"human_{jt}_{side}")

@@ -1,74 +1,55 @@
-"""The scene around a built exo (floor, light, cameras), compiling it, and constraint-consistent poses."""
+"""The scene around a built exo (the model layer's :data:`~seasim.model.EXO_SCENE`), compiling it,
+and constraint-consistent poses."""
 
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 
 import mujoco
 import numpy as np
 
 from ..errors import SeasimError
-from .mjcf import comment, sub, to_string, vec
+from ..model import EXO_SCENE, add_home_key, add_scene, compile_spec, scene_text
 from .mount import mount_vectors
 
-__all__ = ["scene_xml", "compile_model", "pose_qpos"]
+__all__ = ["scene_spec", "scene_xml", "compile_model", "pose_qpos"]
 
 
-def scene_xml(robot_file: str, width: int = 1280, height: int = 720, home_qpos=None) -> str:
-    """Scene: includes the robot, adds a floor the soles touch, light, cameras, offscreen size."""
-    root = ET.Element("mujoco", model="exo_scene")
-    sub(root, "include", file=robot_file)
-    sub(root, "statistic", center="0 0 0.6", extent="1.2")
-    visual = sub(root, "visual")
-    comment(visual, f"Offscreen buffer for headless video up to {width}x{height}.")
-    sub(visual, "global", offwidth=str(int(width)), offheight=str(int(height)), azimuth="-90", elevation="-10")
-    sub(visual, "headlight", diffuse="0.6 0.6 0.6", ambient="0.3 0.3 0.3", specular="0 0 0")
-    asset = sub(root, "asset")
-    sub(
-        asset,
-        "texture",
-        name="groundplane",
-        type="2d",
-        builtin="checker",
-        mark="edge",
-        rgb1="0.2 0.3 0.4",
-        rgb2="0.1 0.2 0.3",
-        markrgb="0.8 0.8 0.8",
-        width="300",
-        height="300",
-    )
-    sub(
-        asset,
-        "material",
-        name="groundplane",
-        texture="groundplane",
-        texuniform="true",
-        texrepeat="5 5",
-        reflectance="0.2",
-    )
-    world = sub(root, "worldbody")
-    sub(world, "light", name="key", pos="0 -2 3", dir="0 1 -1.5", directional="true")
-    comment(world, "The floor: contype 1 / conaffinity 2, so only the soles (2 / 1) touch it.")
-    sub(
-        world, "geom", name="floor", size="0 0 0.05", type="plane", material="groundplane", contype="1", conaffinity="2"
-    )
-    sub(world, "camera", name="side", pos="0.2 -2.6 0.7", xyaxes="1 0 0 0 0.1 1")
-    sub(world, "camera", name="front", pos="2.4 0 0.8", xyaxes="0 1 0 -0.2 0 1")
+def scene_spec(exo, width: int = 640, height: int = 480, home_qpos=None, assets: dict | None = None) -> mujoco.MjSpec:
+    """A copy of ``exo``'s robot with the exo scene (floor the soles touch, light, cameras, offscreen size).
+
+    Parameters
+    ----------
+    exo : ExoModel
+    width, height : int
+        Offscreen buffer, pixels.
+    home_qpos : array_like, optional
+        Keyframe ``home``.
+    assets : dict, optional
+        File name -> bytes of mesh files (added to those the robot's spec holds).
+
+    Returns
+    -------
+    mujoco.MjSpec
+    """
+    spec = exo.spec.copy()
+    if assets:
+        spec.assets = {**spec.assets, **assets}
     if home_qpos is not None:
-        sub(sub(root, "keyframe"), "key", name="home", qpos=vec(home_qpos))
-    return to_string(root)
+        add_home_key(spec, home_qpos)
+    return add_scene(spec, EXO_SCENE, width, height)
+
+
+def scene_xml(robot_file: str, width: int = 1280, height: int = 720) -> str:
+    """``scene.xml``: includes the robot's file, adds a floor the soles touch, light, cameras, offscreen size."""
+    return scene_text(EXO_SCENE, robot_file, width, height)
 
 
 def compile_model(exo, width: int = 640, height: int = 480, assets: dict | None = None) -> mujoco.MjModel:
     """Compile the scene of ``exo`` (``assets``: file name -> bytes of its meshes).
 
     MuJoCo's compile errors become :class:`SeasimError`."""
-    files = {"robot.xml": exo.xml.encode(), **(assets or {})}
-    try:
-        return mujoco.MjModel.from_xml_string(scene_xml("robot.xml", width, height), files)
-    except ValueError as exc:
-        raise SeasimError("model", exo.options.name, f"a model MuJoCo compiles ({exc})") from None
+    return compile_spec(scene_spec(exo, width, height, assets=assets), exo.options.name)
 
 
 def pose_qpos(model: mujoco.MjModel, exo, q: dict, data=None) -> np.ndarray:

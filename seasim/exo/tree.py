@@ -1,23 +1,28 @@
-"""MJCF section of the robot itself: one body per URDF link, with its joint, inertia, geoms and sites.
+"""The robot itself in the spec: one body per URDF link, with its joint, inertia, geoms and sites.
 
 The tree is walked with an explicit stack (no recursion), so a URDF of a thousand links in one
 chain builds like a short one. Geoms keep the URDF's split: ``<visual>`` elements become class
-``visual`` (no contact), ``<collision>`` elements class ``sole`` (they touch the floor).
+``visual`` (no contact), ``<collision>`` elements class ``sole`` (they touch the floor). Names
+from the URDF are attribute values of spec elements: they can never become markup.
 """
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
 from ..errors import check
-from .mjcf import comment, mat2quat, num, sub, vec
+from ..model import mat2quat, set_xyaxes
+from ..model.spec import GEOM_TYPES
 
-__all__ = ["kinematic_tree", "geom_attrs", "MJ_JOINT_TYPES", "BASES", "MAX_CHAIN"]
+__all__ = ["kinematic_tree", "add_link_geom", "MJ_JOINT_TYPES", "BASES", "MAX_CHAIN"]
 
 MAX_CHAIN = 480
-"""Most links in one chain from the root: MuJoCo's XML reader (tinyxml2) nests at most 500 elements."""
+"""Most links in one chain from the root: MuJoCo's XML reader (tinyxml2) nests at most 500 elements,
+and the model's text (``robot.xml``) must read back."""
 
-MJ_JOINT_TYPES = {"revolute": "hinge", "continuous": "hinge", "prismatic": "slide"}
+MJ_JOINT_TYPES = {"revolute": mujoco.mjtJoint.mjJNT_HINGE, "continuous": mujoco.mjtJoint.mjJNT_HINGE}
+MJ_JOINT_TYPES["prismatic"] = mujoco.mjtJoint.mjJNT_SLIDE
 """URDF joint type -> MuJoCo joint type (``fixed`` joints make no MuJoCo joint)."""
 
 BASES = ("bws", "fixed", "free")
@@ -25,60 +30,72 @@ BASES = ("bws", "fixed", "free")
 the world at the URDF's own pose (``fixed``), or a free joint (``free``)."""
 
 
-def _inertial(parent, mass, com, inertia) -> None:
+def _floats(xs) -> list[float]:
+    return [float(x) for x in xs]
+
+
+def _inertial(body, mass, com, inertia) -> None:
     I = np.asarray(inertia, float)
     if not I.any():
         I = np.eye(3) * max(mass, 1e-6) * 1e-4
-    sub(
-        parent,
-        "inertial",
-        pos=vec(com),
-        mass=num(mass),
-        fullinertia=vec((I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2])),
-    )
+    body.explicitinertial = True
+    body.mass = float(mass)
+    body.ipos = _floats(com)
+    body.fullinertia = _floats((I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]))
 
 
-def geom_attrs(g, mesh_asset: str | None = None) -> dict | None:
-    """MJCF attributes of :class:`~seasim.exo.urdf.GeomInfo` ``g`` (None: a mesh without an asset)."""
-    attrs = {"name": g.name, "class": "sole" if g.collision else "visual"}
-    if g.kind == "box":
-        attrs.update(type="box", size=vec(np.asarray(g.size) / 2))
-    elif g.kind == "cylinder":
-        attrs.update(type="cylinder", size=f"{num(g.size[0])} {num(g.size[1] / 2)}")
-    elif g.kind == "sphere":
-        attrs.update(type="sphere", size=num(g.size[0]))
-    elif g.kind == "mesh" and mesh_asset is not None:
-        attrs.update(type="mesh", mesh=mesh_asset)
-    else:
-        return None
-    attrs.update(pos=vec(g.pos), quat=vec(g.quat))
-    return attrs
-
-
-def _root_body(worldbody, kin, options):
-    pos = np.asarray(kin.root_pos, float) + np.array([0.0, 0.0, options.base_height])
-    attrs = {"name": kin.root, "pos": vec(pos), "childclass": "exo"}
-    if not np.allclose(kin.root_rot, np.eye(3)):
-        attrs["quat"] = vec(mat2quat(kin.root_rot))
-    body = sub(worldbody, "body", attrs)
-    if options.base == "free":
-        comment(body, "Root link: a free joint (floating base).")
-        sub(body, "freejoint", name=f"{kin.root}_free")
-    elif options.base == "fixed":
-        comment(body, "Root link: welded to the world (no joint).")
-    else:
-        comment(body, "Root link: held by the body-weight-support frame (no joint).")
-    comment(body, "Video camera following the exo (and the person) from the side.")
-    sub(body, "camera", name="track", mode="trackcom", pos="0 -2.6 -0.3", xyaxes="1 0 0 0 0.1 1")
-    return body
-
-
-def kinematic_tree(worldbody, kin, options, meshes: dict, primitives: dict, extras) -> None:
-    """Append the robot's bodies to ``worldbody``.
+def add_link_geom(spec: mujoco.MjSpec, body: mujoco.MjsBody, g, mesh_asset: str | None = None):
+    """Add :class:`~seasim.exo.urdf.GeomInfo` ``g`` to ``body``; None (nothing added) for a mesh without an asset.
 
     Parameters
     ----------
-    worldbody : xml.etree.ElementTree.Element
+    spec : mujoco.MjSpec
+    body : mujoco.MjsBody
+    g : GeomInfo
+    mesh_asset : str, optional
+        The mesh asset of a resolved mesh.
+    """
+    if g.kind == "box":
+        kind, size = "box", np.asarray(g.size) / 2
+    elif g.kind == "cylinder":
+        kind, size = "cylinder", (g.size[0], g.size[1] / 2, 0.0)
+    elif g.kind == "sphere":
+        kind, size = "sphere", (g.size[0], 0.0, 0.0)
+    elif g.kind == "mesh" and mesh_asset is not None:
+        kind, size = "mesh", None
+    else:
+        return None
+    geom = body.add_geom(default=spec.find_default("sole" if g.collision else "visual"), name=g.name)
+    geom.type = GEOM_TYPES[kind]
+    if size is not None:
+        geom.size = _floats(size)
+    else:
+        geom.meshname = mesh_asset
+    geom.pos, geom.quat = _floats(g.pos), _floats(g.quat)
+    return geom
+
+
+def _root_body(spec, kin, options):
+    exo = spec.find_default("exo")
+    pos = np.asarray(kin.root_pos, float) + np.array([0.0, 0.0, options.base_height])
+    body = spec.worldbody.add_body(name=kin.root, pos=_floats(pos))
+    body.childclass = "exo"
+    if not np.allclose(kin.root_rot, np.eye(3)):
+        body.quat = list(mat2quat(kin.root_rot))
+    if options.base == "free":  # a floating base; "fixed" and "bws" have no joint
+        body.add_freejoint(name=f"{kin.root}_free")
+    cam = body.add_camera(default=exo, name="track", mode=mujoco.mjtCamLight.mjCAMLIGHT_TRACKCOM, pos=[0.0, -2.6, -0.3])
+    set_xyaxes(cam, (1, 0, 0, 0, 0.1, 1))  # the video camera following the exo (and the person)
+    return body
+
+
+def kinematic_tree(spec: mujoco.MjSpec, kin, options, meshes: dict, primitives: dict, extras) -> None:
+    """Add the robot's bodies to the spec's world body.
+
+    Parameters
+    ----------
+    spec : mujoco.MjSpec
+        With the ``exo`` classes.
     kin : Kinematics
     options : ExoOptions
         ``base``, ``base_height`` are used.
@@ -87,10 +104,11 @@ def kinematic_tree(worldbody, kin, options, meshes: dict, primitives: dict, extr
     primitives : dict
         Geom name -> replacement :class:`~seasim.exo.urdf.GeomInfo` (a missing mesh's stand-in).
     extras : callable
-        ``extras(body, link_name, is_root)``: appends what the link carries besides its own
+        ``extras(body, link_name, is_root)``: adds what the link carries besides its own
         content (SEA pins and chains, cuffs, the person), before the child links.
     """
-    stack = [(worldbody, kin.root, None, 1)]
+    exo, marker = spec.find_default("exo"), spec.find_default("marker")
+    stack = [(None, kin.root, None, 1)]
     while stack:
         parent, name, joint, depth = stack.pop()
         check(
@@ -101,21 +119,21 @@ def kinematic_tree(worldbody, kin, options, meshes: dict, primitives: dict, extr
         )
         link = kin.links[name]
         if joint is None:
-            body = _root_body(parent, kin, options)
+            body = _root_body(spec, kin, options)
         else:
-            body = sub(parent, "body", name=name, pos=vec(joint.pos), quat=vec(mat2quat(joint.rot)))
+            body = parent.add_body(name=name, pos=_floats(joint.pos), quat=list(mat2quat(joint.rot)))
             if joint.type in MJ_JOINT_TYPES:
-                rng = f"{num(joint.lower)} {num(joint.upper)}" if joint.lower is not None else None
-                sub(body, "joint", name=joint.name, type=MJ_JOINT_TYPES[joint.type], axis=vec(joint.axis), range=rng)
+                j = body.add_joint(default=exo, name=joint.name, type=MJ_JOINT_TYPES[joint.type])
+                j.axis = _floats(joint.axis)
+                if joint.lower is not None:
+                    j.range = [float(joint.lower), float(joint.upper)]
         if link.mass > 0:
             _inertial(body, link.mass, link.com, link.inertia)
         for g in link.geoms:
-            attrs = geom_attrs(primitives.get(g.name, g), meshes.get(g.name))
-            if attrs:
-                sub(body, "geom", attrs)
-        sub(body, "site", {"name": f"{name}_origin", "class": "marker"})
+            add_link_geom(spec, body, primitives.get(g.name, g), meshes.get(g.name))
+        body.add_site(default=marker, name=f"{name}_origin")
         for frame, pos, quat in getattr(link, "frames", ()):
-            sub(body, "site", {"name": f"{frame}_origin", "class": "marker", "pos": vec(pos), "quat": vec(quat)})
+            body.add_site(default=marker, name=f"{frame}_origin", pos=_floats(pos), quat=_floats(quat))
         extras(body, name, joint is None)
         for child in reversed(kin.children(name)):
             stack.append((body, child.child, child, depth + 1))

@@ -5,6 +5,16 @@
 a force or impedance law on it and compare with the LTI prediction of the same sampled loop.
 """
 
-from .model import DEFAULT_TIMESTEP, INTEGRATORS, LOADS, MODELS_DIR, RigOptions, load_rig, rig_xml, scene_xml
+from .model import DEFAULT_TIMESTEP, INTEGRATORS, LOADS, MODELS_DIR, RigOptions, load_rig, rig_spec, rig_xml, scene_xml
 
-__all__ = ["DEFAULT_TIMESTEP", "INTEGRATORS", "LOADS", "MODELS_DIR", "RigOptions", "load_rig", "rig_xml", "scene_xml"]
+__all__ = [
+    "DEFAULT_TIMESTEP",
+    "INTEGRATORS",
+    "LOADS",
+    "MODELS_DIR",
+    "RigOptions",
+    "load_rig",
+    "rig_spec",
+    "rig_xml",
+    "scene_xml",
+]

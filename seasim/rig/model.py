@@ -1,10 +1,11 @@
-"""MJCF of the SEA test bench, generated from :class:`~seasim.params.SEAParams`.
+"""The SEA test bench as a :class:`mujoco.MjSpec`, built from :class:`~seasim.params.SEAParams`.
 
-The model is written from a template so that every number in it comes from the
-dataclass (parameters and model can never disagree) and the generated file stays
-readable, with comments that justify each value. The committed
-``models/sea_bench/sea_bench.xml`` is :func:`rig_xml` of the paper's SEA, and a
-test checks that it is still what the generator writes.
+The bench is the model layer's SEA chain (:func:`seasim.model.add_sea`) with the bench's parts
+drawn, a load on the end-effector and a fixture weld, so every number comes from the dataclass
+(parameters and model can never disagree). The committed ``models/sea_bench/`` files are
+:func:`rig_xml` and :func:`scene_xml` of the paper's SEA (``MjSpec.to_xml`` text), a test checks
+that they are still what the generator writes, and ``models/sea_bench/README.md`` derives every
+number.
 
 Kinematic chain (all motion along the world x axis)::
 
@@ -26,10 +27,44 @@ from pathlib import Path
 import mujoco
 
 from ..atomic import write_text
-from ..errors import SeasimError, check
+from ..errors import check
+from ..model import (
+    BENCH_SCENE,
+    Part,
+    SEAGeometry,
+    add_disturbance,
+    add_ee_tendon,
+    add_fixture,
+    add_home_key,
+    add_load_force,
+    add_motor,
+    add_part,
+    add_scene,
+    add_screw,
+    add_sea,
+    add_sea_classes,
+    add_sea_sensors,
+    compile_spec,
+    new_spec,
+    scene_text,
+    set_inertial,
+    spec_text,
+)
 from ..params import PAPER_SEA, SEAParams
 
-__all__ = ["RigOptions", "rig_xml", "scene_xml", "load_rig", "MODELS_DIR", "LOADS", "INTEGRATORS", "DEFAULT_TIMESTEP"]
+__all__ = [
+    "RigOptions",
+    "rig_spec",
+    "rig_xml",
+    "scene_xml",
+    "load_rig",
+    "write_default_models",
+    "BENCH_GEOMETRY",
+    "MODELS_DIR",
+    "LOADS",
+    "INTEGRATORS",
+    "DEFAULT_TIMESTEP",
+]
 
 MODELS_DIR = Path(__file__).resolve().parents[2] / "models"
 """The repository's ``models/`` folder (Menagerie layout, one folder per model)."""
@@ -64,221 +99,99 @@ class RigOptions:
         return self
 
 
-def _g(x: float) -> str:
-    """Shortest exact text of a float (repr round-trips)."""
-    return repr(float(x))
+_X = (1.0, 0.0, 0.0)
+_GREY = (0.5, 0.5, 0.5, 1.0)
+"""MuJoCo's default site colour: the bench's plain sites."""
+
+BENCH_GEOMETRY = SEAGeometry(
+    housing_geoms=(
+        Part("housing_base", "housing", (0.16, 0.04, 0.005), (0.0, 0.0, -0.045)),
+        Part("housing_rear", "housing", (0.005, 0.04, 0.04), (-0.125, 0.0, 0.0)),
+        Part("housing_front", "housing", (0.005, 0.04, 0.04), (0.125, 0.0, 0.0)),
+        Part("guide_upper", "screw", (0.004, 0.125), (0.0, 0.0, 0.03), _X),
+        Part("guide_lower", "screw", (0.004, 0.125), (0.0, 0.0, -0.03), _X),
+    ),
+    housing_sites=(Part("spring_anchor", "sea", (0.001,), rgba=_GREY, group=0),),
+    nested=False,
+    rotor_pos=(-0.16, 0.0, 0.0),
+    rotor_geoms=(
+        Part("motor_can", "rotor", (0.025, 0.03), zaxis=_X),
+        Part("screw_shaft", "screw", (0.006, 0.125), (0.16, 0.0, 0.0), _X),
+        Part("motor_mark", "rotor", (0.031, 0.003, 0.02), type="box", rgba=(0.1, 0.1, 0.1, 1.0)),
+    ),
+    nut_geoms=(Part("nut_platform", "nut", (0.01, 0.035, 0.04)),),
+    nut_sites=(
+        Part("nut_spring_upper", "spring", (0.004,), (0.01, 0.0, 0.015)),
+        Part("nut_spring_lower", "spring", (0.004,), (0.01, 0.0, -0.015)),
+        Part("potentiometer", "sea", (0.003,), (0.0, 0.036, 0.0), rgba=_GREY, group=0),
+    ),
+    ee_pos=(0.06, 0.0, 0.0),
+    ee_geoms=(
+        Part("ee_platform", "end_effector", (0.006, 0.035, 0.04)),
+        Part("ee_rod", "end_effector", (0.006, 0.05), (0.05, 0.0, 0.0), _X, type="cylinder"),
+    ),
+    ee_sites=(
+        Part("ee_spring_upper", "spring", (0.004,), (-0.006, 0.0, 0.015)),
+        Part("ee_spring_lower", "spring", (0.004,), (-0.006, 0.0, -0.015)),
+        Part("ee", "sea", (0.002,), rgba=_GREY, group=0),
+    ),
+)
+"""The bench's chain: housing with guides, rotor with the screw shaft, nut and end-effector with the
+spring ends (numbers: ``models/sea_bench/README.md``)."""
+
+
+def rig_spec(p: SEAParams = PAPER_SEA, opts: RigOptions = RigOptions()) -> mujoco.MjSpec:
+    """The bench robot (SEA, load, fixture, home keyframe) as a spec.
+
+    Parameters
+    ----------
+    p : SEAParams
+    opts : RigOptions
+
+    Returns
+    -------
+    mujoco.MjSpec
+    """
+    p.validate()
+    opts.validate()
+    spec = new_spec("sea_bench", opts.timestep, opts.integrator)
+    add_sea_classes(spec, opts.timestep, hard_spring_stop=False)
+    bodies = add_sea(spec, spec.worldbody, p, BENCH_GEOMETRY)
+    load = bodies.end_effector.add_body(name="load", pos=[0.12, 0.0, 0.0])
+    set_inertial(load, max(p.load_mass, 1e-6), [1e-3] * 3)
+    add_part(spec, load, Part("load_block", "load", (0.02, 0.03, 0.03)))
+    add_screw(spec, p)
+    add_fixture(spec, active=opts.load == "fixed")
+    add_ee_tendon(spec, stiffness=p.env_stiffness, damping=p.env_damping)
+    spring = spec.find_default("spring")
+    for side in ("upper", "lower"):
+        t = spec.add_tendon(default=spring, name=f"spring_{side}")
+        t.wrap_site(f"nut_spring_{side}")
+        t.wrap_site(f"ee_spring_{side}")
+    add_motor(spec, p)
+    add_disturbance(spec)
+    add_load_force(spec)
+    add_sea_sensors(spec)
+    add_home_key(spec, [0.0, 0.0, 0.0])
+    return spec
 
 
 def rig_xml(p: SEAParams = PAPER_SEA, opts: RigOptions = RigOptions()) -> str:
-    """The bench robot (SEA plus load fixture) as MJCF text."""
-    p.validate()
-    opts.validate()
-    c = p.screw_ratio
-    ts = opts.timestep
-    active = "true" if opts.load == "fixed" else "false"
-    return f"""<mujoco model="sea_bench">
-  <!-- Generated by seasim.rig.model.rig_xml from seasim.params.SEAParams: edit the dataclass, not this file.
-       Derivation of every number: models/sea_bench/README.md. -->
-  <compiler angle="radian" autolimits="true"/>
-
-  <!-- implicitfast integrates the rotor damping implicitly; the spring (K_s) is explicit, so the
-       timestep must resolve the stiffest spring-mass pair (the 0.3 kg end-effector when the load
-       is free: sqrt(K_s/m_ee) = {(p.k_s / p.ee_mass) ** 0.5:.0f} rad/s). diagexact makes the screw
-       coupling exact: the default inverse-mass approximation ignores the lead (~109 dB error). -->
-  <option timestep="{_g(ts)}" integrator="{opts.integrator}">
-    <flag diagexact="enable"/>
-  </option>
-
-  <default>
-    <default class="sea">
-      <!-- Exact constraints: time constant 2*timestep (the smallest the safety clamp allows),
-           impedance 0.9999 (facts measured: within 0.003 dB of a constraint-free model). -->
-      <equality solref="{_g(2 * ts)} 1" solimp="0.9999 0.9999 0.001 0.5 2"/>
-      <geom contype="0" conaffinity="0" group="1"/>
-      <default class="housing">
-        <geom type="box" rgba="0.35 0.37 0.40 1" mass="0"/>
-      </default>
-      <default class="rotor">
-        <!-- Rotor + screw: J = (m_m - m_nut) c^2, damping b_m c^2 (the motor's force/speed line,
-             eq. 3), reflected through c = lead/(2 pi) = {c:.6e} m/rad. -->
-        <joint type="hinge" axis="1 0 0" damping="{_g(p.rotor_damping)}"/>
-        <geom type="cylinder" rgba="0.80 0.45 0.10 1" mass="0"/>
-      </default>
-      <default class="screw">
-        <geom type="cylinder" rgba="0.75 0.75 0.78 1" mass="0"/>
-      </default>
-      <default class="nut">
-        <joint type="slide" axis="1 0 0" range="{_g(-p.nut_travel)} {_g(p.nut_travel)}"/>
-        <geom type="box" rgba="0.20 0.45 0.80 1" mass="0"/>
-      </default>
-      <default class="spring">
-        <!-- The spring pair acts as one joint spring of stiffness K_s (both springs are preloaded,
-             so each carries half of any load: K_s = 2 k_each). The potentiometer reads this joint. -->
-        <joint type="slide" axis="1 0 0" stiffness="{_g(p.k_s)}"
-               range="{_g(-p.spring_travel)} {_g(p.spring_travel)}"/>
-        <site type="sphere" size="0.004" rgba="0.9 0.9 0.2 1"/>
-        <tendon width="0.006" rgba="0.95 0.80 0.15 1"/>
-      </default>
-      <default class="end_effector">
-        <geom type="box" rgba="0.20 0.65 0.35 1" mass="0"/>
-      </default>
-      <default class="load">
-        <geom type="box" rgba="0.55 0.25 0.55 1" mass="0"/>
-      </default>
-      <default class="motor">
-        <!-- gear = c turns ctrl into the linear motor force F_m at the nut, N. -->
-        <motor gear="{_g(c)}" ctrlrange="{_g(-p.f_max)} {_g(p.f_max)}"/>
-      </default>
-    </default>
-  </default>
-
-  <worldbody>
-    <body name="housing" childclass="sea">
-      <geom name="housing_base" class="housing" size="0.16 0.04 0.005" pos="0 0 -0.045"/>
-      <geom name="housing_rear" class="housing" size="0.005 0.04 0.04" pos="-0.125 0 0"/>
-      <geom name="housing_front" class="housing" size="0.005 0.04 0.04" pos="0.125 0 0"/>
-      <geom name="guide_upper" class="screw" size="0.004 0.125" pos="0 0 0.03" zaxis="1 0 0"/>
-      <geom name="guide_lower" class="screw" size="0.004 0.125" pos="0 0 -0.03" zaxis="1 0 0"/>
-      <site name="spring_anchor" pos="0 0 0" size="0.001"/>
-    </body>
-
-    <body name="rotor" pos="-0.16 0 0" childclass="sea">
-      <!-- Rotor inertia about the screw axis, J = {p.rotor_inertia:.6e} kg m^2. The transverse
-           moments do not matter (the hinge only turns about x) but must be valid. -->
-      <inertial pos="0 0 0" mass="0.4" diaginertia="{_g(p.rotor_inertia)} {_g(p.rotor_inertia)} {_g(p.rotor_inertia)}"/>
-      <joint name="motor" class="rotor"/>
-      <geom name="motor_can" class="rotor" size="0.025 0.03" zaxis="1 0 0"/>
-      <geom name="screw_shaft" class="screw" size="0.006 0.125" pos="0.16 0 0" zaxis="1 0 0"/>
-      <geom name="motor_mark" class="rotor" type="box" size="0.031 0.003 0.02" rgba="0.1 0.1 0.1 1"/>
-    </body>
-
-    <body name="nut" childclass="sea">
-      <inertial pos="0 0 0" mass="{_g(p.nut_mass)}" diaginertia="1e-4 1e-4 1e-4"/>
-      <joint name="nut" class="nut"/>
-      <geom name="nut_platform" class="nut" size="0.01 0.035 0.04"/>
-      <site name="nut_spring_upper" class="spring" pos="0.01 0 0.015"/>
-      <site name="nut_spring_lower" class="spring" pos="0.01 0 -0.015"/>
-      <site name="potentiometer" pos="0 0.036 0" size="0.003"/>
-
-      <body name="end_effector" pos="0.06 0 0">
-        <inertial pos="0 0 0" mass="{_g(p.ee_mass)}" diaginertia="1e-4 1e-4 1e-4"/>
-        <joint name="spring" class="spring"/>
-        <geom name="ee_platform" class="end_effector" size="0.006 0.035 0.04"/>
-        <geom name="ee_rod" class="end_effector" type="cylinder" size="0.006 0.05" pos="0.05 0 0" zaxis="1 0 0"/>
-        <site name="ee_spring_upper" class="spring" pos="-0.006 0 0.015"/>
-        <site name="ee_spring_lower" class="spring" pos="-0.006 0 -0.015"/>
-        <site name="ee" pos="0 0 0" size="0.002"/>
-
-        <body name="load" pos="0.12 0 0">
-          <!-- Load carried by the end-effector (only moves when the fixture weld is off):
-               {p.load_mass} kg, an assumption of seasim, not a number of the paper. -->
-          <inertial pos="0 0 0" mass="{_g(max(p.load_mass, 1e-6))}" diaginertia="1e-3 1e-3 1e-3"/>
-          <geom name="load_block" class="load" size="0.02 0.03 0.03"/>
-        </body>
-      </body>
-    </body>
-  </worldbody>
-
-  <equality>
-    <!-- Ball screw: x_m = c * theta (joint1 = polycoef[1] * joint2). -->
-    <joint name="screw" class="sea" joint1="nut" joint2="motor" polycoef="0 {_g(c)} 0 0 0"/>
-    <!-- Load fixture: the paper's x_l = 0. Inactive for a free load. -->
-    <weld name="fixture" class="sea" body1="end_effector" active="{active}"/>
-  </equality>
-
-  <tendon>
-    <!-- End-effector position x_l = x_m + q_s; its stiffness/damping is the environment the free
-         load pushes against ({_g(p.env_stiffness)} N/m, {_g(p.env_damping)} N s/m: assumptions). -->
-    <fixed name="ee" stiffness="{_g(p.env_stiffness)}" damping="{_g(p.env_damping)}">
-      <joint joint="nut" coef="1"/>
-      <joint joint="spring" coef="1"/>
-    </fixed>
-    <spatial name="spring_upper" class="spring">
-      <site site="nut_spring_upper"/>
-      <site site="ee_spring_upper"/>
-    </spatial>
-    <spatial name="spring_lower" class="spring">
-      <site site="nut_spring_lower"/>
-      <site site="ee_spring_lower"/>
-    </spatial>
-  </tendon>
-
-  <actuator>
-    <!-- F_m in newtons, saturated at +-F_max = {p.f_max} N. With the rotor damping this is the DC
-         motor's line: the nut cannot pass V_max = F_max / b_m = {p.v_max:.4f} m/s (eq. 3). -->
-    <motor name="motor" class="motor" joint="motor"/>
-    <!-- External disturbance w(t) at the plant input (paper section 5), a force on the nut, N.
-         Not a motor: unlimited, and no controller writes it. -->
-    <motor name="disturbance" joint="nut" gear="1"/>
-    <!-- External force on the load (x_l = x_m + q_s through the tendon "ee"), N: what pushes a free load
-         in impedance tests. Unlimited, written only by the scenario. -->
-    <motor name="load_force" tendon="ee" gear="1"/>
-  </actuator>
-
-  <sensor>
-    <!-- What the hardware sees: the potentiometer (spring deflection), encoders and tachometers. -->
-    <jointpos name="spring_pos" joint="spring"/>
-    <jointvel name="spring_vel" joint="spring"/>
-    <jointpos name="nut_pos" joint="nut"/>
-    <jointvel name="nut_vel" joint="nut"/>
-    <jointpos name="motor_pos" joint="motor"/>
-    <jointvel name="motor_vel" joint="motor"/>
-    <tendonpos name="ee_pos" tendon="ee"/>
-    <tendonvel name="ee_vel" tendon="ee"/>
-    <!-- Privileged (simulator-only) check of F_l: force transmitted into the end-effector. -->
-    <force name="ee_force" site="ee"/>
-    <actuatorfrc name="motor_force" actuator="motor"/>
-  </sensor>
-</mujoco>
-"""
+    """The bench robot (SEA plus load fixture) as MJCF text (``MjSpec.to_xml`` of :func:`rig_spec`)."""
+    return spec_text(rig_spec(p, opts))
 
 
 def scene_xml(robot_file: str = "sea_bench.xml", width: int = 1280, height: int = 720) -> str:
-    """The bench scene: includes the robot, adds floor, light, camera, keyframe, offscreen size."""
-    check(16 <= width <= 8192, "width", width, "an integer in [16, 8192]")
-    check(16 <= height <= 8192, "height", height, "an integer in [16, 8192]")
-    return f"""<mujoco model="sea_bench_scene">
-  <include file="{robot_file}"/>
-
-  <statistic center="0 0 0" extent="0.4"/>
-
-  <visual>
-    <!-- Offscreen buffer for headless video up to {width}x{height}. -->
-    <global offwidth="{width}" offheight="{height}" azimuth="-90" elevation="-15"/>
-    <headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3" specular="0 0 0"/>
-    <rgba haze="0.15 0.25 0.35 1"/>
-  </visual>
-
-  <asset>
-    <texture name="skybox" type="skybox" builtin="gradient" rgb1="0.3 0.5 0.7" rgb2="0 0 0" width="512" height="3072"/>
-    <texture name="groundplane" type="2d" builtin="checker" mark="edge" rgb1="0.2 0.3 0.4" rgb2="0.1 0.2 0.3"
-             markrgb="0.8 0.8 0.8" width="300" height="300"/>
-    <material name="groundplane" texture="groundplane" texuniform="true" texrepeat="5 5" reflectance="0.2"/>
-  </asset>
-
-  <worldbody>
-    <light name="key" pos="0 -0.5 1.0" dir="0 0.5 -1" directional="true"/>
-    <geom name="floor" pos="0 0 -0.05" size="0 0 0.05" type="plane" material="groundplane" contype="0" conaffinity="0"/>
-    <camera name="side" pos="0.05 -0.75 0.12" xyaxes="1 0 0 0 0.16 1"/>
-    <camera name="top" pos="0.05 0 0.7" xyaxes="1 0 0 0 1 0"/>
-  </worldbody>
-
-  <keyframe>
-    <key name="home" qpos="0 0 0"/>
-  </keyframe>
-</mujoco>
-"""
+    """The bench scene: includes the robot, adds floor, light, cameras, offscreen size."""
+    return scene_text(BENCH_SCENE, robot_file, width, height)
 
 
 def load_rig(
     p: SEAParams = PAPER_SEA, opts: RigOptions = RigOptions(), width: int = 1280, height: int = 720
 ) -> mujoco.MjModel:
     """Compile the bench scene for ``p`` and ``opts``; MuJoCo errors become :class:`SeasimError`."""
-    assets = {"sea_bench.xml": rig_xml(p, opts).encode()}
-    try:
-        return mujoco.MjModel.from_xml_string(scene_xml("sea_bench.xml", width, height), assets)
-    except ValueError as exc:  # mujoco raises ValueError on compile errors
-        raise SeasimError("model", "sea_bench", f"a model MuJoCo compiles ({exc})") from None
+    spec = add_scene(rig_spec(p, opts), BENCH_SCENE, width, height)
+    return compile_spec(spec, "sea_bench")
 
 
 def write_default_models(directory: os.PathLike | None = None) -> list[Path]:

@@ -13,17 +13,18 @@ import mujoco
 import numpy as np
 
 from ..errors import SeasimError, check
+from ..model import names as N
 
 __all__ = ["MEASUREMENTS", "REF_UNITS", "SEAChannels", "element_id", "element_ids", "sensor_addresses"]
 
 MEASUREMENTS = {
     # name: (sensor suffix, gain from sensor to signal, unit)
-    "F_l": ("spring_pos", None, "N"),  # gain -K_s, filled per model from the calibrated spring
-    "x_l": ("ee_pos", 1.0, "m"),
-    "v_l": ("ee_vel", 1.0, "m_per_s"),
-    "x_m": ("nut_pos", 1.0, "m"),
-    "v_m": ("nut_vel", 1.0, "m_per_s"),
-    "omega": ("motor_vel", 1.0, "rad_per_s"),
+    "F_l": (N.SPRING_POS, None, "N"),  # gain -K_s, filled per model from the calibrated spring
+    "x_l": (N.EE_POS, 1.0, "m"),
+    "v_l": (N.EE_VEL, 1.0, "m_per_s"),
+    "x_m": (N.NUT_POS, 1.0, "m"),
+    "v_m": (N.NUT_VEL, 1.0, "m_per_s"),
+    "omega": (N.MOTOR_VEL, 1.0, "rad_per_s"),
 }
 """Signals a controller may read, all computed from named sensors as hardware would."""
 
@@ -47,22 +48,22 @@ class SEAChannels:
 
     @classmethod
     def from_model(
-        cls, model: mujoco.MjModel, names=("sea",), prefixes=("",), disturbance: str = "disturbance"
+        cls, model: mujoco.MjModel, names=("sea",), prefixes=("",), disturbance: str = N.DISTURBANCE
     ) -> "SEAChannels":
         """Find the SEAs; ``disturbance`` names the actuator the disturbance w drives: ``"disturbance"``
         (a force at the plant input, on the nut) or, on the bench, ``"load_force"`` (on the load)."""
         check(
-            disturbance in ("disturbance", "load_force"),
+            disturbance in (N.DISTURBANCE, N.LOAD_FORCE),
             "disturbance",
             disturbance,
             "'disturbance' (at the plant input) or 'load_force' (on the load)",
         )
         motors, dists, ks, fmax = [], [], [], []
         for prefix in prefixes:
-            motor = element_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + "motor")
+            motor = element_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + N.MOTOR)
             motors.append(motor)
             dists.append(element_id(model, mujoco.mjtObj.mjOBJ_ACTUATOR, prefix + disturbance))
-            spring = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + "spring")
+            spring = element_id(model, mujoco.mjtObj.mjOBJ_JOINT, prefix + N.SPRING_JOINT)
             ks.append(model.jnt_stiffness[spring])
             fmax.append(model.actuator_ctrlrange[motor, 1])
         return cls(tuple(names), tuple(prefixes), np.array(motors), np.array(dists), np.array(ks), np.array(fmax))

@@ -1,7 +1,7 @@
 """The exo + person freed from the world for walking: an MjSpec edit of the built exo.
 
-:func:`walking_model` takes an :class:`~seasim.exo.builder.ExoModel` (the robot MJCF the builder
-wrote, pelvis welded to the world) and edits it with :class:`mujoco.MjSpec`, never touching the
+:func:`walking_model` takes an :class:`~seasim.exo.builder.ExoModel` (the robot spec the builder
+made, pelvis welded to the world) and edits a copy of it with the scene, never touching the
 builder:
 
 - the pelvis gets three joints, ``pelvis_x`` (forward slide), ``pelvis_z`` (vertical slide) and
@@ -32,7 +32,7 @@ import mujoco
 import numpy as np
 
 from ...errors import SeasimError, check
-from ..builder import scene_xml
+from ..scene import scene_spec
 from .hat import hat_remainder
 
 __all__ = ["ContactParams", "BWSParams", "WalkModel", "walking_model", "PELVIS_JOINTS"]
@@ -196,7 +196,7 @@ def walking_model(
     """
     bws, contact = bws.validate(), contact.validate()
     check(exo.has_person, "person", None, "an exo built with a person (the trunk rides on the person's pelvis)")
-    spec = mujoco.MjSpec.from_string(scene_xml("robot.xml", width, height), include={"robot.xml": exo.xml.encode()})
+    spec = scene_spec(exo, width, height)  # a copy: the exo's own spec is not edited
     pelvis = spec.body(exo.kin.root)
     check(pelvis is not None and not pelvis.joints, "exo root", exo.kin.root, "a root link without joints")
     for name, kind, axis in (
