@@ -1,7 +1,7 @@
 """The runtime: discrete controllers in MuJoCo's control callback.
 
 Read in this order: :mod:`.channels` (where the SEAs are, what a controller may read),
-:mod:`.protocol` (the controller contract), :mod:`.linear` (LTI controllers in fusable form), :mod:`.loop` (the callback: one update per
+:mod:`.protocol` (the controller contract), :mod:`.linear` (LTI controllers in fusable form), :mod:`.loop` with :mod:`.hot_path` and :mod:`.loop_trace` (the callback: one update per
 sample instant, zero-order hold, computation delay, committed states under RK4),
 :mod:`.divergence` (diagnosis) and :mod:`.simulate` (run for a duration, with observers).
 """

@@ -21,29 +21,29 @@ a model at a fixed control rate, independent of the physics timestep:
 
 An exception raised by a controller is re-raised as :class:`ControllerError` naming the
 scenario time, and no callback is left installed.
+
+The loop is three modules: this one (set-up, state, installing, stepping), :mod:`.hot_path` (the
+callback) and :mod:`.loop_trace` (the record as a trace); :mod:`.controller_error` holds the error.
 """
 
 from __future__ import annotations
 
+from typing import Callable
+
 import mujoco
 import numpy as np
 
-from ..errors import PicklableError, check
+from ..errors import check
 from ..native.callback import NativeLoop, attach
 from ..trace import Trace
 from .channels import MEASUREMENTS, REF_UNITS, SEAChannels
+from .controller_error import ControllerError
+from .hot_path import build_callback
 from .linear import LinearCore
+from .loop_trace import loop_trace
 from .protocol import Controller
 
 __all__ = ["ControlLoop", "ControllerError"]
-
-
-class ControllerError(PicklableError, RuntimeError):
-    """A controller raised inside the control callback; the cause is chained."""
-
-    def __init__(self, time: float, cause: BaseException):
-        self.time = time
-        super().__init__(f"controller failed at t = {time:.6f} s: {type(cause).__name__}: {cause}")
 
 
 class ControlLoop:
@@ -313,172 +313,11 @@ class ControlLoop:
                 step(m, d, 1)
                 nstep -= 1
 
-    # --------------------------------------------------------------- hot path
-    def _build_callback(self):
-        """The control callback: a closure over preallocated arrays (no attribute look-ups)."""
-        st = self._state
-        data, tol, period, rk4, delay = self.data, self.tol, self.period, self.rk4, self.delay
-        window = data.sensordata[self.sens_lo : self.sens_hi]  # a view, valid while data lives
-        ctrl_view, ctrl_ids = _view_or_ids(data.ctrl, self.motor_ids)
-        dist_view, dist_ids = _view_or_ids(data.ctrl, self.dist_ids)
-        n, nxz, ns, nr, L, n_log = self.ch.n, self.nxz, self.ns, self.nr, self.row_len, self.n_log
-        T, log_t = self.table, self.log_t
-        W = T[:, nxz : nxz + ns]  # W[k]: sensor window of sample k
-        U = T[:, L - n :]  # U[k]: command of sample k
-        X = T[:, :nxz]  # X[k]: controller state before sample k
-        Z = T[:, : nxz + ns + nr]  # Z[k]: input of sample k (fused)
-        flat = T.reshape(-1)
-        O = np.lib.stride_tricks.as_strided(
-            flat[L - n :], shape=(n_log, n + nxz), strides=(L * flat.itemsize, flat.itemsize)
-        )  # O[k] = [u_k, x_k+1]
-        self._scratch = S = np.zeros((2, L))  # rows past the log, alternating
-        o_scr, w_scr, u_scr = np.zeros(n + nxz), np.zeros(ns), np.zeros((2, n))
-        sat_scr = np.zeros((2, n))
-        core, G, v, v_flat, update = self.core, self.G, self.v, self.v_flat, self.ctrl.update
-        fused = core is not None
-        M_f = self.M_f if fused else None
-        core_limit = core.limit if fused else np.inf
-        on_sat = core.on_saturation if fused else None
-        uses_refs, ref_part, n_ref_rows = self.uses_refs, self.ref_part, len(self.ref_part)
-        has_w, w_table, n_w_rows = self.has_disturbance, self.w_table, len(self.w_table)
-        log_states, log_x, state_vector = self.log_states and not fused, self.log_x, self.ctrl.state_vector
-        lo, hi = -self.f_max, self.f_max
-        limit = float(self.f_max.min())  # no command beyond it: nothing to clip
-        dot, add, copyto, maximum, minimum = np.dot, np.add, np.copyto, np.maximum, np.minimum
-        tol2 = 2 * tol
+    # ---------------------------------------------------- hot path and trace (own modules)
+    def _build_callback(self) -> Callable[[mujoco.MjModel, mujoco.MjData], None]:
+        """The control callback (:func:`seasim.runtime.hot_path.build_callback`)."""
+        return build_callback(self)
 
-        def past_the_log(k):
-            """Fused sample k >= n_log, in the two scratch rows; returns (u_k, x_k+1)."""
-            row, nxt = S[k & 1], S[(k + 1) & 1]
-            if k == n_log:
-                row[:nxz] = X[n_log]
-            row[nxz : nxz + ns] = window
-            if nr:
-                row[nxz + ns : nxz + ns + nr] = ref_part[k if k < n_ref_rows else n_ref_rows - 1]
-            dot(M_f, row[: nxz + ns + nr], out=o_scr)
-            u = row[L - n :]
-            u[:] = o_scr[:n]
-            nxt[:nxz] = o_scr[n:]
-            return u, nxt[:nxz]
-
-        def callback(m, d):
-            t = d.time
-            if t < st[0] or d is not data:
-                return  # between sample instants (or another MjData)
-            k = st[1]
-            if t > st[0] + tol2:  # not the expected instant: which one, if any?
-                x = (t - st[4]) / period
-                k = int(x + 0.5)
-                if abs(x - k) * period > tol or k < st[1]:
-                    return  # not a sample instant (e.g. RK4 half step)
-            if rk4 and k and not st[3]:
-                st[3] = True  # RK4's last stage: intermediate state, skip
-                return
-            st[3] = False
-            try:
-                if fused:
-                    if k < n_log:
-                        copyto(W[k], window)
-                        dot(M_f, Z[k], out=O[k])
-                        u = U[k]
-                        log_t[k] = t
-                    else:
-                        u, x_next = past_the_log(k)
-                    us = u.tolist()
-                    u_hi, u_lo = max(us), min(us)
-                    if u_hi > core_limit or u_lo < -core_limit:
-                        on_sat(X[k + 1] if k < n_log else x_next, u)  # e.g. the PID's anti-windup
-                else:
-                    if k < n_log:
-                        w_row, u = W[k], U[k]
-                        log_t[k] = t
-                    else:
-                        w_row, u = w_scr, u_scr[k & 1]
-                    copyto(w_row, window)
-                    dot(G, w_row, out=v_flat)
-                    if uses_refs:
-                        add(v_flat, ref_part[k if k < n_ref_rows else n_ref_rows - 1], out=v_flat)
-                    update(v, u)
-                    if log_states and k < n_log:
-                        state_vector(log_x[k])
-                    us = u.tolist()
-                    u_hi, u_lo = max(us), min(us)
-                if u_hi > limit or u_lo < -limit:
-                    sat = sat_scr[k & 1]
-                    maximum(u, lo, out=sat)
-                    minimum(sat, hi, out=sat)
-                else:
-                    sat = u
-                applied = st[5] if delay else sat
-                if ctrl_view is not None:
-                    copyto(ctrl_view, applied)
-                else:
-                    d.ctrl[ctrl_ids] = applied
-                st[5] = sat
-                if has_w or not k:
-                    w = w_table[k if k < n_w_rows else n_w_rows - 1]
-                    if dist_view is not None:
-                        copyto(dist_view, w)
-                    else:
-                        d.ctrl[dist_ids] = w
-            except Exception as exc:
-                self.error = ControllerError(t, exc)
-                self.error.__cause__ = exc
-                raise self.error from exc
-            st[0] = st[4] + (k + 1) * period - tol
-            st[1] = k + 1
-            st[2] += 1
-
-        return callback
-
-    # ------------------------------------------------------------------ trace
     def trace(self, meta: dict | None = None) -> Trace:
         """The recorded samples as a :class:`Trace` (only the samples reached so far)."""
-        k = min(self.k_next, self.n_log)
-        n, nxz, n_ref, n_sig, T = self.ch.n, self.nxz, self.n_ref, len(self.sig_names), self.table
-        # one block, a contiguous row per column, each part a transpose of the table in one pass: the
-        # signals (signal-major, as the table; measurements as the controller saw them, gain * sensor), u, applied, w
-        block = np.empty(((n_sig + 3) * n, k))
-        sig, u, applied, w = np.split(block, [n_sig * n, (n_sig + 1) * n, (n_sig + 2) * n])
-        if n_ref:
-            sig[:n_ref] = self.ref_table[np.minimum(np.arange(k), len(self.ref_table) - 1)].T
-        np.multiply(T[:k, nxz + self.meas_col].T, self.meas_gain[:, None], out=sig[n_ref:])
-        u[:] = T[:k, self.row_len - n :].T
-        sat = np.minimum(np.maximum(u, -self.f_max[:, None]), self.f_max[:, None])
-        if self.delay and k:
-            applied[:, 1:], applied[:, 0] = sat[:, :-1], 0.0
-        else:
-            applied[:] = sat
-        w[:] = self.w_table[np.minimum(np.arange(k), len(self.w_table) - 1)].T
-        if self.log_states:
-            states = T[1 : k + 1, :nxz].reshape(k, n, -1) if self.core is not None else self.log_x[:k]
-        cols = {"t_s": self.log_t[:k].copy()}
-        for i, sea in enumerate(self.ch.names):
-            for j, name in enumerate(self.sig_names):
-                unit = REF_UNITS.get(name) or MEASUREMENTS[name][2]
-                cols[f"{sea}/{name}_{unit}"] = sig[j * n + i]
-            cols[f"{sea}/F_m_cmd_N"] = u[i]
-            cols[f"{sea}/F_m_N"] = applied[i]
-            cols[f"{sea}/w_N"] = w[i]
-            if self.log_states:
-                for s in range(self.ctrl.n_states):
-                    cols[f"{sea}/ctrl_x{s}"] = states[:, i, s].copy()
-        info = {
-            "rate_hz": self.rate_hz,
-            "timestep_s": self.h,
-            "delay_samples": self.delay,
-            "integrator": mujoco.mjtIntegrator(self.model.opt.integrator).name.removeprefix("mjINT_"),
-            "updates": self.updates,
-            "native": self.native_note,
-        }
-        info.update(meta or {})
-        return Trace(cols, info)
-
-
-def _view_or_ids(arr: np.ndarray, ids: np.ndarray):
-    """A (strided) view of ``arr`` at ``ids`` if they are evenly spaced, else ``(None, ids)``."""
-    ids = np.asarray(ids, int)
-    if ids.size == 1 or (ids.size > 1 and np.all(np.diff(ids) == ids[1] - ids[0]) and ids[1] > ids[0]):
-        stepv = int(ids[1] - ids[0]) if ids.size > 1 else 1
-        return arr[ids[0] : ids[-1] + 1 : stepv], None
-    return None, ids
+        return loop_trace(self, meta)
