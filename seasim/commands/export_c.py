@@ -143,10 +143,12 @@ def python_commands(d, inputs: np.ndarray, anti_windup: str = "none") -> np.ndar
 def _handler(args) -> int:
     from ..atomic import write_json
     from ..design.ctrlfile import load_controller
-    from ..native.build import STRICT_FLAGS, find_compiler
-    from ..native.codegen import generate
+    from ..native.build import STRICT_FLAGS, CompileError, find_compiler
+    from ..native.codegen import c_identifier, generate
     from ..native.export import compare, run_test_program, write_module, write_trace
 
+    if args.prefix is not None:
+        c_identifier(args.prefix, "--prefix")  # before anything is read or written
     path = Path(args.controller)
     d = load_controller(path)
     prefix = args.prefix or f"seasim_{d.kind}"
@@ -183,12 +185,16 @@ def _handler(args) -> int:
         report["checked"] = False
         report["note"] = "no C compiler found: the module was written but not compiled or checked"
     else:
-        c64 = run_test_program(law, inputs, prefix, "double")
+        try:
+            c64 = run_test_program(law, inputs, prefix, "double")
+            c32 = run_test_program(law, inputs, prefix, "float") if args.float32 else None
+        except CompileError as exc:  # a bug of the generator or a broken compiler, not a user mistake
+            print(f"seasim: error: the written module did not compile ({out}): {exc}", file=sys.stderr)
+            return 1
         report["float64_vs_python"] = compare(c64[:, 0], ref[:, 0])
         report["checked"] = True
         ok = report["float64_vs_python"]["max_rel_diff"] <= TOLERANCE
-        if args.float32:
-            c32 = run_test_program(law, inputs, prefix, "float")
+        if c32 is not None:
             report["float32_vs_python_float64"] = compare(c32[:, 0], ref[:, 0])
         report["passed"] = ok
     write_json(out / f"{prefix}_export.json", report)

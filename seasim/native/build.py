@@ -10,14 +10,29 @@ sources are compiled once per machine, a changed source, flag or included header
 wheel in the same venv path) gets a new folder. The compiler writes into a temporary file in that folder, which
 is renamed onto the final name only when the compiler succeeded, so a crash never leaves a
 half-written library that a later run would load.
+
+The cache is trusted only as far as it is private (see ``docs/reliability.md``, "Native build
+cache"): the folders seasim creates are made ``0700``; before a cached entry is used or a build is
+written, every folder from the filesystem root down to the entry is checked with ``lstat`` (the
+levels seasim creates: real folders, not symbolic links, owned by the effective user, not writable
+by group or others; the folders above them: owned by the user or root, not writable by others
+unless sticky) and so is the entry (a regular file, not a symbolic link, one link, owned by the
+user, not writable by group or others). A cache that fails a check is not used: the code is built
+in a fresh private temporary folder instead, with one ``seasim: note:`` line on standard error.
+Sources and outputs are written to new temporary files (``O_CREAT | O_EXCL``: never through a
+planted name or symbolic link) and renamed onto their names; the returned path holds no symbolic
+link.
 """
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
 import shutil
+import stat
 import subprocess
+import sys
 import tempfile
 from functools import lru_cache
 from pathlib import Path
@@ -71,13 +86,121 @@ def _headers_digest(folder: str) -> str:
     return h.hexdigest()
 
 
-def cache_dir() -> Path:
-    """The folder compiled code is cached in (see module docstring)."""
+def _cache_base() -> tuple:
+    """``(folder given by the user or the default, names of the levels seasim adds under it)``."""
     root = os.environ.get("SEASIM_CACHE")
     if root:
-        return Path(root) / "native"
+        return Path(root), ("native",)
     base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-    return Path(base) / "seasim" / "native"
+    return Path(base), ("seasim", "native")
+
+
+def cache_dir() -> Path:
+    """The folder compiled code is cached in (see module docstring)."""
+    base, levels = _cache_base()
+    return base.joinpath(*levels)
+
+
+class _Untrusted(Exception):
+    """A cache folder or entry that fails a check (the message says which and why)."""
+
+
+_NOTED: set = set()
+_PRIVATE: list = []
+
+
+def _note(message: str) -> None:
+    if message not in _NOTED:
+        _NOTED.add(message)
+        print(f"seasim: note: {message}", file=sys.stderr)
+
+
+def _check_owned(path: Path, what: str, regular: bool) -> os.stat_result:
+    """``lstat(path)`` if it is the user's own private folder (or regular file), else :class:`_Untrusted`."""
+    st = os.lstat(path)
+    if stat.S_ISLNK(st.st_mode):
+        raise _Untrusted(f"{what} {path} is a symbolic link")
+    if regular and not stat.S_ISREG(st.st_mode):
+        raise _Untrusted(f"{what} {path} is not a regular file")
+    if not regular and not stat.S_ISDIR(st.st_mode):
+        raise _Untrusted(f"{what} {path} is not a folder")
+    if st.st_uid != os.geteuid():
+        raise _Untrusted(f"{what} {path} is owned by uid {st.st_uid}, not by this user (uid {os.geteuid()})")
+    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
+        raise _Untrusted(f"{what} {path} is writable by group or others (mode {stat.S_IMODE(st.st_mode):o})")
+    if regular and st.st_nlink != 1:
+        raise _Untrusted(f"{what} {path} has {st.st_nlink} hard links")
+    return st
+
+
+def _check_ancestors(base: Path) -> Path:
+    """``base`` without symbolic links, if no other user can replace anything in or above it.
+
+    Every folder from the root down to ``base`` must be owned by this user or root and writable by
+    nobody else unless sticky (a sticky, world-writable folder such as the system's temporary one
+    is fine: nobody may rename what is not theirs there).
+    """
+    real = Path(os.path.realpath(base))
+    for folder in (*reversed(real.parents), real):
+        st = os.lstat(folder)
+        if not stat.S_ISDIR(st.st_mode):
+            raise _Untrusted(f"cache folder {folder} is not a folder")
+        if st.st_uid not in (0, os.geteuid()):
+            raise _Untrusted(f"cache folder {folder} is owned by uid {st.st_uid}, not by this user or root")
+        if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH) and not st.st_mode & stat.S_ISVTX:
+            raise _Untrusted(
+                f"cache folder {folder} is writable by group or others (mode {stat.S_IMODE(st.st_mode):o})"
+            )
+    return real
+
+
+def _mkdir_private(path: Path) -> None:
+    try:
+        os.mkdir(path, 0o700)
+    except FileExistsError:
+        pass
+
+
+def _trusted_folder(digest: str) -> Path:
+    """The cache folder of ``digest``, created ``0700`` where missing and checked (:class:`_Untrusted`)."""
+    base, levels = _cache_base()
+    missing = []
+    top = Path(os.path.abspath(base))
+    while not os.path.lexists(top):
+        missing.append(top)
+        top = top.parent
+    _check_ancestors(top)  # nothing is created under a folder someone else could change
+    for folder in reversed(missing):  # created by seasim: private from the start
+        _mkdir_private(folder)
+        _check_owned(folder, "cache folder", regular=False)
+    folder = _check_ancestors(base)
+    for name in (*levels, digest):
+        folder = folder / name
+        _mkdir_private(folder)
+        _check_owned(folder, "cache folder", regular=False)
+    return folder
+
+
+def _private_folder() -> Path:
+    """A fresh folder only this process uses (``mkdtemp``: ``0700``, a new name), removed at exit."""
+    folder = Path(os.path.realpath(tempfile.mkdtemp(prefix="seasim-native-")))
+    if not _PRIVATE:
+        atexit.register(lambda: [shutil.rmtree(f, ignore_errors=True) for f in _PRIVATE])
+    _PRIVATE.append(folder)
+    return folder
+
+
+def _write_new(folder: Path, name: str, text: str) -> None:
+    """``folder/name`` := ``text`` through a new temporary file (``O_EXCL``) renamed onto the name."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=folder)
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+        os.replace(tmp, folder / name)
+    except BaseException:
+        if os.path.lexists(tmp):
+            os.unlink(tmp)
+        raise
 
 
 def build(
@@ -114,6 +237,9 @@ def build(
     """
     if kind not in ("shared", "program"):
         raise SeasimError("kind", kind, "'shared' or 'program'")
+    for fname in (name, *sources):
+        if not isinstance(fname, str) or os.path.basename(fname) != fname or fname in ("", ".", ".."):
+            raise SeasimError("build file name", fname, "a plain file name (no folder)")
     cc = cc or find_compiler()
     if cc is None:
         raise SeasimError("C compiler", None, "a C compiler on PATH (cc, gcc or clang, or $CC)")
@@ -127,17 +253,30 @@ def build(
     for d in include_dirs:
         key.update(_headers_digest(str(d)).encode() + b"\0")
     digest = key.hexdigest()[:24]
-    folder = Path(out_dir) if out_dir is not None else cache_dir() / digest
+    if out_dir is not None:
+        folder = Path(out_dir)
+        folder.mkdir(parents=True, exist_ok=True)
+    else:
+        try:
+            folder = _trusted_folder(digest)
+            target = folder / name
+            if os.path.lexists(target):
+                _check_owned(target, "cached build", regular=True)
+                return target
+        except _Untrusted as exc:
+            folder = _private_folder()
+            _note(f"native build cache not used: {exc}; building in a private temporary folder")
+        except OSError as exc:
+            folder = _private_folder()
+            _note(
+                f"native build cache not used: {exc.filename or cache_dir()}: {exc.strerror or exc}; "
+                "building in a private temporary folder"
+            )
     target = folder / name
-    if out_dir is None and target.exists():
-        return target
-    folder.mkdir(parents=True, exist_ok=True)
     for fname, text in sources.items():
         path = folder / fname
-        if not path.exists() or path.read_text() != text:
-            tmp = folder / f".{fname}.{os.getpid()}"
-            tmp.write_text(text)
-            os.replace(tmp, path)
+        if os.path.islink(path) or not path.is_file() or path.read_text() != text:
+            _write_new(folder, fname, text)
     c_files = [str(folder / f) for f in sorted(sources) if f.endswith(".c")]
     fd, tmp = tempfile.mkstemp(prefix=f".{name}.", dir=folder)
     os.close(fd)
@@ -152,6 +291,6 @@ def build(
         os.chmod(tmp, 0o755)
         os.replace(tmp, target)
     finally:
-        if os.path.exists(tmp):
+        if os.path.lexists(tmp):
             os.unlink(tmp)
     return target

@@ -22,13 +22,106 @@ order of the runtime's ``M @ [x; v]``: states first, then inputs.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import check
+from ..errors import SeasimError, check
 
-__all__ = ["CLaw", "generate", "c_number"]
+__all__ = ["CLaw", "generate", "c_number", "c_text", "c_identifier", "C_KEYWORDS"]
+
+C_KEYWORDS = frozenset(
+    "auto break case char const continue default do double else enum extern float for goto if inline int "
+    "long register restrict return short signed sizeof static struct switch typedef union unsigned void "
+    "volatile while _Bool _Complex _Imaginary".split()
+)
+"""The C99 keywords (never an identifier from an input)."""
+
+_IDENTIFIER = re.compile(r"[A-Za-z][A-Za-z0-9]*(?:_[A-Za-z0-9]+)*\Z")
+MAX_IDENTIFIER = 40
+"""Longest identifier (prefix) taken from an input: C99 keeps 63 significant characters of an
+internal name and 31 of an external one; the generated names add up to 12 characters to it."""
+
+_PAIRED = frozenset("*/?")
+"""Characters that start or end a comment (``/*``, ``*/``, ``//``) or a trigraph (``??x``) in a pair."""
+
+
+def _escape(ch: str) -> str:
+    code = ord(ch)
+    if code < 0x80:
+        return f"\\x{code:02x}"
+    return f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
+
+
+def c_text(value: object, where: str = "comment") -> str:
+    """``value`` (any text from an input) encoded for generated C: the one door into C text.
+
+    ``where="comment"``: text to place inside a ``/* ... */`` comment (or after ``//``) anywhere on
+    one line, beside any other text. Printable ASCII is kept as is, except that ``\\`` and every
+    ``*``, ``/`` or ``?`` that is at either end of the text or next to another of these three are
+    written as ``\\xHH``; every other character (newlines, control characters, NUL, non-ASCII) is
+    ``\\xHH``, ``\\uHHHH`` or ``\\UHHHHHHHH``. The result is printable ASCII without a newline,
+    a backslash at its end, ``*/``, ``/*``, ``//`` or ``??``, and neither starts nor ends with
+    ``*``, ``/`` or ``?``: it cannot close the comment, open another, splice a line or form a
+    trigraph, whatever surrounds it. The encoding is reversible (``\\`` is always escaped).
+
+    ``where="string"``: a complete C string literal (with its quotes) whose bytes are the UTF-8 of
+    ``value``: ``\\"``, ``\\\\``, ``\\?`` (no trigraph), ``\\n`` and three-digit octal escapes
+    for every other byte outside printable ASCII.
+    """
+    text = str(value)
+    if where == "string":
+        out = []
+        for byte in text.encode("utf-8", "surrogatepass"):
+            ch = chr(byte)
+            if ch in '"\\?':
+                out.append("\\" + ch)
+            elif ch == "\n":
+                out.append("\\n")
+            elif 0x20 <= byte < 0x7F:
+                out.append(ch)
+            else:
+                out.append(f"\\{byte:03o}")
+        return '"' + "".join(out) + '"'
+    if where != "comment":
+        raise ValueError(f"c_text: where must be 'comment' or 'string', not {where!r}")
+    out = []
+    last = len(text) - 1
+    for i, ch in enumerate(text):
+        if ch in _PAIRED:
+            lone = 0 < i < last and text[i - 1] not in _PAIRED and text[i + 1] not in _PAIRED
+            out.append(ch if lone else _escape(ch))
+        elif " " <= ch <= "~" and ch != "\\":
+            out.append(ch)
+        else:
+            out.append(_escape(ch))
+    return "".join(out)
+
+
+def c_identifier(name: object, option: str) -> str:
+    """``name`` if it is a C identifier safe to build names from, else a :class:`SeasimError` naming ``option``.
+
+    Allowed: an ASCII letter, then letters and digits with single underscores between them: no
+    leading underscore (``_X`` names are reserved to the implementation), no ``__`` (reserved too),
+    no trailing one (``NAME_H`` would hold ``__``); at most :data:`MAX_IDENTIFIER` characters, not
+    a C keyword.
+    """
+    ok = (
+        isinstance(name, str)
+        and len(name) <= MAX_IDENTIFIER
+        and _IDENTIFIER.match(name) is not None
+        and name not in C_KEYWORDS
+    )
+    if not ok:
+        raise SeasimError(
+            option,
+            name,
+            f"a C identifier: an ASCII letter, then letters and digits with single underscores "
+            f"between them, at most {MAX_IDENTIFIER} characters, not a C keyword",
+        )
+    return name
+
 
 ANTI_WINDUP = ("none", "hanus")
 
@@ -65,6 +158,9 @@ class CLaw:
         check(D.shape == (1, ni), "D", D.shape, f"(1, {ni}): one output, the motor force")
         check(nx == 0 or C.shape == (1, nx), "C", C.shape, f"(1, {nx})")
         check(len(self.inputs) == ni and len(self.units) == ni, "inputs", self.inputs, f"{ni} names with units")
+        for n in self.inputs:
+            c_identifier(n, "inputs")  # NAME_IN_<input> macros are built from them
+        check(len({n.upper() for n in self.inputs}) == ni, "inputs", self.inputs, "names distinct in upper case")
         for name, m in zip("ABCD", (A, B, C, D)):
             check(bool(np.all(np.isfinite(m))), name, "non-finite entries", "finite numbers")
         check(math.isfinite(self.rate_hz) and self.rate_hz > 0, "rate_hz", self.rate_hz, "a rate > 0 Hz")
@@ -105,7 +201,7 @@ def _matrix(name: str, m: np.ndarray, real: str, prefix: str) -> list:
 
 def _comment(law: CLaw, real: str, title: str) -> list:
     nx = np.atleast_2d(law.B).shape[0] if np.size(law.B) else 0
-    ins = ", ".join(f"{n} [{u}]" for n, u in zip(law.inputs, law.units))
+    ins = ", ".join(f"{c_text(n)} [{c_text(u)}]" for n, u in zip(law.inputs, law.units))
     lines = [
         f"/* {title}",
         " *",
@@ -131,7 +227,7 @@ def _comment(law: CLaw, real: str, title: str) -> list:
         " * Provenance:",
     ]
     for key, value in law.provenance.items():
-        lines.append(f" *   {key}: {value}")
+        lines.append(f" *   {c_text(key)}: {c_text(value)}")
     lines.append(" */")
     return lines
 
@@ -139,7 +235,7 @@ def _comment(law: CLaw, real: str, title: str) -> list:
 def generate(law: CLaw, prefix: str = "seasim_ctrl", real: str = "double") -> dict:
     """The C module for ``law``: ``{"PREFIX.h": text, "PREFIX.c": text, "PREFIX_test.c": text}``."""
     law.validate()
-    check(prefix.isidentifier() and prefix.isascii(), "--prefix", prefix, "a C identifier (letters, digits, _)")
+    c_identifier(prefix, "--prefix")
     check(real in ("double", "float"), "real", real, "'double' or 'float'")
     A, B, C, D = (np.atleast_2d(np.asarray(m, float)) for m in (law.A, law.B, law.C, law.D))
     ni = D.shape[1]
@@ -161,7 +257,7 @@ def generate(law: CLaw, prefix: str = "seasim_ctrl", real: str = "double") -> di
         "/* Inputs of one sample, in this order: */",
     ]
     for j, (n, u) in enumerate(zip(law.inputs, law.units)):
-        h.append(f"#define {G}_IN_{n.upper()} {j}  /* {n} [{u}] */")
+        h.append(f"#define {G}_IN_{n.upper()} {j}  /* {c_text(n)} [{c_text(u)}] */")
     h += [
         "",
         "typedef struct {",

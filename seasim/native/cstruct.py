@@ -7,6 +7,8 @@ the ctypes class from the same list means they cannot drift apart. Field kinds:
 array itself, which must be C-contiguous float64: never a copy), ``pi8`` int64_t *, ``ptr`` void *, and
 ``("fn", "C declarator with %s for the name")`` for a function pointer (a ``c_void_p`` in Python).
 Arrays are passed by address (:func:`pointer_to`): C reads and writes numpy's own memory.
+The struct and field names must be C identifiers (:func:`seasim.native.codegen.c_identifier`) and
+every comment reaches the C text through :func:`seasim.native.codegen.c_text`.
 """
 
 from __future__ import annotations
@@ -14,6 +16,8 @@ from __future__ import annotations
 import ctypes
 
 import numpy as np
+
+from .codegen import c_identifier, c_text
 
 __all__ = ["Struct", "pointer_to"]
 
@@ -39,9 +43,10 @@ class Struct:
     """A C struct ``name`` with ``fields`` = ``[(field name, kind, comment), ...]``."""
 
     def __init__(self, name: str, fields):
-        self.name, self.fields = name, list(fields)
+        self.name, self.fields = c_identifier(name, "Struct name"), list(fields)
         members = []
         for fname, kind, _ in self.fields:
+            c_identifier(fname, f"{name} field")
             members.append((fname, ctypes.c_void_p if isinstance(kind, tuple) else _CTYPES[kind]))
         self.ctype = type(name, (ctypes.Structure,), {"_fields_": members})
 
@@ -50,7 +55,7 @@ class Struct:
         lines = ["typedef struct {"]
         for fname, kind, comment in self.fields:
             decl = (kind[1] if isinstance(kind, tuple) else _CDECL[kind]) % fname
-            lines.append(f"    {decl};  /* {comment} */")
+            lines.append(f"    {decl};  /* {c_text(comment)} */")
         lines.append(f"}} {self.name};")
         return "\n".join(lines)
 
