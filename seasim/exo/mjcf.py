@@ -79,12 +79,13 @@ def add_passthrough(spec: mujoco.MjSpec, text: str) -> None:
 def _copy_tendon(src, dst) -> None:
     _copy(src, dst, _TENDON)
     for w in src.path:
-        kind = w.type
-        if kind == mujoco.mjtWrap.mjWRAP_JOINT:
+        if w.target is None:  # a parsed, uncompiled spec does not name its wrap targets
+            raise SeasimError(
+                "urdf <mujoco><tendon>",
+                src.name or "tendon",
+                "equality and contact sections (tendon pass-through is not supported by the MjSpec builder)",
+            )
+        if w.type == mujoco.mjtWrap.mjWRAP_JOINT:
             dst.wrap_joint(w.target.name, w.coef)
-        elif kind == mujoco.mjtWrap.mjWRAP_SITE:
-            dst.wrap_site(w.target.name)
-        elif kind == mujoco.mjtWrap.mjWRAP_PULLEY:
-            dst.wrap_pulley(w.divisor)
         else:
-            raise SeasimError("urdf <mujoco><tendon>", src.name or "tendon", "joint, site and pulley wraps")
+            dst.wrap_site(w.target.name)
