@@ -107,6 +107,8 @@ class _Untrusted(Exception):
 
 _NOTED: set = set()
 _PRIVATE: list = []
+_PRIVATE_BUILDS: dict = {}
+"""``{(digest, name): path}`` of this process's private builds (compiled once per process, not per call)."""
 
 
 def _note(message: str) -> None:
@@ -263,15 +265,13 @@ def build(
             if os.path.lexists(target):
                 _check_owned(target, "cached build", regular=True)
                 return target
-        except _Untrusted as exc:
+        except (_Untrusted, OSError) as exc:
+            why = str(exc) if isinstance(exc, _Untrusted) else f"{exc.filename or cache_dir()}: {exc.strerror or exc}"
+            _note(f"native build cache not used: {why}; building in a private temporary folder")
+            done = _PRIVATE_BUILDS.get((digest, name))
+            if done is not None:
+                return done
             folder = _private_folder()
-            _note(f"native build cache not used: {exc}; building in a private temporary folder")
-        except OSError as exc:
-            folder = _private_folder()
-            _note(
-                f"native build cache not used: {exc.filename or cache_dir()}: {exc.strerror or exc}; "
-                "building in a private temporary folder"
-            )
     target = folder / name
     for fname, text in sources.items():
         path = folder / fname
@@ -293,4 +293,6 @@ def build(
     finally:
         if os.path.lexists(tmp):
             os.unlink(tmp)
+    if folder in _PRIVATE:
+        _PRIVATE_BUILDS[(digest, name)] = target
     return target

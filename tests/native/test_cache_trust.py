@@ -167,3 +167,12 @@ def test_a_source_or_output_name_with_a_folder_is_refused(cache, bad):
         build({bad: "int x;\n"}, "libv.so")
     with pytest.raises(SeasimError, match="build file name"):
         build(GOOD, bad or "..")
+
+
+def test_a_refused_cache_compiles_once_per_process(cache, tmp_path, monkeypatch, capfd):
+    entry = build(GOOD, "libv.so")
+    os.chmod(entry, 0o775)
+    monkeypatch.setattr(build_mod, "_PRIVATE_BUILDS", {})
+    first = build(GOOD, "libv.so")
+    assert build(GOOD, "libv.so") == first != entry and _value(first) == 1
+    assert len(capfd.readouterr().err.strip().splitlines()) == 1  # one note, not one per call
