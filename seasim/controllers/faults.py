@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, replace
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -146,7 +147,7 @@ def parse_faults(text: str) -> SensorFaults:
             "a preset: " + ", ".join(FAULT_PRESETS) + " (or key=value pairs)",
         )
         base = FAULT_PRESETS[parts.pop(0)]
-    changes = {}
+    changes: dict[str, Any] = {}
     for part in parts:
         key, sep, value = part.partition("=")
         key = key.strip()

@@ -15,13 +15,15 @@ from __future__ import annotations
 
 import ctypes
 import math
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..native.callback import NativeUpdate
 from ..native.cstruct import Struct
 from ..native.loop_source import GROUP
-from ..runtime import LinearController
+from ..runtime import Controller, LinearController
 from .pid import PIDController
 
 __all__ = ["FAULTS", "linear_group_fields", "faults_update"]
@@ -92,7 +94,7 @@ void seasim_faults_update(void *ctx, mjData *d, int64_t k_loop, const double *v_
 """
 
 
-def linear_group_fields(c, idx, out: np.ndarray | None = None):
+def linear_group_fields(c: Controller, idx: ArrayLike, out: np.ndarray | None = None) -> dict | None:
     """The ``sl_group`` fields of a PID or linear controller serving the SEAs ``idx``, or None."""
     idx = np.asarray(idx, np.int64)
     n = len(idx)
@@ -119,7 +121,7 @@ def linear_group_fields(c, idx, out: np.ndarray | None = None):
     return None
 
 
-def faults_update(fc):
+def faults_update(fc: Any) -> NativeUpdate | str:
     """``fc`` (a FaultyController whose ``update`` is its own) as a :class:`NativeUpdate`, or a
     one-line reason why not."""
     f = fc.faults
@@ -153,10 +155,10 @@ def faults_update(fc):
     )
     keep.append(ctx)
 
-    def push():
+    def push() -> None:
         ctx.k = fc.k
 
-    def pull():
+    def pull() -> None:
         fc.k = int(ctx.k)
 
     return NativeUpdate(

@@ -311,18 +311,18 @@ def drive_update(dc: Any) -> NativeUpdate | str:
     ctx = DRIVE.make(keep, **vals)
     keep.append(ctx)
 
-    def make_ctx(lib):
+    def make_ctx(lib: ctypes.CDLL) -> int:
         ctx.inner_ctx = inner.make_ctx(lib)
         ctx.inner_fn = ctypes.cast(getattr(lib, inner.symbol), ctypes.c_void_p).value
         return ctypes.addressof(ctx)
 
-    def push():
+    def push() -> None:
         inner.push()
         ctx.k = dc.k
         i_prev[:] = dc.i
         ctx.powered = int(dc.powered)
 
-    def pull():
+    def pull() -> None:
         inner.pull()
         dc.k = int(ctx.k)
         dc.i = dc.log_i[dc.k - 1] if 0 < dc.k <= dc.n_log else i_prev.copy()

@@ -109,6 +109,7 @@ class PIDController(ControllerBase):
 
     kind = "pid"
     inputs = ("F_ref", "F_l")
+    v: np.ndarray
 
     def __init__(self, n: int, dt: float, u_max: ArrayLike, gains: PIDGains = PAPER_PID) -> None:
         g = gains.validate()

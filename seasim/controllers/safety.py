@@ -96,7 +96,7 @@ class SafetyLimits:
         return self
 
     @classmethod
-    def for_sea(cls, p: SEAParams, margin: float = 0.9, **changes) -> "SafetyLimits":
+    def for_sea(cls, p: SEAParams, margin: float = 0.9, **changes: float) -> "SafetyLimits":
         """Limits at ``margin`` of the SEA's spring and nut travel, 1.25 V_max and its F_max."""
         check(0 < margin <= 1, "safety margin", margin, "a fraction in (0, 1]")
         return cls(
@@ -111,7 +111,7 @@ class SafetyLimits:
             }
         ).validate()
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         check(0 < self.saturation_duty < 1, "safety.saturation_duty", self.saturation_duty, "a fraction in (0, 1)")
 
     def to_dict(self) -> dict:
@@ -200,7 +200,7 @@ class SafeController(ControllerWrapper):
         self.inner.reset()
         self.sat_avg[:] = 0.0
         self._tripped = False
-        self.trip = None
+        self.trip: dict | None = None
         self.k = 0
 
     def _trip(self, reason: str, who: str, values: dict, out: np.ndarray) -> None:

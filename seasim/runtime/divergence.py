@@ -14,7 +14,7 @@ _DOF_WARNINGS = ("mjWARN_BADQPOS", "mjWARN_BADQVEL", "mjWARN_BADQACC")
 _ACTUATOR_WARNINGS = ("mjWARN_BADCTRL",)
 
 
-def _sea_of_joint(m, channels: SEAChannels | None, joint: int) -> str | None:
+def _sea_of_joint(m: mujoco.MjModel, channels: SEAChannels | None, joint: int) -> str | None:
     """The SEA whose joint ``joint`` is (by the SEA's name prefix), or None."""
     if channels is None or joint < 0:
         return None
@@ -31,7 +31,7 @@ def _sea_of_joint(m, channels: SEAChannels | None, joint: int) -> str | None:
     return None
 
 
-def _sea_of_actuator(m, channels: SEAChannels | None, actuator: int) -> str | None:
+def _sea_of_actuator(m: mujoco.MjModel, channels: SEAChannels | None, actuator: int) -> str | None:
     if channels is None:
         return None
     for i, sea in enumerate(channels.names):
@@ -42,7 +42,9 @@ def _sea_of_actuator(m, channels: SEAChannels | None, actuator: int) -> str | No
     return None
 
 
-def diagnose(m, d, channels: SEAChannels | None = None) -> tuple[str, str, str | None] | None:
+def diagnose(
+    m: mujoco.MjModel, d: mujoco.MjData, channels: SEAChannels | None = None
+) -> tuple[str, str, str | None] | None:
     """A diagnosis ``(message, quantity, sea)`` if the state is not finite or MuJoCo warned, else None.
 
     ``sea`` is the SEA the offending dof, joint or actuator belongs to (found through the name
@@ -79,7 +81,7 @@ def diagnose(m, d, channels: SEAChannels | None = None) -> tuple[str, str, str |
     return None
 
 
-def mechanical_energy(m, d) -> float:
+def mechanical_energy(m: mujoco.MjModel, d: mujoco.MjData) -> float:
     """Potential (gravity and joint springs) plus kinetic energy of ``d``, J.
 
     Computed with ``mj_energyPos`` and ``mj_energyVel`` on demand, so the model needs no

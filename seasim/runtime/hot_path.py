@@ -41,9 +41,9 @@ def build_callback(loop: Any) -> Callable[[mujoco.MjModel, mujoco.MjData], None]
     sat_scr = np.zeros((2, n))
     core, G, v, v_flat, update = loop.core, loop.G, loop.v, loop.v_flat, loop.ctrl.update
     fused = core is not None
-    M_f = loop.M_f if fused else None
+    M_f: np.ndarray = loop.M_f if fused else np.zeros((0, 0))
     core_limit = core.limit if fused else np.inf
-    on_sat = core.on_saturation if fused else None
+    on_sat = core.on_saturation if fused and core.on_saturation is not None else _no_correction
     uses_refs, ref_part, n_ref_rows = loop.uses_refs, loop.ref_part, len(loop.ref_part)
     has_w, w_table, n_w_rows = loop.has_disturbance, loop.w_table, len(loop.w_table)
     log_states, log_x, state_vector = loop.log_states and not fused, loop.log_x, loop.ctrl.state_vector
@@ -135,6 +135,10 @@ def build_callback(loop: Any) -> Callable[[mujoco.MjModel, mujoco.MjData], None]
         st[2] += 1
 
     return callback
+
+
+def _no_correction(x_next: np.ndarray, u: np.ndarray) -> None:
+    """A fused law without a saturation correction (never called: its limit is inf)."""
 
 
 def view_or_ids(arr: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray | None, np.ndarray | None]:

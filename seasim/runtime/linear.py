@@ -26,6 +26,7 @@ class LinearController(ControllerBase):
     """
 
     kind = "linear"
+    v: np.ndarray
 
     def __init__(self, ss: control.StateSpace, inputs: tuple[str, ...], n: int = 1) -> None:
         check(

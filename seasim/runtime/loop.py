@@ -28,10 +28,11 @@ callback) and :mod:`.loop_trace` (the record as a trace); :mod:`.controller_erro
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Any, Callable
 
 import mujoco
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import check
 from ..native.callback import NativeLoop, attach
@@ -98,13 +99,13 @@ class ControlLoop:
         controller: Controller,
         channels: SEAChannels,
         rate_hz: float,
-        references: dict,
-        disturbance=None,
+        references: dict[str, ArrayLike],
+        disturbance: ArrayLike | None = None,
         delay_samples: int = 1,
         n_log: int = 0,
         log_states: bool = False,
         native: str = "off",
-    ):
+    ) -> None:
         h = model.opt.timestep
         sps = round(1.0 / (rate_hz * h))
         check(
@@ -220,7 +221,8 @@ class ControlLoop:
             self.table[:, nxz + ns : nxz + ns + nr] = self.ref_part[k_rows]
         self.log_states = log_states and controller.n_states > 0
         self.log_x = np.zeros((self.n_log if self.log_states and core is None else 0, n, max(controller.n_states, 1)))
-        self._state = [0.0, 0, 0, False, 0.0, np.zeros(n)]  # see reset()
+        self._state: list[Any] = [0.0, 0, 0, False, 0.0, np.zeros(n)]  # see reset()
+        self._scratch = np.zeros((2, 0))  # the callback's two rows past the log (made with it)
         self._callback = self._build_callback()
         self._installed = False
         self.native: NativeLoop | None = None
@@ -271,7 +273,7 @@ class ControlLoop:
         self._installed = True
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self._installed = False
         if self.native is not None:
             self.native.uninstall()

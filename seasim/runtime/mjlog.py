@@ -13,6 +13,7 @@ from __future__ import annotations
 import os
 import sys
 import time
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -45,7 +46,7 @@ def _warning(message: str) -> None:
 
 
 @contextmanager
-def log_into(folder: os.PathLike | None):
+def log_into(folder: os.PathLike | None) -> Iterator[None]:
     """Send MuJoCo's warnings to ``folder/MUJOCO_LOG.TXT`` (None: standard error) inside the block."""
     previous = mujoco.get_mju_user_warning()
     _STACK.append(None if folder is None else Path(folder) / LOG_NAME)

@@ -21,6 +21,8 @@ nothing else acted on the model: the replay is then bit for bit the same motion)
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
+from typing import Any
 
 import control
 import mujoco
@@ -42,7 +44,7 @@ def replay_law(n: int, rate_hz: float) -> LinearController:
 
 
 def replay(
-    model,
+    model: mujoco.MjModel,
     state0: np.ndarray,
     trace: Trace,
     channels: SEAChannels,
@@ -51,7 +53,7 @@ def replay(
     max_power_W: float | None = None,
     energy_slack_J: float = 1.0,
     native: str | None = None,
-    observers=(),
+    observers: Sequence[Any] = (),
 ) -> dict:
     """Run :func:`simulate` from ``state0`` (``mjSTATE_FULLPHYSICS``) with ``trace``'s applied commands.
 

@@ -4,15 +4,19 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+from collections.abc import Iterator, Sequence
+from typing import Any
 
 import mujoco
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import SimulationDiverged, check
 from ..trace import Trace
 from .channels import SEAChannels, element_id
 from .divergence import diagnose, mechanical_energy
 from .loop import ControlLoop
+from .protocol import Controller
 
 __all__ = ["simulate", "native_default"]
 
@@ -20,7 +24,7 @@ _NATIVE = contextvars.ContextVar("seasim_native", default="auto")
 
 
 @contextlib.contextmanager
-def native_default(mode: str):
+def native_default(mode: str) -> Iterator[None]:
     """Within the block, :func:`simulate` calls that do not name ``native`` use ``mode``
     (how a scenario's ``--native auto|on|off`` reaches every run it makes)."""
     check(mode in ("auto", "on", "off"), "--native", mode, "one of auto, on, off")
@@ -32,20 +36,20 @@ def native_default(mode: str):
 
 
 def simulate(
-    model,
-    controller,
+    model: mujoco.MjModel,
+    controller: Controller,
     duration: float,
     rate_hz: float,
     references: dict,
-    disturbance=None,
+    disturbance: ArrayLike | None = None,
     channels: SEAChannels | None = None,
     delay_samples: int = 1,
-    data=None,
+    data: mujoco.MjData | None = None,
     keyframe: str | None = None,
     meta: dict | None = None,
     check_s: float = 0.05,
     log_states: bool = False,
-    observers=(),
+    observers: Sequence[Any] = (),
     max_power_W: float | None = None,
     energy_slack_J: float = 1.0,
     native: str | None = None,
@@ -170,7 +174,7 @@ def simulate(
                     while due[i] <= done:
                         due[i] += periods[i]
         except KeyboardInterrupt as exc:
-            exc.trace = loop.trace(
+            exc.trace = loop.trace(  # type: ignore[attr-defined]
                 {**meta, "complete": False, "stop_reason": "interrupted", "interrupted_at_s": float(data.time)}
             )
             raise
