@@ -10,6 +10,9 @@ import pytest
 import seasim  # noqa: F401  (first: sets MUJOCO_GL for headless rendering before mujoco is imported)
 
 ROOT = Path(__file__).resolve().parent.parent
+"""The repository."""
+DATA = ROOT / "tests" / "data"
+"""Test data shared by the layers' tests (public URDFs with their licences, model fingerprints)."""
 
 
 def run_cli(*args, cwd=None, env=None, timeout=300):

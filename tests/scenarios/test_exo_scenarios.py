@@ -15,7 +15,7 @@ def _run(name, tmp_path, *args):
 
 def test_exo_gait_one_cycle(tmp_path, monkeypatch):
     # the ideal actuator (no motor drive: no current limit), as the paper's model; with the drive the
-    # paper's SEA is current- and speed-limited far more (tests/test_drive.py, docs/drive.md)
+    # paper's SEA is current- and speed-limited far more (tests/drive/test_drive.py, docs/drive.md)
     import seasim.scenarios.exo_gait_figures as figures
 
     seen, save = [], figures.save_figure
@@ -58,7 +58,7 @@ def test_exo_gait_one_cycle(tmp_path, monkeypatch):
     assert m["energy_residual_pct"] < 2.0  # the balance closes
     assert m["real_time_factor_with_controllers"] > 0 and m["real_time_factor_without_controllers"] > 0
     # end stops: the knees reach their 0 deg extension stop in swing (measured here 20.6 / 19.3 N m, 2.8 / 4.9 %
-    # of the time; tests/test_exo_joint_limits.py checks the recorder on a known stop torque)
+    # of the time; tests/exo/test_exo_joint_limits.py checks the recorder on a known stop torque)
     for side in "lr":
         assert m["joint_limit_end"][f"knee_{side}"] == "lower"
         assert 5.0 < m["joint_limit_peak_torque_Nm"][f"knee_{side}"] < 80.0

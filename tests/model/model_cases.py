@@ -2,7 +2,7 @@
 
 Each case returns an ``MjModel``; :func:`fingerprint` hashes every numeric array of it (and the
 option struct) so that ``tests/data/model_fingerprints.json`` holds what today's builders compile.
-``python tests/model_cases.py`` rewrites that file (only when a change of the models is intended).
+``python tests/model/model_cases.py`` rewrites that file (only when a change of the models is intended).
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-REFERENCE = Path(__file__).parent / "data" / "model_fingerprints.json"
-DATA = Path(__file__).parent / "data" / "urdf"
+REFERENCE = Path(__file__).resolve().parents[1] / "data" / "model_fingerprints.json"
+DATA = Path(__file__).resolve().parents[1] / "data" / "urdf"
 ERD = DATA / "example-robot-data" / "robots"
 
 SKIP = {"paths"}

@@ -18,7 +18,7 @@ import pytest
 from seasim.cli import main as cli_main
 from seasim.exo.importer import ImportOptions, import_urdf
 
-DATA = Path(__file__).parent / "data" / "urdf"
+DATA = Path(__file__).resolve().parents[1] / "data" / "urdf"
 ERD = DATA / "example-robot-data" / "robots"
 PACKAGES = {"example-robot-data": DATA / "example-robot-data", "urdf_tutorial": DATA / "urdf_tutorial"}
 

@@ -103,7 +103,7 @@ SHORT_RIG = {
 
 @pytest.mark.parametrize("name", list(SHORT_RIG))
 def test_the_headline_a_rig_scenario_prints_is_in_its_metrics(name, tmp_path, capsys):
-    """The exo scenarios check theirs where they run (tests/test_exo_scenarios.py, tests/test_exo_walk_run.py)."""
+    """The exo scenarios check theirs where they run (tests/scenarios/test_exo_scenarios.py, tests/exo/walking/test_exo_walk_run.py)."""
     assert scenarios.run_cli(name, ["--out", str(tmp_path), *SHORT_RIG[name]]) == 0
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert scenarios.headline_misses(name, metrics) == []

@@ -1,6 +1,6 @@
 """Every compiled model equals, array by array, what the builders compiled before the model layer moved.
 
-The reference (``tests/data/model_fingerprints.json``) was written by ``tests/model_cases.py`` from the
+The reference (``tests/data/model_fingerprints.json``) was written by ``tests/model/model_cases.py`` from the
 f-string / ElementTree builders; the cases there build the same models with today's code.
 """
 
