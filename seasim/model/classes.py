@@ -16,6 +16,8 @@ builders set only what depends on the SEA (damping, ranges, stiffness, sizes):
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import mujoco
 
 __all__ = ["EXACT_SOLIMP", "exact_solref", "add_sea_classes"]
@@ -45,7 +47,7 @@ def exact_solref(timestep: float) -> list[float]:
     return [2 * float(timestep), 1.0]
 
 
-def _geom(d: mujoco.MjsDefault, kind, rgba) -> None:
+def _geom(d: mujoco.MjsDefault, kind: mujoco.mjtGeom, rgba: Sequence[float]) -> None:
     d.geom.type = kind
     d.geom.rgba = rgba
     d.geom.mass = 0.0

@@ -77,7 +77,7 @@ EXO_SCENE = SceneStyle(
 """The exo on the floor: the soles touch it."""
 
 
-def _floats(xs) -> list[float]:
+def _floats(xs: Sequence[float]) -> list[float]:
     return [float(x) for x in xs]
 
 

@@ -16,6 +16,7 @@ element is called ``<prefix><name>``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -122,13 +123,15 @@ class SEABodies(NamedTuple):
     rod_eye: mujoco.MjsBody | None
 
 
-def _sized(current, given) -> list[float]:
+def _sized(current: Sequence[float], given: Sequence[float]) -> list[float]:
     out = [float(x) for x in current]
     out[: len(given)] = [float(x) for x in given]
     return out
 
 
-def add_part(spec: mujoco.MjSpec, body: mujoco.MjsBody, part: Part, prefix: str = "", site: bool = False):
+def add_part(
+    spec: mujoco.MjSpec, body: mujoco.MjsBody, part: Part, prefix: str = "", site: bool = False
+) -> mujoco.MjsGeom | mujoco.MjsSite:
     """Add geom (or, with ``site``, site) ``part`` to ``body``; returns the element.
 
     Parameters
@@ -158,7 +161,7 @@ def add_part(spec: mujoco.MjSpec, body: mujoco.MjsBody, part: Part, prefix: str 
     return el
 
 
-def _parts(spec, body, parts, prefix, site=False) -> None:
+def _parts(spec: mujoco.MjSpec, body: mujoco.MjsBody, parts: Sequence[Part], prefix: str, site: bool = False) -> None:
     for part in parts:
         add_part(spec, body, part, prefix, site)
 

@@ -133,7 +133,14 @@ def add_ee_tendon(
     return t
 
 
-def _motor(spec, name: str, target: str, trn, gear: float, default=None) -> mujoco.MjsActuator:
+def _motor(
+    spec: mujoco.MjSpec,
+    name: str,
+    target: str,
+    trn: mujoco.mjtTrn,
+    gear: float,
+    default: mujoco.MjsDefault | None = None,
+) -> mujoco.MjsActuator:
     act = spec.add_actuator(default=default, name=name, target=target, trntype=trn)
     act.set_to_motor()
     act.gear = [float(gear), 0.0, 0.0, 0.0, 0.0, 0.0]

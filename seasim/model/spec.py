@@ -8,9 +8,11 @@ as the spec holds it, not as compiled, so that reading it back compiles the same
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import mujoco
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..errors import SeasimError
 
@@ -125,7 +127,7 @@ def set_inertial(body: mujoco.MjsBody, mass: float, diag: Sequence[float], pos: 
     body.inertia = [float(x) for x in diag]
 
 
-def set_zaxis(element, zaxis: Sequence[float]) -> None:
+def set_zaxis(element: Any, zaxis: Sequence[float]) -> None:
     """Orient ``element`` (geom, site, body) by its z axis, as MJCF's ``zaxis``.
 
     Parameters
@@ -137,7 +139,7 @@ def set_zaxis(element, zaxis: Sequence[float]) -> None:
     element.alt.zaxis = [float(x) for x in zaxis]
 
 
-def set_xyaxes(element, xyaxes: Sequence[float]) -> None:
+def set_xyaxes(element: Any, xyaxes: Sequence[float]) -> None:
     """Orient ``element`` (camera, ...) by its x and y axes, as MJCF's ``xyaxes``.
 
     Parameters
@@ -149,7 +151,7 @@ def set_xyaxes(element, xyaxes: Sequence[float]) -> None:
     element.alt.xyaxes = [float(x) for x in xyaxes]
 
 
-def mat2quat(R) -> tuple:
+def mat2quat(R: ArrayLike) -> tuple:
     """Rotation matrix -> quaternion (w, x, y, z).
 
     Parameters

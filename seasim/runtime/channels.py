@@ -7,6 +7,7 @@ computed from.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -48,7 +49,11 @@ class SEAChannels:
 
     @classmethod
     def from_model(
-        cls, model: mujoco.MjModel, names=("sea",), prefixes=("",), disturbance: str = N.DISTURBANCE
+        cls,
+        model: mujoco.MjModel,
+        names: Sequence[str] = ("sea",),
+        prefixes: Sequence[str] = ("",),
+        disturbance: str = N.DISTURBANCE,
     ) -> "SEAChannels":
         """Find the SEAs; ``disturbance`` names the actuator the disturbance w drives: ``"disturbance"``
         (a force at the plant input, on the nut) or, on the bench, ``"load_force"`` (on the load)."""
@@ -78,7 +83,10 @@ class SEAChannels:
 
 
 def element_id(
-    model, kind, name: str, allowed: str = "an element the SEA model defines (is this an SEA model?)"
+    model: mujoco.MjModel,
+    kind: mujoco.mjtObj | int,
+    name: str,
+    allowed: str = "an element the SEA model defines (is this an SEA model?)",
 ) -> int:
     """Id of the element ``name`` of type ``kind``; our error naming it when the model has none."""
     i = mujoco.mj_name2id(model, kind, name)
@@ -87,11 +95,13 @@ def element_id(
     return i
 
 
-def element_ids(model, kind, names, allowed: str) -> np.ndarray:
+def element_ids(model: mujoco.MjModel, kind: mujoco.mjtObj | int, names: Iterable[str], allowed: str) -> np.ndarray:
     """Ids of the elements ``names`` of type ``kind`` (see :func:`element_id`)."""
     return np.array([element_id(model, kind, name, allowed) for name in names], dtype=np.intp)
 
 
-def sensor_addresses(model, names, allowed: str = "a sensor the model defines") -> np.ndarray:
+def sensor_addresses(
+    model: mujoco.MjModel, names: Iterable[str], allowed: str = "a sensor the model defines"
+) -> np.ndarray:
     """``sensordata`` address of each (scalar) sensor in ``names`` (see :func:`element_id`)."""
     return model.sensor_adr[element_ids(model, mujoco.mjtObj.mjOBJ_SENSOR, names, allowed)].astype(np.intp)
