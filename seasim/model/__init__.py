@@ -2,7 +2,8 @@
 
 One concept per module: :mod:`.names` (element names and sensor suffixes), :mod:`.spec`
 (a new spec, compiling, text), :mod:`.classes` (the ``sea`` default classes), :mod:`.sea` (the
-chain's bodies), :mod:`.sea_elements` (equalities, tendon, actuators, sensors), :mod:`.scene`
+chain's bodies), :mod:`.sea_elements` (equalities, tendon, disturbance inputs, sensors), :mod:`.actuators`
+(the registry of actuator kinds: what drives the nut), :mod:`.scene`
 (floor, light, cameras, keyframe) and :mod:`.files` (the text of a model folder). The bench
 (:mod:`seasim.rig.model`) and the exoskeleton (:mod:`seasim.exo.builder`) build on it.
 """
@@ -10,6 +11,7 @@ chain's bodies), :mod:`.sea_elements` (equalities, tendon, actuators, sensors), 
 from __future__ import annotations
 
 from . import names
+from .actuators import ACTUATOR_KINDS, DEFAULT_ACTUATOR, ActuatorKind, actuator_kind, add_motor, register_actuator
 from .classes import EXACT_SOLIMP, add_sea_classes, exact_solref
 from .files import scene_text
 from .scene import BENCH_SCENE, EXO_SCENE, SceneStyle, add_home_key, add_scene, scene_spec
@@ -19,7 +21,6 @@ from .sea_elements import (
     add_ee_tendon,
     add_fixture,
     add_load_force,
-    add_motor,
     add_rod_pin,
     add_screw,
     add_sea_sensors,
@@ -29,6 +30,11 @@ from .spec import compile_spec, mat2quat, new_spec, set_inertial, set_xyaxes, se
 
 __all__ = [
     "names",
+    "ActuatorKind",
+    "ACTUATOR_KINDS",
+    "DEFAULT_ACTUATOR",
+    "actuator_kind",
+    "register_actuator",
     "EXACT_SOLIMP",
     "exact_solref",
     "add_sea_classes",

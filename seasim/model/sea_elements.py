@@ -39,7 +39,6 @@ __all__ = [
     "add_rod_pin",
     "add_fixture",
     "add_ee_tendon",
-    "add_motor",
     "add_disturbance",
     "add_load_force",
     "add_sea_sensors",
@@ -144,27 +143,6 @@ def _motor(
     act = spec.add_actuator(default=default, name=name, target=target, trntype=trn)
     act.set_to_motor()
     act.gear = [float(gear), 0.0, 0.0, 0.0, 0.0, 0.0]
-    return act
-
-
-def add_motor(spec: mujoco.MjSpec, p: SEAParams, prefix: str = "") -> mujoco.MjsActuator:
-    """Motor force F_m at the nut, N: a motor on the rotor hinge with gear c, saturated at +-F_max.
-
-    Parameters
-    ----------
-    spec : mujoco.MjSpec
-    p : SEAParams
-    prefix : str
-    """
-    act = _motor(
-        spec,
-        prefix + MOTOR,
-        prefix + MOTOR_JOINT,
-        mujoco.mjtTrn.mjTRN_JOINT,
-        p.screw_ratio,
-        spec.find_default("motor"),
-    )
-    act.ctrlrange = [-float(p.f_max), float(p.f_max)]
     return act
 
 

@@ -30,14 +30,15 @@ from ..atomic import write_text
 from ..errors import check
 from ..model import (
     BENCH_SCENE,
+    DEFAULT_ACTUATOR,
     Part,
     SEAGeometry,
+    actuator_kind,
     add_disturbance,
     add_ee_tendon,
     add_fixture,
     add_home_key,
     add_load_force,
-    add_motor,
     add_part,
     add_scene,
     add_screw,
@@ -87,7 +88,11 @@ class RigOptions:
     integrator: str = "implicitfast"
     """MuJoCo integrator, one of :data:`INTEGRATORS`."""
 
+    actuator: str = DEFAULT_ACTUATOR
+    """What drives the nut: a kind of :data:`seasim.model.ACTUATOR_KINDS` (default: the paper's ideal motor force)."""
+
     def validate(self) -> "RigOptions":
+        actuator_kind(self.actuator, "actuator")
         check(self.load in LOADS, "load", self.load, "one of " + ", ".join(LOADS))
         check(self.integrator in INTEGRATORS, "integrator", self.integrator, "one of " + ", ".join(INTEGRATORS))
         check(
@@ -168,7 +173,7 @@ def rig_spec(p: SEAParams = PAPER_SEA, opts: RigOptions = RigOptions()) -> mujoc
         t = spec.add_tendon(default=spring, name=f"spring_{side}")
         t.wrap_site(f"nut_spring_{side}")
         t.wrap_site(f"ee_spring_{side}")
-    add_motor(spec, p)
+    actuator_kind(opts.actuator).add(spec, p, "")
     add_disturbance(spec)
     add_load_force(spec)
     add_sea_sensors(spec)
