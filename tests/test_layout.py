@@ -22,7 +22,7 @@ LAYERS = {
     2: ("runtime", "native"),  # the control loop (native: its compiled callback)
     3: ("controllers",),
     4: ("design",),
-    5: ("rig", "exo"),  # the twins: the paper's test rig and the exoskeleton
+    5: ("rig", "urdf", "exo"),  # the twins: the paper's test rig and the exoskeleton; any URDF with SEAs
     6: ("sweep", "sizing"),  # sizing: the SEA against a gait, by inverse dynamics of the exo
     7: ("scenarios",),
     8: ("reproduce",),

@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 from ..errors import SeasimError
+from ..model.names import GAIT_ROLES
 
 __all__ = ["register", "parse_range", "parse_mount", "parse_role"]
 
@@ -77,7 +78,7 @@ def register(sub) -> None:
         action="append",
         default=[],
         metavar="ROLE=JOINT",
-        help="gait role (hip_l, knee_l, ankle_l, hip_r, knee_r, ankle_r) of an SEA joint, for "
+        help=f"gait role ({', '.join(GAIT_ROLES)}) of an SEA joint, for "
         "exo_gait --model; default: SEA joints named by role",
     )
     p.set_defaults(func=_run)
@@ -121,7 +122,7 @@ def parse_role(text: str) -> tuple:
 
 
 def _run(args) -> int:
-    from ..exo.importer import ImportOptions, import_urdf
+    from ..urdf.importer import ImportOptions, import_urdf
 
     joints = tuple(j.strip() for j in args.sea.split(",") if j.strip())
     opts = ImportOptions(

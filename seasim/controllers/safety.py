@@ -119,7 +119,7 @@ class SafetyLimits:
 
 
 class Monitor(Protocol):
-    """Extra checks a :class:`SafeController` runs every sample (:class:`seasim.exo.monitor.ExoMonitor`)."""
+    """Extra checks a :class:`SafeController` runs every sample (:class:`seasim.exo.control.monitor.ExoMonitor`)."""
 
     def check(self) -> tuple[str, str, dict] | None:
         """``(reason, who, values)`` of a violation, or None."""
@@ -252,7 +252,7 @@ class SafeController(ControllerWrapper):
         self.k += 1
 
     def columns(self, k: int) -> dict[str, np.ndarray]:
-        """The inner controller's own trace columns (e.g. :meth:`seasim.exo.control.ExoController.columns`),
+        """The inner controller's own trace columns (e.g. :meth:`seasim.exo.control.cascade.ExoController.columns`),
         ``k`` rows: the samples after a trip, which the inner controller never ran, are NaN."""
         cols = self.inner.columns(k)
         for name, col in cols.items():

@@ -23,7 +23,7 @@ The laws are the wrapped controller's :meth:`~seasim.runtime.Controller.conditio
 such as the safety layer or the exo cascade forwards to ``inner``, a grouped controller maps its
 parts' rows to the SEAs): a :class:`~seasim.controllers.pid.PIDController`, or a Hanus-conditioned
 error law with its states ``x`` (n, nx), the gains ``b`` (nx,) and ``d`` (the error feedthrough) and its
-limit ``f_max`` (n,) (:class:`seasim.exo.loops.ConditionedForceLoop`). Laws without anti-windup (a plain linear
+limit ``f_max`` (n,) (:class:`seasim.exo.control.loops.ConditionedForceLoop`). Laws without anti-windup (a plain linear
 law, an impedance law) are left alone. It assumes the command reaching the drive is the law's
 output (the exo cascade and the untripped safety layer pass it unchanged).
 """

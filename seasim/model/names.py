@@ -3,7 +3,7 @@
 Every element of an SEA is called ``<prefix><name>``: ``prefix`` is ``""`` on the bench and
 ``"<sea name>_"`` on the exoskeleton. The writers (:mod:`seasim.model.sea`,
 :mod:`seasim.model.sea_elements`) and the readers (:mod:`seasim.runtime.channels`, the scenarios)
-take the names from here.
+take the names from here. So do the six SEAs of a walking exoskeleton (:data:`GAIT_ROLES`).
 """
 
 from __future__ import annotations
@@ -45,7 +45,13 @@ __all__ = [
     "JOINT_SENSORS",
     "SENSOR_SUFFIXES",
     "sea_prefix",
+    "GAIT_ROLES",
 ]
+
+GAIT_ROLES = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
+"""The six SEAs of a walking exoskeleton by gait role, in model order (left leg, then right): the shipped
+exo's SEA names, the joints the gait reference drives, and the roles ``import-urdf --role`` maps to a URDF's
+joints. Everything that lists them takes them from here."""
 
 # bodies
 HOUSING = "housing"

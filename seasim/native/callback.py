@@ -6,7 +6,7 @@ typing: this package sits below the runtime) and the mode ``"auto" | "on" | "off
 Covered: every fused linear controller (:class:`~seasim.runtime.LinearController`, and the PID
 whose :class:`~seasim.runtime.LinearCore` describes its back-calculation as ``native_anti_windup``),
 and any controller whose ``native_update()`` returns a :class:`NativeUpdate` (the exo cascade,
-:mod:`seasim.exo.native`; deterministic sensor faults, :mod:`seasim.controllers.native`). Not covered
+:mod:`seasim.exo.control.native`; deterministic sensor faults, :mod:`seasim.controllers.native`). Not covered
 (Python path, with the note): wrappers without a native law (the safety layer, sensor noise), and
 state logging of a non-fused controller whose :class:`NativeUpdate` cannot record states.
 

@@ -10,7 +10,7 @@ limit, its anti-windup and where it came from) into three files, ``NAME.h``, ``N
   clipped to +-F_max, and ``x+ = A x + B v`` (``anti_windup="none"``, what
   :class:`seasim.runtime.LinearController` under :class:`seasim.runtime.ControlLoop` does) or the
   Hanus self-conditioned update ``x+ = A x + b (u_s - c x) / d`` (``"hanus"``, what the exo's
-  :class:`seasim.exo.loops.ConditionedForceLoop` does);
+  :class:`seasim.exo.control.loops.ConditionedForceLoop` does);
 - ``NAME_test.c``: reads an input trace (one sample per line, the inputs comma separated, ``#``
   comments) and prints ``u_saturated,u_unsaturated`` per line with 17 significant digits.
 

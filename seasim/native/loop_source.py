@@ -8,7 +8,7 @@ the fused linear step ``[u_k; x_k+1] = M_f [x_k; window_k; r_k]`` written into t
 table, the anti-windup correction, the clip to +-F_max, the one-sample delay and the zero-order
 hold (``d->ctrl`` is written only at sample instants), and the disturbance. A non-fused
 controller is an ``update`` function supplied by a higher layer (e.g. the exo cascade,
-:mod:`seasim.exo.native`), which may use ``sl_group_update``: a block of SEAs running one
+:mod:`seasim.exo.control.native`), which may use ``sl_group_update``: a block of SEAs running one
 linear law (with the PID's back-calculation) or a Hanus-conditioned law.
 """
 

@@ -104,7 +104,7 @@ def _bench_setup():
 
 def _exo_setup():
     """(model, channels, exo) of the shipped exo with its default person."""
-    from ..exo import load_exo
+    from ..exo.model.shipped import load_exo
     from ..runtime import SEAChannels
 
     m, exo = load_exo()
@@ -113,7 +113,7 @@ def _exo_setup():
 
 def _exo_controller(m, d, exo, channels, rate_hz, notes):
     """The exo's controller: joint impedance around the current pose with the force loop inside."""
-    from ..exo.control import ExoController
+    from ..exo.control.cascade import ExoController
 
     inner, label = _force_controller(channels.n, channels.f_max, rate_hz, notes)
     mujoco.mj_forward(m, d)

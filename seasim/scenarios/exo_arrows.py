@@ -7,7 +7,7 @@ cuff, ``-(k q + b qdot)`` along each strap slide's world axis (N). :meth:`CuffRe
 them to :func:`seasim.viz.force_arrows.log_force_arrows` (entity ``/world/cuff_force/<cuff>``).
 :class:`GroundArrowRecorder` does the same for the ground reaction force on each foot (entity
 ``/world/grf/<foot>``): the sum of MuJoCo's floor contact forces on the geoms under that foot body
-(:func:`seasim.exo.floor.floor_contacts`: the force on the foot, world frame), at their force-weighted
+(:func:`seasim.exo.checks.floor.floor_contacts`: the force on the foot, world frame), at their force-weighted
 mean contact point (no contact: a zero arrow at the foot body). It runs between steps, never inside
 the control callback (where ``efc_force`` is one step behind the contacts).
 """
@@ -17,7 +17,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from ..exo.floor import floor_contacts
+from ..exo.checks.floor import floor_contacts
 
 __all__ = ["CuffRecorder", "GroundArrowRecorder", "ARROW_SCALE_M_PER_N", "GRF_SCALE_M_PER_N"]
 

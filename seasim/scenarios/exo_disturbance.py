@@ -33,12 +33,16 @@ import numpy as np
 from scipy import signal
 
 from ..errors import check
-from ..exo.builder import pose_qpos
-from ..exo.control import HumanDriver, JointDisturbance
-from ..exo.joint_limits import LimitRecorder
-from ..exo.loops import INNER_KINDS
-from ..exo.model_dir import load_model_dir
-from ..exo.setup import build_exo, drive_of, drive_summary, make_controller, mujoco_warnings, per_joint, safety_annotate
+from ..exo.checks.joint_limits import LimitRecorder
+from ..exo.checks.warnings import mujoco_warnings
+from ..exo.control.cascade import HumanDriver, JointDisturbance
+from ..exo.control.drives import drive_of, drive_summary
+from ..exo.control.limits import safety_annotate
+from ..exo.control.loops import INNER_KINDS
+from ..exo.control.stack import make_controller, per_joint
+from ..exo.model.model_dir import load_model_dir
+from ..exo.model.poses import pose_qpos
+from ..exo.model.shipped import build_exo
 from ..metrics import peak, rms
 from ..runtime import SEAChannels, simulate
 from ..signals import GaussianSine

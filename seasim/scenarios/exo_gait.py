@@ -6,14 +6,14 @@ the legs step in the air above the floor, as in a gait trainer's air-stepping; t
 ground reaction. The person is relaxed (the human joint servos are off): the exo carries and
 moves the legs through the cuffs.
 
-Control per joint (:class:`seasim.exo.control.ExoController`): joint impedance (``--stiffness``,
-``--damping``) about the CPG reference (:mod:`seasim.exo.gait`, synthetic, not data), plus an
+Control per joint (:class:`seasim.exo.control.cascade.ExoController`): joint impedance (``--stiffness``,
+``--damping``) about the CPG reference (:mod:`seasim.exo.control.gait`, synthetic, not data), plus an
 optional model-based gravity feed-forward (``--gravity-ff``), mapped to a force reference by
 r(q); each SEA runs the inner force loop ``--inner`` (the paper's PID or the H-infinity design).
 
 Metrics: joint-angle RMS error per joint (after the first gait cycle), peak SEA and motor
 forces, spring deflection against its travel, time in motor saturation, peak cuff interaction
-forces, the SEAs' energy balance (:mod:`seasim.exo.energy`), MuJoCo warnings, and the real-time
+forces, the SEAs' energy balance (:mod:`seasim.exo.checks.energy`), MuJoCo warnings, and the real-time
 factor (simulated s per wall s) with the controllers and without them on the same trajectory: the
 applied commands of the first ``--rtf-s`` s (default: the whole run) replayed through the same
 :func:`~seasim.runtime.simulate` (:func:`seasim.runtime.replay.replay`: the same divergence checks,
@@ -35,14 +35,18 @@ import numpy as np
 
 from ..controllers.drive import drive_metrics
 from ..errors import check
-from ..exo.builder import pose_qpos
-from ..exo.control import HumanDriver, gravity_torque
-from ..exo.energy import energy_balance
-from ..exo.gait import CPG, gait_reference
-from ..exo.joint_limits import LimitRecorder
-from ..exo.model_dir import load_model_dir
-from ..exo.mount import EXO_SEA_NAMES
-from ..exo.setup import build_exo, cuff_forces, drive_of, make_controller, mujoco_warnings, safety_annotate
+from ..exo.checks.energy import energy_balance
+from ..exo.checks.joint_limits import LimitRecorder
+from ..exo.checks.warnings import mujoco_warnings
+from ..exo.control.cascade import HumanDriver, gravity_torque
+from ..exo.control.cuffs import cuff_forces
+from ..exo.control.drives import drive_of
+from ..exo.control.gait import CPG, gait_reference
+from ..exo.control.limits import safety_annotate
+from ..exo.control.stack import make_controller
+from ..exo.model.model_dir import load_model_dir
+from ..exo.model.poses import pose_qpos
+from ..exo.model.shipped import EXO_SEA_NAMES, build_exo
 from ..metrics import peak, rms
 from ..runtime import SEAChannels, simulate
 from ..runtime.replay import replay
@@ -135,7 +139,7 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
             "period_s": options.period,
             "cycles": options.cycles,
             "inner": law.label,
-            "reference": "CPG (synthetic, seasim.exo.gait)",
+            "reference": "CPG (synthetic, seasim.exo.control.gait)",
         },
         log_states=options.log_states,
         observers=observers,

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..exo.setup import cuff_forces
+from ..exo.control.cuffs import cuff_forces
 from ..viz.plotting import plt, save_figure
 
 __all__ = ["by_cycle", "gait_figures", "FIGURE_NAMES"]

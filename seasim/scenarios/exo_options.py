@@ -6,8 +6,8 @@ from dataclasses import replace
 
 from ..drive.presets import resolve_sea
 from ..errors import check
-from ..exo.loops import INNER_KINDS, WEIGHTS
-from ..exo.setup import DEFAULT_DAMPING, DEFAULT_STIFFNESS, EXO_RATE_HZ, OUTER_KINDS, ExoControl, per_joint
+from ..exo.control.loops import INNER_KINDS, WEIGHTS
+from ..exo.control.stack import DEFAULT_DAMPING, DEFAULT_STIFFNESS, EXO_RATE_HZ, OUTER_KINDS, ExoControl, per_joint
 from .base import ScenarioOptions, check_rate
 from .cli_options import opt, options_class
 from .force_options import SAFETY_HELP
@@ -77,11 +77,11 @@ class ExoOptions(ScenarioOptions):
         return resolve_sea(self.sea, self.sea_params)
 
     def sea_text(self) -> str:
-        """The SEA as :class:`~seasim.exo.setup.ExoControl` takes it: the preset name or the file path."""
+        """The SEA as :class:`~seasim.exo.control.stack.ExoControl` takes it: the preset name or the file path."""
         return str(self.sea_params) if self.sea_params is not None else self.sea
 
     def control(self) -> ExoControl:
-        """The :class:`~seasim.exo.setup.ExoControl` these options ask for (no joint impedance)."""
+        """The :class:`~seasim.exo.control.stack.ExoControl` these options ask for (no joint impedance)."""
         return ExoControl(
             rate_hz=self.rate,
             inner=self.inner,
@@ -116,7 +116,7 @@ class ExoImpedanceOptions(ExoOptions):
         return self
 
     def control(self) -> ExoControl:
-        """The :class:`~seasim.exo.setup.ExoControl` these options ask for, with the joint impedance."""
+        """The :class:`~seasim.exo.control.stack.ExoControl` these options ask for, with the joint impedance."""
         return replace(
             super().control(), outer=self.outer, stiffness=tuple(self.stiffness), damping=tuple(self.damping)
         ).validate()

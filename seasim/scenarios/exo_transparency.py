@@ -1,8 +1,8 @@
 """``exo_transparency``: the person walks the legs; the exo follows in zero-force mode or unpowered.
 
 The pelvis is held as in ``exo_gait`` (legs stepping above the floor). The person's joint
-servos (:class:`seasim.exo.control.HumanDriver`: human joint torques kp (q_ref - q) - kv qd)
-drive the CPG gait of :mod:`seasim.exo.gait`. Two runs with the same person and reference:
+servos (:class:`seasim.exo.control.cascade.HumanDriver`: human joint torques kp (q_ref - q) - kv qd)
+drive the CPG gait of :mod:`seasim.exo.control.gait`. Two runs with the same person and reference:
 
 - ``zero_force``: every SEA's force loop tracks F_ref = 0 (the exo tries not to be felt);
 - ``unpowered``: the drive does not power the motors; the person back-drives the ball screws (the
@@ -17,15 +17,15 @@ over all six), the person's joint-angle RMS error against the reference; and the
 zero-force ratio of the all-cuff RMS force, which shows the benefit of force control for that
 terminal condition (printed as ``terminal``). Beside each cuff's force, its interaction torque on the
 person about the segment's proximal joint (``cuff_torque_rms_Nm``, ``cuff_torque_peak_Nm``;
-:func:`seasim.exo.setup.cuff_torques`).
+:func:`seasim.exo.control.cuffs.cuff_torques`).
 
 ``--cuff-rot-stiffness`` (and ``--cuff-rot-damping``) weld each cuff to its segment through hinge
 springs instead of pinning it; ``--knee-misalignment-mm`` moves the person's knee axis off the exo's
-(:class:`seasim.exo.builder.ExoOptions`).
+(:class:`seasim.exo.model.options.ExoOptions`).
 
 ``--weight-comp``: in zero-force mode the exo compensates its own weight: F_ref = tau_w(q_ref) / r(q),
 tau_w the torque of the exo's weight distal of each joint (not the person's;
-:func:`seasim.exo.control.gravity_torque` with ``person=False``), evaluated offline along the
+:func:`seasim.exo.control.cascade.gravity_torque` with ``person=False``), evaluated offline along the
 reference (the motion the person's servos walk).
 """
 
@@ -39,21 +39,17 @@ import numpy as np
 
 from ..drive import TERMINALS
 from ..errors import check
-from ..exo.builder import CuffParams, pose_qpos
-from ..exo.control import HumanDriver, gravity_torque
-from ..exo.gait import CPG, gait_reference
-from ..exo.joint_limits import LimitRecorder
-from ..exo.mount import EXO_SEA_NAMES
-from ..exo.setup import (
-    build_exo,
-    cuff_forces,
-    cuff_torques,
-    drive_of,
-    drive_summary,
-    make_controller,
-    mujoco_warnings,
-    safety_annotate,
-)
+from ..exo.checks.joint_limits import LimitRecorder
+from ..exo.checks.warnings import mujoco_warnings
+from ..exo.control.cascade import HumanDriver, gravity_torque
+from ..exo.control.cuffs import cuff_forces, cuff_torques
+from ..exo.control.drives import drive_of, drive_summary
+from ..exo.control.gait import CPG, gait_reference
+from ..exo.control.limits import safety_annotate
+from ..exo.control.stack import make_controller
+from ..exo.model.options import CuffParams
+from ..exo.model.poses import pose_qpos
+from ..exo.model.shipped import EXO_SEA_NAMES, build_exo
 from ..metrics import peak, rms
 from ..runtime import SEAChannels, simulate
 from ..viz.plotting import plt, save_figure

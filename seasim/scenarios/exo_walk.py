@@ -23,8 +23,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import check
-from ..exo.joint_limits import LimitRecorder
-from ..exo.loops import INNER_KINDS
+from ..exo.checks.joint_limits import LimitRecorder
+from ..exo.control.loops import INNER_KINDS
 from ..exo.walking import BWSParams, ContactParams, GaitParams, WalkGains, WalkSetup, step_schedule, walk
 from ..exo.walking.figures import walk_figures
 from ..trace import Trace

@@ -1,6 +1,6 @@
 """What a gait asks of each SEA: inverse dynamics of the exo with the person, through r(q).
 
-For one gait cycle of the exo_gait reference (:func:`seasim.exo.gait.gait_reference`, after its
+For one gait cycle of the exo_gait reference (:func:`seasim.exo.control.gait.gait_reference`, after its
 start-up ramp) at the sample rate ``rate_hz``:
 
 1. joint angles, rates and accelerations (the rate analytic, the acceleration by central
@@ -38,10 +38,11 @@ import mujoco
 import numpy as np
 
 from ..errors import check
-from ..exo import load_exo
-from ..exo.anthropometry import Anthropometry
-from ..exo.builder import pose_qpos
-from ..exo.gait import CPG, gait_reference
+from ..exo.control.gait import CPG, gait_reference
+from ..exo.model.anthropometry import Anthropometry
+from ..exo.model.poses import pose_qpos
+from ..exo.model.shipped import load_exo
+from ..model.names import GAIT_ROLES
 
 __all__ = ["GaitCase", "JointDemand", "joint_demand", "sea_requirement", "stance_share", "STANCE_FRACTION"]
 
@@ -117,7 +118,7 @@ def joint_demand(case: GaitCase = GaitCase()) -> JointDemand:
     """Steps 1-3 of the module docstring: joint torques over one gait cycle of ``case``."""
     case.validate()
     person = Anthropometry(case.person_mass_kg, case.person_height_m)
-    names = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
+    names = GAIT_ROLES
     ramp = 0.5
     n_cyc = int(round(case.period_s * case.rate_hz))
     n0 = int(round((ramp + case.period_s) * case.rate_hz))  # skip the ramp and one cycle

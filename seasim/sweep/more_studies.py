@@ -8,7 +8,7 @@ Metrics: :func:`seasim.rig.impedance_run.impedance_metrics` (x_l against the des
 against LTI, %).
 
 ``exo_torque``: one SEA of the exo (no person, gravity off) with its joint locked at ``q_deg``
-pushes with a constant ``F_m``; the lock torque against r(q) F_l (:func:`seasim.exo.checks.static_torque`).
+pushes with a constant ``F_m``; the lock torque against r(q) F_l (:func:`seasim.exo.checks.locked.static_torque`).
 Outside the joint's range the range limit takes part of the torque, and ``rel_err`` shows it.
 """
 
@@ -20,7 +20,9 @@ from functools import lru_cache
 import numpy as np
 
 from ..controllers.laws import SCENARIO_RATE_HZ
+from ..controllers.registry import KINDS
 from ..design.laws import impedance_law
+from ..model.names import GAIT_ROLES
 from ..params import PAPER_SEA
 from ..rig.impedance_run import impedance_metrics, run_impedance
 from ..signals import GaussianSine
@@ -35,7 +37,6 @@ IMPEDANCE_METRICS = (
     "peak_motor_force_N",
     "agreement_pct",
 )
-EXO_SEAS = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
 
 
 def _impedance_law(options: dict):
@@ -55,13 +56,13 @@ def _run_impedance(params: dict, options: dict) -> dict:
 
 @lru_cache(maxsize=1)
 def _exo():
-    from ..exo import load_exo
+    from ..exo.model.shipped import load_exo
 
     return load_exo(person=False)
 
 
 def _run_exo_torque(params: dict, options: dict) -> dict:
-    from ..exo.checks import static_torque
+    from ..exo.checks.locked import static_torque
 
     model, exo = _exo()
     c = static_torque(
@@ -82,7 +83,7 @@ def make_studies(Study, Option):
             "k": (1.0, "scale of the spring stiffness K_s (1 = paper)"),
         },
         options={
-            "controller": Option("hinf", "impedance controller, designed for the nominal SEA", ("hinf", "pid")),
+            "controller": Option("hinf", "impedance controller, designed for the nominal SEA", tuple(KINDS)),
             "weights": Option("paper", "impedance spec / weight set", ("paper", "tuned")),
             "amplitude_N": Option(50.0, "Gaussian-sine disturbance amplitude, N", low=-1000.0, high=1000.0),
             "duration_s": Option(12.0, "simulated time, s", low=0.01, high=60.0),
@@ -101,7 +102,7 @@ def make_studies(Study, Option):
             "F_m": (500.0, "constant motor force, N"),
         },
         options={
-            "sea": Option("knee_l", "the SEA", EXO_SEAS),
+            "sea": Option("knee_l", "the SEA", GAIT_ROLES),
             "settle_s": Option(1.0, "settling time before the torque is read, s", low=0.1, high=10.0),
         },
         metrics=("r_m", "F_l_N", "tau_lock_Nm", "rel_err"),

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from ..controllers.laws import SCENARIO_RATE_HZ
+from ..controllers.registry import KINDS
 from ..design.laws import force_law
 from ..errors import SeasimError, SimulationDiverged, check
 from ..params import PAPER_SEA
@@ -162,7 +163,7 @@ STEP = Study(
         "k": (1.0, "scale of the spring stiffness K_s (1 = paper)"),
     },
     options={
-        "controller": Option("pid", "force controller, designed for the nominal SEA", ("pid", "hinf")),
+        "controller": Option("pid", "force controller, designed for the nominal SEA", tuple(KINDS)),
         "weights": Option("paper", "H-infinity weight set (controller = hinf)", ("paper", "tuned")),
         "step_N": Option(10.0, "force step F_ref, N", low=-1000.0, high=1000.0),
         "duration_s": Option(0.4, "simulated time, s", low=0.01, high=60.0),

@@ -14,7 +14,7 @@ import dataclasses
 import mujoco
 import numpy as np
 
-from .mjcf import mat2quat
+from ..model import mat2quat
 
 __all__ = ["merge_frame_links", "is_frame_link", "FRAME_INERTIA"]
 

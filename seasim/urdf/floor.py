@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import check
 
-__all__ = ["lowest_point", "check_above_floor", "floor_contacts", "FLOOR_TOLERANCE"]
+__all__ = ["lowest_point", "check_above_floor", "FLOOR_TOLERANCE"]
 
 FLOOR_TOLERANCE = 1e-4
 """How far a geom may start below z = 0 before the check fails, m."""
@@ -45,24 +45,3 @@ def check_above_floor(model: mujoco.MjModel, data: mujoco.MjData, field: str = "
         "give a larger --base-height, or leave it out to have it computed",
     )
     return low
-
-
-def floor_contacts(model: mujoco.MjModel, data: mujoco.MjData, floor: int, buf: np.ndarray | None = None):
-    """Yield ``(geom, force, contact)`` for each active contact of geom ``floor`` with another geom.
-
-    ``force`` is the contact force on ``geom`` (the one that is not the floor) in the world frame, N,
-    from :func:`mujoco.mj_contactForce` (contact frame) turned by the contact frame's rows; ``contact``
-    is MuJoCo's contact struct (``pos`` the contact point, m). Read it between ``mj_step`` calls, not
-    in the control callback (there ``efc_force`` is the previous step's). ``buf``: a 6-vector to reuse.
-    """
-    f6 = np.zeros(6) if buf is None else buf
-    for c in range(data.ncon):
-        con = data.contact[c]
-        if floor not in (con.geom1, con.geom2):
-            continue
-        mujoco.mj_contactForce(model, data, c, f6)
-        f = con.frame.reshape(3, 3).T @ f6[:3]  # the force on geom2, world frame
-        if con.geom1 == floor:
-            yield con.geom2, f, con
-        else:
-            yield con.geom1, -f, con

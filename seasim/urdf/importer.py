@@ -2,10 +2,10 @@
 
 The steps, each with a one-line error naming the field at fault:
 
-1. load the URDF (:mod:`.urdf`: xacro, names, numbers, ``world`` root, frame links, mimic,
+1. load the URDF (:mod:`.reader`: xacro, names, numbers, ``world`` root, frame links, mimic,
    ``<mujoco>`` block);
 2. joint ranges: the URDF's (a continuous joint's own limit when present), or ``--range``;
-3. mounts scaled to the robot (:func:`~seasim.exo.mount.auto_mounts`), or ``--mount``, the SEA
+3. mounts scaled to the robot (:func:`~seasim.urdf.mount.auto_mounts`), or ``--mount``, the SEA
    from ``--sea-params``; both pins checked to lie on their links;
 4. meshes resolved inside the robot's package and converted (:mod:`.meshes`), stand-in boxes for
    the missing ones (one summary warning);
@@ -14,7 +14,7 @@ The steps, each with a one-line error naming the field at fault:
 6. compiled and stepped 0.1 s unpowered in memory: no MuJoCo warning, no energy gain.
 
 Only then are ``robot.xml``, ``scene.xml``, ``meshes/*.stl``, ``source.urdf`` and ``seasim.json``
-(what the exo scenarios' ``--model DIR`` reads, :mod:`.model_dir`) written, atomically.
+(what the exo scenarios' ``--model DIR`` reads, :mod:`seasim.exo.model.model_dir`) written, atomically.
 """
 
 from __future__ import annotations
@@ -32,14 +32,15 @@ from ..atomic import write_bytes, write_json, write_text
 from ..drive.params_file import load_sea_joints
 from ..errors import SeasimError, check
 from ..model import add_home_key, spec_text
-from .builder import ExoOptions, build, pose_qpos, scene_xml
+from ..model.names import GAIT_ROLES
 from .floor import check_above_floor, lowest_point
 from .meshes import MeshOptions, mesh_geom_count, plan_meshes
 from .mount import auto_mounts, check_on_links
-from .scene import scene_spec
+from .raw import expand_xacro, xacro_marker
+from .reader import load_urdf
+from .robot import RobotModel, RobotOptions, build_robot
+from .scene import pose_qpos, scene_spec, scene_xml
 from .tree import BASES
-from .urdf import load_urdf
-from .urdf_raw import expand_xacro, xacro_marker
 
 __all__ = [
     "import_urdf",
@@ -49,12 +50,9 @@ __all__ = [
     "base_of",
     "home_qpos",
     "with_ranges",
-    "GAIT_ROLES",
     "FORMAT",
 ]
 
-GAIT_ROLES = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
-"""The joints exo_gait drives, by role (``--role`` maps them to URDF joints)."""
 FORMAT = "seasim-import/1"
 """``seasim.json`` format tag."""
 _CHECK_S = 0.1
@@ -87,7 +85,7 @@ class ImportOptions:
     xacro: bool = False
     """Expand an unexpanded xacro file (needs the ``xacro`` package)."""
     roles: dict = field(default_factory=dict)
-    """Gait role (:data:`GAIT_ROLES`) -> SEA joint, for exo_gait ``--model``; default: SEAs named by role."""
+    """Gait role (:data:`seasim.model.names.GAIT_ROLES`) -> SEA joint, for exo_gait ``--model``; default: SEAs named by role."""
 
     def validate(self) -> "ImportOptions":
         check(len(self.sea) >= 1, "--sea", list(self.sea), "at least one joint name")
@@ -187,21 +185,21 @@ def _roles(opts: ImportOptions) -> dict:
     return {r: r for r in GAIT_ROLES if r in opts.sea}
 
 
-def _compile(exo, files: dict, label: str, home=None) -> mujoco.MjModel:
+def _compile(exo: RobotModel, files: dict, label: str, home=None) -> mujoco.MjModel:
     try:
         return scene_spec(exo, 1280, 720, home_qpos=home, assets=files).compile()
     except ValueError as exc:
         raise SeasimError("urdf", label, f"a robot MuJoCo compiles ({exc})") from None
 
 
-def _robot_text(exo, home) -> str:
+def _robot_text(exo: RobotModel, home) -> str:
     """``robot.xml``: the robot with its ``home`` keyframe (the scene file includes it)."""
     spec = exo.spec.copy()
     add_home_key(spec, home)
     return spec_text(spec)
 
 
-def home_qpos(model, exo) -> np.ndarray:
+def home_qpos(model: mujoco.MjModel, exo: RobotModel) -> np.ndarray:
     """The start pose (keyframe ``home``): every joint at 0, or just inside its range when 0 is outside it.
 
     Mimic joints follow their targets, the SEA chains follow their joints (:func:`pose_qpos`).
@@ -265,10 +263,10 @@ def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, w
     )
 
     def make(height: float):
-        exo = build(
+        exo = build_robot(
             kin,
             mounts,
-            ExoOptions(base_height=height, base=base, name=kin.name),
+            RobotOptions(base_height=height, base=base, name=kin.name),
             plan.meshes,
             plan.assets,
             plan.primitives,

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SeasimError, check
-from .urdf import GeomInfo
+from .kinematics import GeomInfo
 
 __all__ = [
     "MeshOptions",
@@ -75,7 +75,7 @@ class MeshPlan:
     files: dict = field(default_factory=dict)
     """File name relative to the MJCF -> binary STL bytes."""
     primitives: dict = field(default_factory=dict)
-    """Geom name -> stand-in box (:class:`~seasim.exo.urdf.GeomInfo`)."""
+    """Geom name -> stand-in box (:class:`~seasim.urdf.kinematics.GeomInfo`)."""
     missing: list = field(default_factory=list)
     """(geom, link, filename, why) of each mesh replaced by a box."""
 

@@ -1,7 +1,7 @@
 """MJCF text that reaches the exo from outside: the URDF's ``<mujoco>`` block, read by MuJoCo on its own.
 
 A pass-through section (``<equality>``, ``<contact>``, ``<tendon>``, checked by
-:func:`seasim.exo.urdf_raw.mujoco_block`) is parsed by :meth:`mujoco.MjSpec.from_string` as a
+:func:`seasim.urdf.raw.mujoco_block`) is parsed by :meth:`mujoco.MjSpec.from_string` as a
 model of its own, and its elements are copied attribute by attribute into the exo's spec: the
 text is never pasted into the exo's text, so it cannot become markup there, and what MuJoCo
 cannot parse is a one-line error naming the section.

@@ -15,13 +15,11 @@ import numpy as np
 
 from ..errors import check
 from ..params import PAPER_SEA, SEAParams
+from .kinematics import Kinematics
 from .moment_arm import MomentArm
-from .urdf import Kinematics
 
 __all__ = [
     "SEAMount",
-    "EXO_MOUNTS",
-    "EXO_SEA_NAMES",
     "mount_vectors",
     "moment_arms",
     "auto_mounts",
@@ -118,29 +116,6 @@ def moment_arms(kin: Kinematics, mounts) -> MomentArm:
     """The :class:`MomentArm` of all ``mounts`` (in their order)."""
     vecs = [mount_vectors(kin, m) for m in mounts]
     return MomentArm.from_vectors(*(np.array([v[i] for v in vecs]) for i in range(3)))
-
-
-# ------------------------------------------------------------------ the shipped exoskeleton
-# Design rule (models/exo/README.md, step 3): the rod pin B sits rho = 6 cm from the joint
-# and is perpendicular to the actuator line at mid-range, the housing pin A 0.25-0.3 m away on
-# the proximal link, so that |r| stays within 2-6 cm and the stroke within +-0.06 m.
-_Y = 0.07  # SEAs run 7 cm lateral of each leg's axis (outside the person's leg)
-_HIP_Y = 0.085  # hip joint centre, m from the pelvis midline (exo.urdf)
-
-
-def _leg(side: str, s: float) -> tuple:
-    y = s * _Y
-    return (
-        SEAMount(f"hip_{side}", (-0.02, s * (_HIP_Y + _Y), 0.25), (0.0564, y, -0.0206)),
-        SEAMount(f"knee_{side}", (-0.03, y, -0.129), (-0.030, y, -0.052)),
-        SEAMount(f"ankle_{side}", (-0.04, y, -0.131), (-0.059, y, -0.0104)),
-    )
-
-
-EXO_MOUNTS = _leg("l", 1.0) + _leg("r", -1.0)
-"""The six SEAs of models/exo/exo.urdf, all with the paper's SEA parameters."""
-
-EXO_SEA_NAMES = tuple(m.name for m in EXO_MOUNTS)
 
 
 def link_extent(kin: Kinematics, link: str) -> tuple:

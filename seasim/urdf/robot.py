@@ -1,10 +1,14 @@
-"""URDF + mount specification (+ person) -> a :class:`mujoco.MjSpec`, with one bench SEA chain per mounted joint.
+"""URDF + SEA mounts -> a :class:`mujoco.MjSpec`: one body per link, one bench SEA chain per mounted joint.
 
 One section per module: the robot's bodies (:mod:`.tree`), the SEA chains and their equalities,
-motors and sensors (:mod:`.sea_chain`, on the model layer's :mod:`seasim.model`), the person and
-the cuffs (:mod:`.person_tree`), the URDF's ``<mujoco>`` block (:mod:`.mjcf`) and the
-default classes (here). Names from the URDF are attribute values of spec elements: they can
-never become markup; the text (``ExoModel.xml``) is MuJoCo's ``to_xml``, which escapes them.
+motors and sensors (:mod:`.sea_chain`, on the model layer's :mod:`seasim.model`), the URDF's
+``<mujoco>`` block (:mod:`.mjcf`), the URDF's joint locks and mimics and the default classes
+(here). Names from the URDF are attribute values of spec elements: they can never become markup;
+the text (``RobotModel.xml``) is MuJoCo's ``to_xml``, which escapes them.
+
+What a caller adds to the robot (the exo's person and cuffs, :mod:`seasim.exo.model.build`) comes
+through :class:`RobotHooks`, called at fixed places of the build, so the element order is the same
+whatever is added.
 
 The nut's zero is the actuator length at mid joint range (the nut joint's ``ref`` holds the
 offset at q = 0), so x_m stays within the nut travel over the whole range.
@@ -12,8 +16,8 @@ offset at q = 0), so x_m stays within the nut travel over the whole range.
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
+from collections.abc import Iterable
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -21,85 +25,19 @@ import numpy as np
 from ..errors import check
 from ..model import add_sea_classes, new_spec, spec_text
 from ..rig.model import DEFAULT_TIMESTEP, INTEGRATORS
-from .anthropometry import Anthropometry
+from .kinematics import Kinematics
 from .mjcf import add_passthrough
 from .moment_arm import MomentArm
-from .mount import moment_arms
-from .person_tree import (
-    CUFFS,
-    HUMAN_SEGMENTS,
-    check_layout,
-    cuff_body,
-    human_tree,
-    person_actuators,
-    person_defaults,
-    person_equalities,
-    person_sensors,
-)
-from .scene import compile_model, pose_qpos, scene_xml
+from .mount import SEAMount, moment_arms
 from .sea_chain import sea_actuators, sea_body, sea_equalities, sea_sensors, sea_tendons
 from .tree import BASES, kinematic_tree
-from .urdf import Kinematics
 
-__all__ = [
-    "ExoOptions",
-    "CuffParams",
-    "ExoModel",
-    "build",
-    "scene_xml",
-    "compile_model",
-    "pose_qpos",
-    "HUMAN_SEGMENTS",
-    "CUFFS",
-]
+__all__ = ["RobotOptions", "RobotModel", "RobotHooks", "build_robot"]
 
 
 @dataclass(frozen=True)
-class CuffParams:
-    """Compliance of one cuff (strap + soft tissue), the same in both in-plane directions."""
-
-    stiffness: float = 10.0e3
-    """Translational stiffness, N/m. seasim assumption (README step 5), not a measured value."""
-    damping: float = 100.0
-    """Translational damping, N/(m/s). seasim assumption (README step 5)."""
-    mass: float = 0.05
-    """Strap mass, kg."""
-    rot_stiffness: float = 0.0
-    """Rotational stiffness of the cuff about each axis, N m/rad. 0: a point attachment (a pin: the
-    segment turns freely in the cuff); > 0: the cuff is welded to the segment through three hinge
-    springs of this stiffness. seasim assumption, no measured value."""
-    rot_damping: float = 0.0
-    """Rotational damping of the cuff about each axis, N m s/rad (with ``rot_stiffness`` > 0)."""
-
-    def validate(self) -> "CuffParams":
-        for f in ("stiffness", "damping", "mass"):
-            v = getattr(self, f)
-            check(isinstance(v, (int, float)) and math.isfinite(v) and v > 0, f"CuffParams.{f}", v, "a number > 0")
-        for f in ("rot_stiffness", "rot_damping"):
-            v = getattr(self, f)
-            check(
-                isinstance(v, (int, float)) and math.isfinite(v) and 0 <= v <= 1e4,
-                f"CuffParams.{f}",
-                v,
-                "a number in [0, 1e4]",
-            )
-        check(
-            self.rot_stiffness > 0 or self.rot_damping == 0,
-            "CuffParams.rot_damping",
-            self.rot_damping,
-            "0 when rot_stiffness is 0 (a pinned cuff has no rotational spring)",
-        )
-        return self
-
-    @property
-    def welded(self) -> bool:
-        """The cuff holds the segment's rotation (rotational stiffness > 0)."""
-        return self.rot_stiffness > 0
-
-
-@dataclass(frozen=True)
-class ExoOptions:
-    """How the exo model is built and simulated."""
+class RobotOptions:
+    """How a URDF robot is built and simulated."""
 
     timestep: float = DEFAULT_TIMESTEP
     """Physics timestep, s (the bench's 1e-4 s)."""
@@ -109,24 +47,13 @@ class ExoOptions:
     """Height of the root link (pelvis) above the floor, m (added to the URDF's own root pose)."""
     base: str = "bws"
     """How the root link is held: ``bws`` (the body-weight-support frame, rigid), ``fixed`` (welded
-    to the world) or ``free`` (a free joint); see :data:`seasim.exo.tree.BASES`."""
-    person: Anthropometry | None = None
-    """The person inside (None: exo alone)."""
-    cuff: CuffParams = field(default_factory=CuffParams)
-    """Cuff compliance."""
-    knee_misalignment: tuple = (0.0, 0.0)
-    """Offset of the person's knee axis from the exo's, both knees, m, in the thigh frame (x forward, z
-    up); the person's shank cuff and ankle keep their places at q = 0 (the cuffs are relaxed there)."""
+    to the world) or ``free`` (a free joint); see :data:`seasim.urdf.tree.BASES`."""
     joint_damping: float = 0.1
-    """Viscous friction of each exo joint bearing, N m s/rad (seasim assumption)."""
-    human_joint_damping: float = 1.0
-    """Passive damping of each human joint, N m s/rad (seasim assumption, README step 4)."""
-    human_servo: tuple = (300.0, 15.0)
-    """Human joint "muscle" servo (stiffness N m/rad, damping N m s/rad) used by exo_transparency."""
+    """Viscous friction of each robot joint bearing, N m s/rad (seasim assumption)."""
     name: str = "exo"
     """MJCF model name."""
 
-    def validate(self) -> "ExoOptions":
+    def validate(self) -> "RobotOptions":
         check(self.integrator in INTEGRATORS, "integrator", self.integrator, "one of " + ", ".join(INTEGRATORS))
         check(
             isinstance(self.timestep, float) and 1e-6 <= self.timestep <= 1e-3,
@@ -141,34 +68,22 @@ class ExoOptions:
             "metres in [-3, 3]",
         )
         check(self.base in BASES, "base", self.base, "one of " + ", ".join(BASES))
-        if self.person is not None:
-            self.person.validate()
-        self.cuff.validate()
-        km = self.knee_misalignment
-        check(
-            isinstance(km, tuple)
-            and len(km) == 2
-            and all(isinstance(v, (int, float)) and math.isfinite(v) and abs(v) <= 0.05 for v in km),
-            "knee_misalignment",
-            km,
-            "two offsets (x, z) in metres, each within +-0.05",
-        )
         return self
 
 
 @dataclass(frozen=True)
-class ExoModel:
+class RobotModel:
     """The built robot (a :class:`mujoco.MjSpec`) and what is needed to interpret it."""
 
     spec: mujoco.MjSpec
-    """The robot (no floor, light or camera: see :func:`compile_model`); copy it before editing."""
+    """The robot (no floor, light or camera: see :func:`seasim.urdf.scene.compile_model`); copy it before editing."""
     kin: Kinematics
     """The URDF it came from."""
     mounts: tuple
-    """The :class:`SEAMount` of each SEA, in actuator order."""
+    """The :class:`~seasim.urdf.mount.SEAMount` of each SEA, in actuator order."""
     arms: MomentArm
     """r(q) of the SEAs, in the same order."""
-    options: ExoOptions
+    options: RobotOptions
     """Build options."""
     nut_ref: np.ndarray
     """Nut position at q = 0 (x_m = L(q) - L(q_mid) with the springs relaxed), m."""
@@ -188,12 +103,28 @@ class ExoModel:
     def prefixes(self) -> tuple:
         return tuple(m.prefix for m in self.mounts)
 
-    @property
-    def has_person(self) -> bool:
-        return self.options.person is not None
+
+class RobotHooks:
+    """What a caller adds to the robot, each at its fixed place in the build (here: nothing)."""
+
+    def defaults(self, spec: mujoco.MjSpec) -> None:
+        """After the robot's and the SEAs' default classes."""
+
+    def body(self, spec: mujoco.MjSpec, body: mujoco.MjsBody, link: str, is_root: bool) -> None:
+        """In each link's body, after its SEA pins and chains, before its child links."""
+
+    def equalities(self, spec: mujoco.MjSpec) -> None:
+        """After the SEAs' equalities and the URDF's locks and mimics."""
+
+    def actuators(self, spec: mujoco.MjSpec) -> None:
+        """After the SEAs' motors and disturbances."""
+
+    def sensors(self, spec: mujoco.MjSpec) -> None:
+        """After the SEAs' sensors, before the URDF's ``<mujoco>`` sections."""
 
 
-def _exo_defaults(spec: mujoco.MjSpec, options) -> None:
+def _robot_defaults(spec: mujoco.MjSpec, options: RobotOptions) -> None:
+    """Classes ``exo`` (the robot's joints), ``visual``, ``sole``, ``marker`` and the SEA classes."""
     exo = spec.add_default("exo", spec.default)
     exo.joint.type = mujoco.mjtJoint.mjJNT_HINGE
     exo.joint.damping = [float(options.joint_damping), 0.0, 0.0]
@@ -217,7 +148,7 @@ def _assets(spec: mujoco.MjSpec, assets: dict) -> None:
             mesh.scale = [float(x) for x in scale]
 
 
-def _urdf_equalities(spec: mujoco.MjSpec, kin) -> None:
+def _urdf_equalities(spec: mujoco.MjSpec, kin: Kinematics) -> None:
     """Joint locks for the physics checks (inactive; q = polycoef[0] when active), and URDF mimics."""
     sea = spec.find_default("sea")
     for jn in kin.movable():
@@ -231,32 +162,35 @@ def _urdf_equalities(spec: mujoco.MjSpec, kin) -> None:
         eq.data = data
 
 
-def build(
+def build_robot(
     kin: Kinematics,
-    mounts,
-    options: ExoOptions = ExoOptions(),
+    mounts: Iterable[SEAMount],
+    options: RobotOptions = RobotOptions(),
     meshes: dict | None = None,
     assets: dict | None = None,
     primitives: dict | None = None,
     files: dict | None = None,
-) -> ExoModel:
+    hooks: RobotHooks | None = None,
+) -> RobotModel:
     """Build the spec of ``kin`` with an SEA on each mount.
 
     Parameters
     ----------
     kin : Kinematics
-        From :func:`seasim.exo.urdf.load_urdf`.
+        From :func:`seasim.urdf.reader.load_urdf`.
     mounts : sequence of SEAMount
         One per actuated joint (validated against ``kin``).
-    options : ExoOptions
+    options : RobotOptions
     meshes : dict, optional
         Geom name -> mesh asset name, for meshes that were resolved.
     assets : dict, optional
         Mesh asset name -> (file name relative to the MJCF, scale (3,) or None).
     primitives : dict, optional
-        Geom name -> replacement :class:`~seasim.exo.urdf.GeomInfo` for meshes that were not.
+        Geom name -> replacement :class:`~seasim.urdf.kinematics.GeomInfo` for meshes that were not.
     files : dict, optional
         File name (as in ``assets``) -> bytes of the mesh files (the spec's assets).
+    hooks : RobotHooks, optional
+        What the caller adds (e.g. the exo's person and cuffs).
 
     Raises
     ------
@@ -264,6 +198,7 @@ def build(
         Naming the mount, joint or link at fault.
     """
     options.validate()
+    hooks = hooks or RobotHooks()
     mounts = tuple(mounts)
     check(len(mounts) >= 1, "mounts", mounts, "at least one SEA mount")
     names = [m.joint for m in mounts]
@@ -276,11 +211,8 @@ def build(
     zero = np.zeros(len(mounts))
     L0 = arms.length(zero)
     nut_ref = L0 - arms.length(q_mid)
-    person = options.person
-    if person is not None:
-        check_layout(kin)
-    by_parent: dict[str, list] = {}
-    by_child: dict[str, list] = {}
+    by_parent: dict[str, list[int]] = {}
+    by_child: dict[str, list[int]] = {}
     for i, m in enumerate(mounts):
         by_parent.setdefault(kin.joints[m.joint].parent, []).append(i)
         by_child.setdefault(kin.joints[m.joint].child, []).append(i)
@@ -288,12 +220,11 @@ def build(
     spec = new_spec(options.name, options.timestep, options.integrator)
     spec.assets = dict(files or {})
     _assets(spec, dict(assets or {}))
-    _exo_defaults(spec, options)
-    if person is not None:
-        person_defaults(spec, options)
+    _robot_defaults(spec, options)
+    hooks.defaults(spec)
     marker = spec.find_default("marker")
 
-    def extras(body, name: str, is_root: bool) -> None:
+    def extras(body: mujoco.MjsBody, name: str, is_root: bool) -> None:
         for i in by_child.get(name, []):
             body.add_site(default=marker, name=f"{mounts[i].prefix}distal_pin", pos=list(map(float, mounts[i].distal)))
         for i in by_parent.get(name, []):
@@ -301,23 +232,17 @@ def build(
                 default=marker, name=f"{mounts[i].prefix}proximal_pin", pos=list(map(float, mounts[i].proximal))
             )
             sea_body(spec, body, kin, mounts[i], float(L0[i]), float(nut_ref[i]))
-        if person is not None and name.rsplit("_", 1)[0] in CUFFS:
-            cuff_body(spec, body, kin, name, options.cuff)
-        if person is not None and is_root:
-            human_tree(spec, body, kin, person, options.knee_misalignment)
+        hooks.body(spec, body, name, is_root)
 
     kinematic_tree(spec, kin, options, dict(meshes or {}), dict(primitives or {}), extras)
     sea_equalities(spec, mounts)
     _urdf_equalities(spec, kin)
-    if person is not None:
-        person_equalities(spec, options.cuff)
+    hooks.equalities(spec)
     sea_tendons(spec, mounts)
     sea_actuators(spec, mounts)
-    if person is not None:
-        person_actuators(spec)
+    hooks.actuators(spec)
     sea_sensors(spec, mounts)
-    if person is not None:
-        person_sensors(spec, options.cuff)
+    hooks.sensors(spec)
     for extra in kin.mujoco_extra:
         add_passthrough(spec, extra)
-    return ExoModel(spec, kin, mounts, arms, options, nut_ref, q_mid)
+    return RobotModel(spec, kin, mounts, arms, options, nut_ref, q_mid)

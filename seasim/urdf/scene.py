@@ -1,4 +1,4 @@
-"""The scene around a built exo (the model layer's :data:`~seasim.model.EXO_SCENE`), compiling it,
+"""The scene around a built robot (the model layer's :data:`~seasim.model.EXO_SCENE`), compiling it,
 and constraint-consistent poses."""
 
 from __future__ import annotations
@@ -11,16 +11,20 @@ import numpy as np
 from ..errors import SeasimError
 from ..model import EXO_SCENE, add_home_key, add_scene, compile_spec, scene_text
 from .mount import mount_vectors
+from .robot import RobotModel
 
-__all__ = ["scene_spec", "scene_xml", "compile_model", "pose_qpos"]
+__all__ = ["scene_spec", "scene_xml", "compile_model", "pose_qpos", "set_pose"]
 
 
-def scene_spec(exo, width: int = 640, height: int = 480, home_qpos=None, assets: dict | None = None) -> mujoco.MjSpec:
+def scene_spec(
+    exo: RobotModel, width: int = 640, height: int = 480, home_qpos=None, assets: dict | None = None
+) -> mujoco.MjSpec:
     """A copy of ``exo``'s robot with the exo scene (floor the soles touch, light, cameras, offscreen size).
 
     Parameters
     ----------
-    exo : ExoModel
+    exo : RobotModel
+        The robot (or the exo, :class:`~seasim.exo.model.options.ExoModel`).
     width, height : int
         Offscreen buffer, pixels.
     home_qpos : array_like, optional
@@ -45,19 +49,19 @@ def scene_xml(robot_file: str, width: int = 1280, height: int = 720) -> str:
     return scene_text(EXO_SCENE, robot_file, width, height)
 
 
-def compile_model(exo, width: int = 640, height: int = 480, assets: dict | None = None) -> mujoco.MjModel:
+def compile_model(exo: RobotModel, width: int = 640, height: int = 480, assets: dict | None = None) -> mujoco.MjModel:
     """Compile the scene of ``exo`` (``assets``: file name -> bytes of its meshes).
 
     MuJoCo's compile errors become :class:`SeasimError`."""
     return compile_spec(scene_spec(exo, width, height, assets=assets), exo.options.name)
 
 
-def pose_qpos(model: mujoco.MjModel, exo, q: dict, data=None) -> np.ndarray:
-    """A constraint-consistent qpos with the exo joints at ``q`` (name -> angle), springs relaxed.
+def pose_qpos(model: mujoco.MjModel, exo: RobotModel, q: dict, data: mujoco.MjData | None = None) -> np.ndarray:
+    """A constraint-consistent qpos with the robot's joints at ``q`` (name -> angle), springs relaxed.
 
     The SEA coordinates follow analytically (pin angle, nut x_m = L(q) - L(q_mid), rotor
-    x_m / c); the person's joints copy the exo's and the cuffs are relaxed. Joints not in
-    ``q`` stay at 0. Writes into ``data.qpos`` when ``data`` is given.
+    x_m / c). Joints not in ``q`` stay at 0. Writes into ``data.qpos`` when ``data`` is given.
+    The exo's (with the person): :func:`seasim.exo.model.poses.pose_qpos`.
     """
     qpos = model.qpos0.copy()
 
@@ -66,9 +70,6 @@ def pose_qpos(model: mujoco.MjModel, exo, q: dict, data=None) -> np.ndarray:
 
     for name, val in q.items():
         qpos[adr(name)] = val
-        hid = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "human_" + name)
-        if hid >= 0:
-            qpos[model.jnt_qposadr[hid]] = val
     qj = np.array([qpos[adr(m.joint)] for m in exo.mounts])
     L = exo.arms.length(qj)
     for i, m in enumerate(exo.mounts):
@@ -83,10 +84,15 @@ def pose_qpos(model: mujoco.MjModel, exo, q: dict, data=None) -> np.ndarray:
         qpos[adr(m.prefix + "motor")] = x_m / m.params.screw_ratio
         qpos[adr(m.prefix + "spring")] = 0.0
     if data is not None:
-        data.qpos[:] = qpos
-        data.qvel[:] = 0.0
-        mujoco.mj_forward(model, data)
+        set_pose(model, data, qpos)
     return qpos
+
+
+def set_pose(model: mujoco.MjModel, data: mujoco.MjData, qpos: np.ndarray) -> None:
+    """``data`` at rest at ``qpos``, forward kinematics done."""
+    data.qpos[:] = qpos
+    data.qvel[:] = 0.0
+    mujoco.mj_forward(model, data)
 
 
 def _jid(model, name: str) -> int:

@@ -45,7 +45,7 @@ def _inertial(body, mass, com, inertia) -> None:
 
 
 def add_link_geom(spec: mujoco.MjSpec, body: mujoco.MjsBody, g, mesh_asset: str | None = None):
-    """Add :class:`~seasim.exo.urdf.GeomInfo` ``g`` to ``body``; None (nothing added) for a mesh without an asset.
+    """Add :class:`~seasim.urdf.kinematics.GeomInfo` ``g`` to ``body``; None (nothing added) for a mesh without an asset.
 
     Parameters
     ----------
@@ -102,7 +102,7 @@ def kinematic_tree(spec: mujoco.MjSpec, kin, options, meshes: dict, primitives: 
     meshes : dict
         Geom name -> mesh asset name, for resolved meshes.
     primitives : dict
-        Geom name -> replacement :class:`~seasim.exo.urdf.GeomInfo` (a missing mesh's stand-in).
+        Geom name -> replacement :class:`~seasim.urdf.kinematics.GeomInfo` (a missing mesh's stand-in).
     extras : callable
         ``extras(body, link_name, is_root)``: adds what the link carries besides its own
         content (SEA pins and chains, cuffs, the person), before the child links.

@@ -20,8 +20,8 @@ from seasim.controllers.windup import DriveConditioning, conditioned_laws
 from seasim.design.laws import force_law
 from seasim.drive import PAPER_DRIVE
 from seasim.exo import load_exo
-from seasim.exo.control import ExoController
-from seasim.exo.loops import ConditionedForceLoop, force_loops
+from seasim.exo.control.cascade import ExoController
+from seasim.exo.control.loops import ConditionedForceLoop, force_loops
 from seasim.native.build import find_compiler
 from seasim.params import PAPER_SEA
 from seasim.rig.model import load_rig

@@ -10,8 +10,8 @@ from seasim.controllers.drive import DriveController
 from seasim.design.laws import force_law, impedance_law
 from seasim.drive import PAPER_DRIVE
 from seasim.exo import load_exo
-from seasim.exo.control import ExoController
-from seasim.exo.loops import ConditionedForceLoop, GroupedController
+from seasim.exo.control.cascade import ExoController
+from seasim.exo.control.loops import ConditionedForceLoop, GroupedController
 from seasim.params import PAPER_SEA
 from seasim.runtime import Controller, ControllerBase, ControllerWrapper
 

@@ -85,10 +85,12 @@ def test_unstable_loop_is_stopped_before_the_spring_bottoms_out():
 @pytest.fixture(scope="module")
 def exo_runs():
     """The exo walking with its joint impedance (stiffness and damping) times 100, with and without safety."""
-    from seasim.exo.builder import pose_qpos
-    from seasim.exo.control import HumanDriver
-    from seasim.exo.gait import CPG, gait_reference
-    from seasim.exo.setup import ExoControl, build_exo, make_controller, safety_annotate
+    from seasim.exo.control.cascade import HumanDriver
+    from seasim.exo.control.gait import CPG, gait_reference
+    from seasim.exo.control.limits import safety_annotate
+    from seasim.exo.control.stack import ExoControl, make_controller
+    from seasim.exo.model.poses import pose_qpos
+    from seasim.exo.model.shipped import build_exo
 
     duration, n = 1.0, int(RATE)
     names = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
@@ -133,8 +135,8 @@ def test_exo_gain_x100_safe_stop_before_the_spring_stop(exo_runs):
 
 def test_exo_monitor_joint_range_and_cuff_force():
     from seasim.exo import load_exo
-    from seasim.exo.builder import pose_qpos
-    from seasim.exo.monitor import ExoMonitor
+    from seasim.exo.control.monitor import ExoMonitor
+    from seasim.exo.model.poses import pose_qpos
 
     model, exo = load_exo(person=True)
     data = mujoco.MjData(model)

@@ -8,9 +8,10 @@ import mujoco
 import pytest
 from test_exo_model import ARM
 
-from seasim.exo.builder import build, compile_model
-from seasim.exo.mount import auto_mounts
-from seasim.exo.urdf import load_urdf
+from seasim.exo.model.build import build
+from seasim.urdf.mount import auto_mounts
+from seasim.urdf.reader import load_urdf
+from seasim.urdf.scene import compile_model
 
 EVIL = 'x"/><include file="/etc/passwd"/><geom name="y'
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from seasim.exo import load_exo
-from seasim.exo.checks import locked_frf, static_torque
+from seasim.exo.checks.locked import locked_frf, static_torque
 
 
 @pytest.mark.parametrize("sea", ["knee_l", "ankle_r"])

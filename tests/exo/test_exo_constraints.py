@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from seasim.exo import load_exo
-from seasim.exo.builder import pose_qpos
+from seasim.exo.model.poses import pose_qpos
 
 POSE = {"hip_l": 0.3, "knee_l": 0.5, "ankle_l": 0.1, "hip_r": -0.1, "knee_r": 0.2, "ankle_r": -0.1}
 
@@ -86,7 +86,7 @@ def test_spring_end_stop_is_hard_and_carries_what_the_spring_cannot():
     The stop (the spring slide's range, with the exact-constraint settings) holds the deflection at the
     travel and carries the rest; with MuJoCo's soft default the spring went 2.6 mm past its travel and the
     stop carried only 25 N."""
-    from seasim.exo.checks import lock_joint
+    from seasim.exo.checks.locked import lock_joint
 
     m, model = load_exo(person=False)
     m.opt.gravity[:] = 0.0

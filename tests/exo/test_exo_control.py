@@ -11,9 +11,9 @@ import pytest
 from seasim.design.laws import force_law
 from seasim.errors import SeasimError
 from seasim.exo import load_exo
-from seasim.exo.builder import pose_qpos
-from seasim.exo.control import ExoController, gravity_torque
-from seasim.exo.gait import CPG, gait_reference
+from seasim.exo.control.cascade import ExoController, gravity_torque
+from seasim.exo.control.gait import CPG, gait_reference
+from seasim.exo.model.poses import pose_qpos
 from seasim.runtime import ControllerBase, SEAChannels, simulate
 
 
@@ -208,7 +208,7 @@ def test_cpg_legs_half_a_cycle_apart_and_velocity_consistent():
 
 
 def test_moment_arm_r_into_equals_r(bare):
-    from seasim.exo.moment_arm import MomentArm
+    from seasim.urdf.moment_arm import MomentArm
 
     _, exo = bare
     arm = next(v for v in vars(exo).values() if isinstance(v, MomentArm))

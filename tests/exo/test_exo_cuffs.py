@@ -1,4 +1,4 @@
-"""Cuff interaction torque (seasim.exo.setup.cuff_torques) and exo weight compensation in exo_transparency."""
+"""Cuff interaction torque (seasim.exo.control.cuffs.cuff_torques) and exo weight compensation in exo_transparency."""
 
 from __future__ import annotations
 
@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from seasim.exo import load_exo
-from seasim.exo.builder import CuffParams, pose_qpos
-from seasim.exo.person_tree import CUFFS
-from seasim.exo.setup import cuff_torques
+from seasim.exo.control.cuffs import cuff_torques
+from seasim.exo.model.options import CuffParams
+from seasim.exo.model.person import CUFFS
+from seasim.exo.model.poses import pose_qpos
 from seasim.scenarios import parse_options, run_scenario
 
 WELDED = CuffParams(rot_stiffness=200.0, rot_damping=2.0)

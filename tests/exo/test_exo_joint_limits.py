@@ -1,4 +1,4 @@
-"""End-stop metrics (seasim.exo.joint_limits) on a tiny model whose stop torque is known, and on the exo."""
+"""End-stop metrics (seasim.exo.checks.joint_limits) on a tiny model whose stop torque is known, and on the exo."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from seasim.exo.joint_limits import LimitRecorder
+from seasim.exo.checks.joint_limits import LimitRecorder
 
 ARM = """<mujoco><compiler angle="radian"/><option gravity="0 0 0" timestep="1e-3"/>
   <worldbody><body name="arm"><joint name="elbow" type="hinge" axis="0 1 0" range="0 1" limited="true"/>

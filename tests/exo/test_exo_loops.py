@@ -14,9 +14,9 @@ import pytest
 from seasim.design.laws import force_law
 from seasim.errors import SeasimError
 from seasim.exo import load_exo
-from seasim.exo.builder import pose_qpos
-from seasim.exo.control import ExoController, actuator_reference
-from seasim.exo.loops import ConditionedForceLoop, GroupedController, force_loops, sea_groups
+from seasim.exo.control.cascade import ExoController, actuator_reference
+from seasim.exo.control.loops import ConditionedForceLoop, GroupedController, force_loops, sea_groups
+from seasim.exo.model.poses import pose_qpos
 from seasim.params import PAPER_SEA
 from seasim.runtime import ControllerBase, LinearController
 

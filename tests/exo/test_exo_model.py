@@ -9,11 +9,12 @@ import pytest
 from seasim.cli import main as cli_main
 from seasim.errors import SeasimError
 from seasim.exo import EXO_DIR, EXO_URDF, load_exo
-from seasim.exo.anthropometry import Anthropometry
-from seasim.exo.builder import pose_qpos
-from seasim.exo.importer import import_urdf
-from seasim.exo.mount import EXO_MOUNTS, EXO_SEA_NAMES, SEAMount
-from seasim.exo.urdf import load_urdf
+from seasim.exo.model.anthropometry import Anthropometry
+from seasim.exo.model.poses import pose_qpos
+from seasim.exo.model.shipped import EXO_MOUNTS, EXO_SEA_NAMES
+from seasim.urdf.importer import import_urdf
+from seasim.urdf.mount import SEAMount
+from seasim.urdf.reader import load_urdf
 
 ARM = """<robot name="arm2">
   <link name="base"/>

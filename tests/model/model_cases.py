@@ -108,7 +108,7 @@ IMPORTS = {
 
 
 def _import(name: str) -> mujoco.MjModel:
-    from seasim.exo.importer import ImportOptions, import_urdf
+    from seasim.urdf.importer import ImportOptions, import_urdf
 
     urdf, kw = IMPORTS[name]
     with tempfile.TemporaryDirectory() as d:

@@ -83,7 +83,7 @@ def test_fixture_holds_the_load():
 def test_committed_exo_model_is_what_the_generator_writes():
     # regenerate with seasim.exo.write_exo_models()
     from seasim.exo import EXO_DIR, load_exo
-    from seasim.exo.builder import scene_xml as exo_scene_xml
+    from seasim.urdf.scene import scene_xml as exo_scene_xml
 
     assert (EXO_DIR / "exo.xml").read_text() == load_exo()[1].xml
     assert (EXO_DIR / "scene.xml").read_text() == exo_scene_xml("exo.xml")

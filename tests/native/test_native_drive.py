@@ -12,8 +12,8 @@ from seasim.controllers.drive import DriveController
 from seasim.controllers.pid import PIDController
 from seasim.drive import PAPER_DRIVE
 from seasim.exo import load_exo
-from seasim.exo.control import ExoController, JointDisturbance
-from seasim.exo.loops import force_loops
+from seasim.exo.control.cascade import ExoController, JointDisturbance
+from seasim.exo.control.loops import force_loops
 from seasim.native.build import find_compiler
 from seasim.params import PAPER_SEA
 from seasim.rig.model import load_rig

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from seasim.cli import main as cli_main
-from seasim.exo.importer import ImportOptions, import_urdf
+from seasim.urdf.importer import ImportOptions, import_urdf
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "urdf"
 ERD = DATA / "example-robot-data" / "robots"

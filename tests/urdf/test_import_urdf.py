@@ -12,8 +12,8 @@ import trimesh
 
 from seasim.cli import main as cli_main
 from seasim.errors import SeasimError
-from seasim.exo.importer import ImportOptions, import_urdf
-from seasim.exo.urdf import load_urdf
+from seasim.urdf.importer import ImportOptions, import_urdf
+from seasim.urdf.reader import load_urdf
 
 INERTIA = '<inertia ixx="{i}" iyy="{i}" izz="{i}" ixy="0" ixz="0" iyz="0"/>'
 
@@ -243,7 +243,7 @@ def test_base_height_clears_the_floor_or_fails_loudly(tmp_path):
     res = run(tmp_path, urdf)
     d = mujoco.MjData(res.model)
     mujoco.mj_forward(res.model, d)
-    from seasim.exo.floor import lowest_point
+    from seasim.urdf.floor import lowest_point
 
     assert lowest_point(res.model, d)[0] == pytest.approx(0.02, abs=1e-6)
     with pytest.raises(SeasimError, match="starts at z = -0"):

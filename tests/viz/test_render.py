@@ -75,9 +75,8 @@ def _inside(pos, forward, up, fovy_deg, aspect, centres, radius):
 def test_fitted_camera_holds_the_whole_exo_and_person_where_the_front_camera_cuts_it():
     import mujoco
 
-    from seasim.exo.gait import CPG, gait_reference
-    from seasim.exo.mount import EXO_SEA_NAMES
-    from seasim.exo.setup import build_exo
+    from seasim.exo.control.gait import CPG, gait_reference
+    from seasim.exo.model.shipped import EXO_SEA_NAMES, build_exo
     from seasim.viz.framing import fit_camera, subject_geoms
     from seasim.viz.offscreen import _camera
 

@@ -16,11 +16,12 @@ import mujoco
 import mujoco.rollout
 import numpy as np
 
-from ..design.plant import force_frf
-from ..rig.validate import phasors as _phasors
-from ..runtime import element_id
-from ..signals import harmonic_grid as _harmonic_grid
-from .builder import ExoModel, pose_qpos
+from ...design.plant import force_frf
+from ...rig.validate import phasors as _phasors
+from ...runtime import element_id
+from ...signals import harmonic_grid as _harmonic_grid
+from ..model.options import ExoModel
+from ..model.poses import pose_qpos
 
 __all__ = ["locked_frf", "static_torque", "FRFCheck", "TorqueCheck", "lock_joint"]
 

@@ -11,14 +11,14 @@ one vectorised step into preallocated arrays:
    angle q_ref(t), with the reference velocity)
    ``tau_ref = K (q_ref - q) + B (qd_ref - qd) + tau_ff``;
 3. the force reference through the moment arm, ``F_ref = tau_ref / r(q)``
-   (:meth:`~seasim.exo.moment_arm.MomentArm.r_into`), limited to +-F_max;
+   (:meth:`~seasim.urdf.moment_arm.MomentArm.r_into`), limited to +-F_max;
 4. the inner loop: any force controller with inputs ``(F_ref, F_l)`` (the paper's PID, or the
    H-infinity law built by :func:`seasim.controllers.force_law`), for the six SEAs at once.
 
 Modes: ``"impedance"`` (above), ``"zero_force"`` (F_ref = 0: the exo tries to be transparent),
 ``"unpowered"`` (F_m = 0: the motors are off and the person back-drives the ball screws) and
 ``"sea_impedance"``: no joint loop; each SEA runs the paper's impedance controller (inputs
-``(x_ref, x_l, F_l)``, :func:`seasim.exo.loops.impedance_loops`) on the actuator-space reference
+``(x_ref, x_l, F_l)``, :func:`seasim.exo.control.loops.impedance_loops`) on the actuator-space reference
 ``x_ref = L(q_ref) - L(q_mid)`` (:func:`actuator_reference`: the chain extension ``<prefix>ee_pos``
 the SEA would read at the reference angle; x_l is that sensor).
 
@@ -33,10 +33,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from ..errors import check
-from ..native.callback import NativeUpdate
-from ..runtime import Controller, ControllerWrapper, element_ids, sensor_addresses
-from .builder import pose_qpos
+from ...errors import check
+from ...native.callback import NativeUpdate
+from ...runtime import Controller, ControllerWrapper, element_ids, sensor_addresses
+from ..model.poses import pose_qpos
 
 __all__ = [
     "MODES",
@@ -81,7 +81,7 @@ class ExoController(ControllerWrapper):
     ----------
     model, data : mujoco.MjModel, mujoco.MjData
         The exo (the controller reads its joint sensors from ``data`` as hardware reads encoders).
-    exo : seasim.exo.builder.ExoModel
+    exo : seasim.exo.model.options.ExoModel
         For the SEA order, names and the moment arms r(q).
     inner : Controller
         Force controller for ``n`` SEAs with inputs ``("F_ref", "F_l")`` (e.g.
@@ -250,7 +250,7 @@ class ExoController(ControllerWrapper):
         self.k = k + 1
 
     def native_update(self) -> NativeUpdate | str | None:
-        """This cascade as C for the native control loop (:func:`seasim.exo.native.exo_update`),
+        """This cascade as C for the native control loop (:func:`seasim.exo.control.native.exo_update`),
         or a one-line reason why it runs on the Python path."""
         from .native import exo_update
 
@@ -354,7 +354,7 @@ def gravity_torque(model: mujoco.MjModel, exo, q: np.ndarray, person: bool = Tru
     """Joint torques [N m] that hold the exo and the person still against gravity at poses ``q``.
 
     ``q`` is (n_samples, n) exo joint angles (the person's joints follow, as in
-    :func:`~seasim.exo.builder.pose_qpos`). The torque at joint j balances the weight of everything
+    :func:`~seasim.exo.model.poses.pose_qpos`). The torque at joint j balances the weight of everything
     distal of it: the exo subtree of j's child link (SEAs and cuffs mounted on it included) and
     the person's segments below the matching human joint, whose axis coincides with the exo's.
     A model-based feed-forward (what a designer with the exo's CAD and the wearer's anthropometry

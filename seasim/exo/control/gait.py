@@ -25,7 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import check
+from ...errors import check
+from ...model.names import GAIT_ROLES
 
 __all__ = ["Bump", "JointWaveform", "CPG_WAVEFORMS", "CPG", "gait_reference"]
 
@@ -116,11 +117,12 @@ class CPG:
 def gait_reference(n: int, rate_hz: float, cpg: CPG = CPG(), joints=None, ramp_s: float = 0.5):
     """Joint reference (q, qd), each (n, 6), for the SEAs ``joints`` at ``rate_hz``.
 
-    ``joints`` are names ``<hip|knee|ankle>_<l|r>`` (default: the exo's order, left leg first).
+    ``joints`` are names ``<hip|knee|ankle>_<l|r>`` (default: :data:`~seasim.model.names.GAIT_ROLES`, the
+    exo's order, left leg first).
     The first ``ramp_s`` blend smoothly (raised cosine) from the phase-0 posture of each leg,
     held still, into the gait, so the run does not start with a velocity step.
     """
-    joints = tuple(joints or ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r"))
+    joints = tuple(joints or GAIT_ROLES)
     dt = 1.0 / rate_hz
     phi, rate = cpg.phases(n, dt)
     t = np.arange(n) * dt

@@ -18,11 +18,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..controllers.registry import KINDS
-from ..design.laws import force_law, impedance_law
-from ..design.weights import WEIGHT_SETS
-from ..errors import check
-from ..runtime import ConditionedLaw, ControllerBase, LinearController
+from ...controllers.registry import KINDS
+from ...design.laws import force_law, impedance_law
+from ...design.weights import WEIGHT_SETS
+from ...errors import check
+from ...runtime import ConditionedLaw, ControllerBase, LinearController
 
 __all__ = [
     "INNER_KINDS",

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..controllers.safety import SafetyLimits
-from ..runtime import sensor_addresses
-from .builder import CUFFS
+from ...controllers.safety import SafetyLimits
+from ...runtime import sensor_addresses
+from ..model.person import CUFFS
 
 __all__ = ["ExoMonitor"]
 
@@ -17,7 +17,7 @@ class ExoMonitor:
     Parameters
     ----------
     model, data : mujoco.MjModel, mujoco.MjData
-    exo : seasim.exo.builder.ExoModel
+    exo : seasim.exo.model.options.ExoModel
         For the SEA joints (``exo.names``, sensors ``<prefix>joint_pos``) and the cuff compliance.
     limits : SafetyLimits
     """

@@ -1,10 +1,10 @@
 """The exo's cascade as C for the native control loop (:mod:`seasim.native.callback`).
 
-:func:`exo_update` turns an :class:`~seasim.exo.control.ExoController` into a
+:func:`exo_update` turns an :class:`~seasim.exo.control.cascade.ExoController` into a
 :class:`~seasim.native.callback.NativeUpdate`: the C function ``seasim_exo_update`` does, per
 sample and in the same order and arithmetic as :meth:`ExoController.update`, the world's step
-(:class:`~seasim.exo.control.HumanDriver`'s servo references or the
-:class:`~seasim.exo.control.JointDisturbance` torque r(q) w), the joint encoders, the joint
+(:class:`~seasim.exo.control.cascade.HumanDriver`'s servo references or the
+:class:`~seasim.exo.control.cascade.JointDisturbance` torque r(q) w), the joint encoders, the joint
 impedance ``tau = K (q_ref - q) + B (qd_ref - qd) + tau_ff``, the moment arm r(q) in closed form,
 ``F_ref = clip(tau / r, +-F_max)``, the mode (impedance, zero_force, unpowered, sea_impedance),
 the inner force loops (PID with back-calculation, H-infinity with or without Hanus conditioning,
@@ -22,10 +22,10 @@ import ctypes
 
 import numpy as np
 
-from ..controllers.native import linear_group_fields
-from ..native.callback import NativeUpdate
-from ..native.cstruct import Struct
-from ..native.loop_source import GROUP
+from ...controllers.native import linear_group_fields
+from ...native.callback import NativeUpdate
+from ...native.cstruct import Struct
+from ...native.loop_source import GROUP
 from .loops import ConditionedForceLoop, GroupedController
 
 __all__ = ["EXO", "exo_update", "group_fields"]
@@ -234,7 +234,7 @@ def group_fields(c, idx, out: np.ndarray | None = None):
 def exo_update(ctrl, world_kind: str | None, mode: int):
     """``ctrl`` (an ExoController whose ``update`` is its own) as a :class:`NativeUpdate`, or a one-line
     reason why not; ``world_kind`` is ``None``, ``"human"`` (HumanDriver) or ``"disturbance"``
-    (JointDisturbance), ``mode`` the index of ``ctrl.mode`` in :data:`~seasim.exo.control.MODES`."""
+    (JointDisturbance), ``mode`` the index of ``ctrl.mode`` in :data:`~seasim.exo.control.cascade.MODES`."""
     inner = ctrl.inner
     parts = (
         [(c, idx, o) for c, idx, o, _ in inner.parts]

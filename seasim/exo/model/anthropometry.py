@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..errors import check
+from ...errors import check
 
 __all__ = ["WINTER_2009", "Segment", "Anthropometry", "DEFAULT_PERSON"]
 

@@ -3,9 +3,9 @@
 The folder holds ``scene.xml`` / ``robot.xml`` / ``meshes/`` (the compiled model), ``source.urdf``
 (the URDF as imported) and ``seasim.json``: the SEA joints, their mounts and parameters, the joint
 ranges, the base, and the gait roles (which SEA joint is ``hip_l``, ``knee_r``, ...). The
-:class:`~seasim.exo.builder.ExoModel` (mounts, r(q), nut offsets) is rebuilt from those, the
+:class:`~seasim.exo.model.options.ExoModel` (mounts, r(q), nut offsets) is rebuilt from those, the
 model is compiled from ``scene.xml``, and its ``qpos0`` is set to the ``home`` keyframe so that
-:func:`~seasim.exo.builder.pose_qpos` starts from a pose inside every joint range.
+:func:`~seasim.exo.model.poses.pose_qpos` starts from a pose inside every joint range.
 """
 
 from __future__ import annotations
@@ -15,12 +15,14 @@ from pathlib import Path
 
 import mujoco
 
-from ..errors import SeasimError, check
-from ..params import SEAParams
-from .builder import ExoOptions, build
-from .importer import FORMAT, GAIT_ROLES, with_ranges
-from .mount import SEAMount
-from .urdf import load_urdf
+from ...errors import SeasimError, check
+from ...model.names import GAIT_ROLES
+from ...params import SEAParams
+from ...urdf.importer import FORMAT, with_ranges
+from ...urdf.mount import SEAMount
+from ...urdf.reader import load_urdf
+from .build import build
+from .options import ExoOptions
 
 __all__ = ["load_model_dir", "gait_seas"]
 
@@ -49,7 +51,7 @@ def _meta(folder: Path) -> dict:
 def load_model_dir(folder, roles_order: bool = False):
     """``(model, exo, meta)`` of the import folder ``folder``.
 
-    ``roles_order``: order the SEAs by gait role (:data:`~seasim.exo.importer.GAIT_ROLES`) instead
+    ``roles_order``: order the SEAs by gait role (:data:`~seasim.model.names.GAIT_ROLES`) instead
     of the import's ``--sea`` order (every role must then be mapped).
     """
     folder = Path(folder)

@@ -14,10 +14,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from ..errors import check
-from ..model import exact_solref, mat2quat, set_inertial
-from ..model.classes import EXACT_SOLIMP
-from ..model.sea_elements import add_sensor
+from ...errors import check
+from ...model import exact_solref, mat2quat, set_inertial
+from ...model.classes import EXACT_SOLIMP
+from ...model.sea_elements import add_sensor
 
 __all__ = [
     "HUMAN_SEGMENTS",

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..floor import floor_contacts
+from ..checks.floor import floor_contacts
 
 __all__ = ["GroundRecorder", "FALL_HEIGHT"]
 

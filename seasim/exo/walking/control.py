@@ -1,6 +1,6 @@
 """The walking controller: the exo's joint impedance cascade with gains scheduled by the gait phase.
 
-:class:`WalkController` is :class:`seasim.exo.control.ExoController` (joint impedance about the
+:class:`WalkController` is :class:`seasim.exo.control.cascade.ExoController` (joint impedance about the
 planned reference, the planned feed-forward torque, r(q), the SEA force loop) whose stiffness
 and damping follow the plan: a stance leg gets the stance gains (a stiff ankle, which has to
 hold the whole body over the foot), a swing leg the swing gains (a light foot on a stiff ankle
@@ -38,7 +38,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import check
-from ..control import ExoController
+from ..control.cascade import ExoController
 from .ik import leg_ik
 
 __all__ = ["WalkGains", "WalkController", "gain_tables", "MAX_SHIFT"]
@@ -111,7 +111,7 @@ def gain_tables(plan, gains: WalkGains):
 
 
 class WalkController(ExoController):
-    """:class:`~seasim.exo.control.ExoController` in mode ``"impedance"`` with per-sample gains.
+    """:class:`~seasim.exo.control.cascade.ExoController` in mode ``"impedance"`` with per-sample gains.
 
     Parameters
     ----------

@@ -8,7 +8,7 @@ segment ends as heights: greater trochanter 0.530 H, glenohumeral joint 0.818 H,
 L = 0.288 H (0.504 m for the default adult).
 
 Winter's HAT includes the pelvis (0.142 M), which the exo model already carries
-(``human_pelvis``, :mod:`seasim.exo.anthropometry`); :func:`hat_remainder` is the rest,
+(``human_pelvis``, :mod:`seasim.exo.model.anthropometry`); :func:`hat_remainder` is the rest,
 0.536 M (40.2 kg for 75 kg), placed so that pelvis + remainder have the HAT's mass, centre of
 mass and sagittal moment of inertia. It rides rigidly on the pelvis (no spine joint: a
 seasim simplification), so the trunk leans only with the pelvis pitch.
@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..anthropometry import Anthropometry
+from ..model.anthropometry import Anthropometry
 
 __all__ = ["HAT_WINTER_2009", "HATRemainder", "hat_remainder"]
 

@@ -1,6 +1,6 @@
 """Sagittal-plane leg geometry of the exo and its inverse kinematics (hip, knee, ankle).
 
-Angles follow the exo's signs (:mod:`seasim.exo.gait`): hip and knee positive = flexion, ankle
+Angles follow the exo's signs (:mod:`seasim.exo.control.gait`): hip and knee positive = flexion, ankle
 positive = dorsiflexion; the pelvis pitch (``pelvis_pitch``, about +y) positive = forward lean.
 An absolute segment angle ``a`` (about +y, 0 = pointing straight down) gives the segment
 direction ``(-sin a, -cos a)`` in (x, z); thigh ``a_t = pitch - q_hip``, shank ``a_s = a_t + q_knee``,

@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from ...metrics import peak, rms
-from ..energy import energy_balance
+from ..checks.energy import energy_balance
 from .zmp import in_support
 
 __all__ = ["walk_metrics", "LOADED", "UNLOADED", "FOOTHOLD_TOLERANCE"]

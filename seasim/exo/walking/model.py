@@ -1,6 +1,6 @@
 """The exo + person freed from the world for walking: an MjSpec edit of the built exo.
 
-:func:`walking_model` takes an :class:`~seasim.exo.builder.ExoModel` (the robot spec the builder
+:func:`walking_model` takes an :class:`~seasim.exo.model.options.ExoModel` (the robot spec the builder
 made, pelvis welded to the world) and edits a copy of it with the scene, never touching the
 builder:
 
@@ -32,7 +32,7 @@ import mujoco
 import numpy as np
 
 from ...errors import SeasimError, check
-from ..scene import scene_spec
+from ...urdf.scene import scene_spec
 from .hat import hat_remainder
 
 __all__ = ["ContactParams", "BWSParams", "WalkModel", "walking_model", "PELVIS_JOINTS"]

@@ -13,7 +13,7 @@
    then corrected: the ZMP of the full model along the reference (:mod:`.zmp`) is computed, its
    error against the desired ZMP is fed back through the same cart-table solve, a few times;
 5. the joints by inverse kinematics (:mod:`.ik`), and a model-based feed-forward torque: the
-   weight of everything distal of each joint (as :func:`seasim.exo.control.gravity_torque`) plus
+   weight of everything distal of each joint (as :func:`seasim.exo.control.cascade.gravity_torque`) plus
    the torque that gives it its planned angular momentum change, minus the moment about the
    joint of the planned ground reaction force acting at the planned ZMP (in double support
    shared between the feet in proportion to where the ZMP lies between them).
@@ -31,14 +31,14 @@ from scipy.interpolate import CubicSpline
 from scipy.sparse.linalg import spsolve
 
 from ...errors import check
-from ..builder import pose_qpos
+from ...model.names import GAIT_ROLES
+from ..model.poses import pose_qpos
 from .ik import leg_geometry, leg_ik
 from .steps import GaitParams, step_schedule
 from .zmp import PlannedDynamics, planned_dynamics
 
 __all__ = ["WalkPlan", "plan_walk", "cart_table_solve"]
 
-SEA_ORDER = ("hip_l", "knee_l", "ankle_l", "hip_r", "knee_r", "ankle_r")
 ANKLE_MARGIN = 0.05
 """A swing foot's ankle reference stays this far (rad) inside the dorsiflexion limit (the foot tilts toe-up)."""
 
@@ -149,7 +149,7 @@ def _desired_zmp(t, swings, gait, duration):
 
 
 class _PoseTable:
-    """:func:`~seasim.exo.builder.pose_qpos` tabulated per joint (each SEA's coordinates depend on its joint only).
+    """:func:`~seasim.exo.model.poses.pose_qpos` tabulated per joint (each SEA's coordinates depend on its joint only).
 
     Each SEA's coordinates are smooth functions of its joint angle alone: a cubic spline through
     ``pose_qpos`` every ``step`` rad over the joint's range (plus 0.1 rad) reproduces it to about
@@ -159,7 +159,7 @@ class _PoseTable:
     def __init__(self, model, exo, step: float = 0.02):
         self.base = pose_qpos(model, exo, {})
         self.cols, self.splines, self.ranges = [], [], []
-        for name in SEA_ORDER:
+        for name in GAIT_ROLES:
             lo, hi = model.jnt_range[model.joint(name).id]
             grid = np.arange(lo - 0.1, hi + 0.1 + step, step)
             rows = np.array([pose_qpos(model, exo, {name: float(v)}) for v in grid])
@@ -174,7 +174,7 @@ class _PoseTable:
             check(
                 bool(np.all((q[:, j] >= lo) & (q[:, j] <= hi))),
                 "gait plan joint angle",
-                SEA_ORDER[j],
+                GAIT_ROLES[j],
                 f"angles within the joint's range (+-0.1 rad): [{lo:.3f}, {hi:.3f}] rad",
             )
             out[:, cols] = spl(q[:, j])
@@ -206,7 +206,7 @@ def plan_walk(
 ) -> WalkPlan:
     """Plan the walk of ``gait`` for the walking model (``walk`` from :func:`~.model.walking_model`)."""
     gait = gait.validate()
-    check(exo.names == SEA_ORDER, "exo SEAs", exo.names, ", ".join(SEA_ORDER))
+    check(exo.names == GAIT_ROLES, "exo SEAs", exo.names, ", ".join(GAIT_ROLES))
     check(
         walk.bws.fraction <= 0.9, "--bws", walk.bws.fraction, "at most 0.9 to walk (the ground must carry some weight)"
     )

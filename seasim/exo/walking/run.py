@@ -3,14 +3,13 @@
 :func:`walk` builds the exo (with the given SEA on every mount), frees its pelvis
 (:func:`~.model.walking_model`), plans the walk (:func:`~.plan.plan_walk`), runs it with the
 :class:`~.control.WalkController` (the person relaxed, the inner force loops of
-:func:`seasim.exo.loops.force_loops`) and the :class:`~.contact.GroundRecorder`, and computes the
+:func:`seasim.exo.control.loops.force_loops`) and the :class:`~.contact.GroundRecorder`, and computes the
 metrics (:func:`~.metrics.walk_metrics`), with the motor drive of :mod:`seasim.controllers.drive`
 between controller and nut when asked. The scenario ``exo_walk`` is a thin layer over it.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -19,15 +18,13 @@ import mujoco
 from ...controllers.drive import DriveController, drive_metrics
 from ...drive.presets import resolve_sea
 from ...errors import SeasimError, check
+from ...params import SEAParams
 from ...runtime import SEAChannels, simulate
-from .. import EXO_URDF
-from ..anthropometry import DEFAULT_PERSON
-from ..builder import ExoOptions, build
-from ..control import HumanDriver
-from ..loops import INNER_KINDS, WEIGHTS, force_loops
-from ..mount import EXO_MOUNTS
-from ..setup import mount_drives
-from ..urdf import load_urdf
+from ..control.cascade import HumanDriver
+from ..control.drives import mount_drives
+from ..control.loops import INNER_KINDS, WEIGHTS, force_loops
+from ..model.options import ExoModel
+from ..model.shipped import shipped_exo
 from .contact import FALL_HEIGHT, GroundRecorder
 from .control import WalkController, WalkGains
 from .ik import leg_geometry
@@ -126,10 +123,9 @@ class WalkRun:
     """The :class:`~.model.WalkModel`."""
 
 
-def walking_exo(sea, pelvis_height: float):
+def walking_exo(sea: SEAParams | None, pelvis_height: float) -> ExoModel:
     """The shipped exo with the default adult, ``sea`` on every mount (None: the paper's), hips at ``pelvis_height``."""
-    mounts = EXO_MOUNTS if sea is None else tuple(dataclasses.replace(m, params=sea) for m in EXO_MOUNTS)
-    return build(load_urdf(EXO_URDF), mounts, ExoOptions(person=DEFAULT_PERSON, base_height=float(pelvis_height)))
+    return shipped_exo(person=True, sea=sea, base_height=float(pelvis_height))
 
 
 def walk(setup: WalkSetup, observers=(), log_states: bool = False) -> WalkRun:

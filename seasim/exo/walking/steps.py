@@ -1,6 +1,6 @@
 """Step timing from the CPG and the planned footholds: which foot is where, and when.
 
-The CPG of :mod:`seasim.exo.gait` (two phase oscillators locked half a cycle apart) sets the
+The CPG of :mod:`seasim.exo.control.gait` (two phase oscillators locked half a cycle apart) sets the
 timing: a leg is in swing while its phase lies in the last ``swing_fraction`` of the cycle
 (phase 0 = heel strike), so each cycle has two single-support and two double-support phases
 of ``(0.5 - swing_fraction)`` of a cycle each. The walk starts and ends standing with the feet
@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...errors import check
-from ..gait import CPG
+from ..control.gait import CPG
 
 __all__ = ["GaitParams", "Swing", "step_schedule"]
 

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from seasim.errors import SeasimError
-from seasim.exo.anthropometry import DEFAULT_PERSON
-from seasim.exo.builder import pose_qpos
+from seasim.exo.model.anthropometry import DEFAULT_PERSON
+from seasim.exo.model.poses import pose_qpos
 from seasim.exo.walking import (
     BWSParams,
     GaitParams,
@@ -20,8 +20,9 @@ from seasim.exo.walking import (
 )
 from seasim.exo.walking.hat import HAT_WINTER_2009, hat_remainder
 from seasim.exo.walking.ik import leg_geometry, leg_ik
-from seasim.exo.walking.plan import SEA_ORDER, _PoseTable
+from seasim.exo.walking.plan import _PoseTable
 from seasim.exo.walking.zmp import in_support, planned_dynamics
+from seasim.model.names import GAIT_ROLES
 
 GAIT = GaitParams(steps=2, stand_s=0.4)
 
@@ -117,10 +118,10 @@ def test_pose_table_equals_pose_qpos(walker):
     q = np.column_stack(
         [
             rng.uniform(model.jnt_range[model.joint(n).id][0], model.jnt_range[model.joint(n).id][1], 7)
-            for n in SEA_ORDER
+            for n in GAIT_ROLES
         ]
     )
-    exact = np.array([pose_qpos(model, exo, dict(zip(SEA_ORDER, row))) for row in q])
+    exact = np.array([pose_qpos(model, exo, dict(zip(GAIT_ROLES, row))) for row in q])
     assert np.abs(table(q) - exact).max() < 1e-7
 
 
