@@ -35,11 +35,11 @@ from scipy import signal
 from ..errors import check
 from ..exo.checks.joint_limits import LimitRecorder
 from ..exo.checks.warnings import mujoco_warnings
-from ..exo.control.cascade import HumanDriver, JointDisturbance
 from ..exo.control.drives import drive_of, drive_summary
 from ..exo.control.limits import safety_annotate
 from ..exo.control.loops import INNER_KINDS
 from ..exo.control.stack import make_controller, per_joint
+from ..exo.control.world import HumanDriver, JointDisturbance
 from ..exo.model.model_dir import load_model_dir
 from ..exo.model.poses import pose_qpos
 from ..exo.model.shipped import build_exo

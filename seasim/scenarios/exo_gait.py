@@ -38,12 +38,13 @@ from ..errors import check
 from ..exo.checks.energy import energy_balance
 from ..exo.checks.joint_limits import LimitRecorder
 from ..exo.checks.warnings import mujoco_warnings
-from ..exo.control.cascade import HumanDriver, gravity_torque
 from ..exo.control.cuffs import cuff_forces
 from ..exo.control.drives import drive_of
+from ..exo.control.feedforward import gravity_torque
 from ..exo.control.gait import CPG, gait_reference
 from ..exo.control.limits import safety_annotate
 from ..exo.control.stack import make_controller
+from ..exo.control.world import HumanDriver
 from ..exo.model.model_dir import load_model_dir
 from ..exo.model.poses import pose_qpos
 from ..exo.model.shipped import EXO_SEA_NAMES, build_exo

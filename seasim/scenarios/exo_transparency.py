@@ -1,7 +1,7 @@
 """``exo_transparency``: the person walks the legs; the exo follows in zero-force mode or unpowered.
 
 The pelvis is held as in ``exo_gait`` (legs stepping above the floor). The person's joint
-servos (:class:`seasim.exo.control.cascade.HumanDriver`: human joint torques kp (q_ref - q) - kv qd)
+servos (:class:`seasim.exo.control.world.HumanDriver`: human joint torques kp (q_ref - q) - kv qd)
 drive the CPG gait of :mod:`seasim.exo.control.gait`. Two runs with the same person and reference:
 
 - ``zero_force``: every SEA's force loop tracks F_ref = 0 (the exo tries not to be felt);
@@ -25,7 +25,7 @@ springs instead of pinning it; ``--knee-misalignment-mm`` moves the person's kne
 
 ``--weight-comp``: in zero-force mode the exo compensates its own weight: F_ref = tau_w(q_ref) / r(q),
 tau_w the torque of the exo's weight distal of each joint (not the person's;
-:func:`seasim.exo.control.cascade.gravity_torque` with ``person=False``), evaluated offline along the
+:func:`seasim.exo.control.feedforward.gravity_torque` with ``person=False``), evaluated offline along the
 reference (the motion the person's servos walk).
 """
 
@@ -41,12 +41,13 @@ from ..drive import TERMINALS
 from ..errors import check
 from ..exo.checks.joint_limits import LimitRecorder
 from ..exo.checks.warnings import mujoco_warnings
-from ..exo.control.cascade import HumanDriver, gravity_torque
 from ..exo.control.cuffs import cuff_forces, cuff_torques
 from ..exo.control.drives import drive_of, drive_summary
+from ..exo.control.feedforward import gravity_torque
 from ..exo.control.gait import CPG, gait_reference
 from ..exo.control.limits import safety_annotate
 from ..exo.control.stack import make_controller
+from ..exo.control.world import HumanDriver
 from ..exo.model.options import CuffParams
 from ..exo.model.poses import pose_qpos
 from ..exo.model.shipped import EXO_SEA_NAMES, build_exo

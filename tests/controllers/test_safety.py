@@ -85,10 +85,10 @@ def test_unstable_loop_is_stopped_before_the_spring_bottoms_out():
 @pytest.fixture(scope="module")
 def exo_runs():
     """The exo walking with its joint impedance (stiffness and damping) times 100, with and without safety."""
-    from seasim.exo.control.cascade import HumanDriver
     from seasim.exo.control.gait import CPG, gait_reference
     from seasim.exo.control.limits import safety_annotate
     from seasim.exo.control.stack import ExoControl, make_controller
+    from seasim.exo.control.world import HumanDriver
     from seasim.exo.model.poses import pose_qpos
     from seasim.exo.model.shipped import build_exo
 

@@ -11,7 +11,8 @@ import pytest
 from seasim.design.laws import force_law
 from seasim.errors import SeasimError
 from seasim.exo import load_exo
-from seasim.exo.control.cascade import ExoController, gravity_torque
+from seasim.exo.control.cascade import ExoController
+from seasim.exo.control.feedforward import gravity_torque
 from seasim.exo.control.gait import CPG, gait_reference
 from seasim.exo.model.poses import pose_qpos
 from seasim.runtime import ControllerBase, SEAChannels, simulate

@@ -12,8 +12,9 @@ from seasim.controllers.drive import DriveController
 from seasim.controllers.pid import PIDController
 from seasim.drive import PAPER_DRIVE
 from seasim.exo import load_exo
-from seasim.exo.control.cascade import ExoController, JointDisturbance
+from seasim.exo.control.cascade import ExoController
 from seasim.exo.control.loops import force_loops
+from seasim.exo.control.world import JointDisturbance
 from seasim.native.build import find_compiler
 from seasim.params import PAPER_SEA
 from seasim.rig.model import load_rig

@@ -6,8 +6,9 @@ import pytest
 
 from seasim.controllers.pid import PIDController
 from seasim.exo import load_exo
-from seasim.exo.control.cascade import ExoController, HumanDriver, JointDisturbance, actuator_reference
+from seasim.exo.control.cascade import ExoController, actuator_reference
 from seasim.exo.control.loops import ConditionedForceLoop, GroupedController, force_loops, impedance_loops
+from seasim.exo.control.world import HumanDriver, JointDisturbance
 from seasim.native.build import find_compiler
 from seasim.runtime import SEAChannels, simulate
 

@@ -11,7 +11,7 @@ from seasim.commands.size import size_report
 from seasim.drive import GAIT_DRIVE, PAPER_DRIVE
 from seasim.drive.motors import EPOS_70_10, MOTORS
 from seasim.exo import load_exo
-from seasim.exo.control.cascade import gravity_torque
+from seasim.exo.control.feedforward import gravity_torque
 from seasim.params import GAIT_SEA, PAPER_SEA
 from seasim.sizing import MARGINS, GaitCase, assess, joint_demand, sea_requirement
 

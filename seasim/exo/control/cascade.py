@@ -22,7 +22,7 @@ Modes: ``"impedance"`` (above), ``"zero_force"`` (F_ref = 0: the exo tries to be
 ``x_ref = L(q_ref) - L(q_mid)`` (:func:`actuator_reference`: the chain extension ``<prefix>ee_pos``
 the SEA would read at the reference angle; x_l is that sensor).
 
-An optional ``world`` object (:class:`HumanDriver`, :class:`JointDisturbance`) is advanced at
+An optional ``world`` object (:mod:`seasim.exo.control.world`) is advanced at
 every sample before the controller: it simulates the environment (the person's muscles, an
 external push) at the control rate. It is not part of the exo's controller; it rides on the
 control callback because the runtime offers no other per-sample hook.
@@ -30,48 +30,26 @@ control callback because the runtime offers no other per-sample hook.
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
 
 from ...errors import check
 from ...native.callback import NativeUpdate
-from ...runtime import Controller, ControllerWrapper, element_ids, sensor_addresses
-from ..model.poses import pose_qpos
+from ...runtime import Controller, ControllerWrapper, sensor_addresses
+from .world import HumanDriver, JointDisturbance, sample_table
 
 __all__ = [
     "MODES",
     "ExoController",
-    "HumanDriver",
-    "JointDisturbance",
-    "gravity_torque",
-    "actuator_ids",
     "actuator_reference",
 ]
 
 MODES = ("impedance", "zero_force", "unpowered", "sea_impedance")
 
 
-def actuator_ids(model: mujoco.MjModel, names) -> np.ndarray:
-    """Ids of the actuators ``names``."""
-    return element_ids(model, mujoco.mjtObj.mjOBJ_ACTUATOR, names, "an actuator of the exo model")
-
-
 def _per_joint(value, n: int, name: str) -> np.ndarray:
     a = np.broadcast_to(np.asarray(value, float), (n,)).copy()
     check(bool(np.all(np.isfinite(a))) and bool(np.all(a >= 0)), name, value, f"numbers >= 0 (one or {n})")
     return a
-
-
-def _table(value, n: int, name: str) -> np.ndarray:
-    a = np.asarray(value, float)
-    a = np.repeat(a[None], 1, 0) if a.ndim == 1 else a
-    check(
-        a.ndim == 2 and a.shape[1] == n and len(a) >= 1 and bool(np.all(np.isfinite(a))),
-        name,
-        a.shape,
-        f"finite values of shape (n_samples, {n}) or ({n},)",
-    )
-    return np.ascontiguousarray(a)
 
 
 class ExoController(ControllerWrapper):
@@ -142,13 +120,13 @@ class ExoController(ControllerWrapper):
         check(not sea or x_ref is not None, "x_ref", None, "an actuator reference table for mode sea_impedance")
         # what the control loop measures for this controller: F_l (and x_l = <prefix>ee_pos)
         self.inputs = ("F_l", "x_l") if sea else ("F_l",)
-        self.x_ref = _table(x_ref, n, "x_ref") if sea else None
+        self.x_ref = sample_table(x_ref, n, "x_ref") if sea else None
         self.K = _per_joint(stiffness, n, "stiffness")
         self.B = _per_joint(damping, n, "damping")
         self.f_max = np.broadcast_to(np.asarray(f_max, float), (n,)).copy()
-        self.q_ref = _table(q_ref, n, "q_ref")
-        self.qd_ref = _table(np.zeros(n) if qd_ref is None else qd_ref, n, "qd_ref")
-        self.tau_ff = _table(np.zeros(n) if tau_ff is None else tau_ff, n, "tau_ff")
+        self.q_ref = sample_table(q_ref, n, "q_ref")
+        self.qd_ref = sample_table(np.zeros(n) if qd_ref is None else qd_ref, n, "qd_ref")
+        self.tau_ff = sample_table(np.zeros(n) if tau_ff is None else tau_ff, n, "tau_ff")
         self.arms = exo.arms
         a = exo.arms
         self._c13, self._c2, self._c3, self._s = (np.array(x, float) for x in (a.c1 - a.c3, a.c2, a.c3, a.s))
@@ -280,56 +258,6 @@ class ExoController(ControllerWrapper):
         return cols
 
 
-class HumanDriver:
-    """The person's "muscles": the human joint servos track a joint-angle reference.
-
-    Writes ``q_ref[k]`` into the ``human_<joint>`` position actuators at sample ``k`` (the
-    builder's servo: a joint torque kp (q_ref - q) - kv qd, i.e. human joint torques drive the
-    motion). With ``relaxed=True`` the servos are switched off in the model (gain and bias 0)
-    and the person is passive (only the joints' own damping).
-    """
-
-    def __init__(self, model, data, joints, q_ref=None, relaxed: bool = False):
-        self.ids = actuator_ids(model, ["human_" + j for j in joints])
-        self.data = data
-        if relaxed:
-            model.actuator_gainprm[self.ids, 0] = 0.0
-            model.actuator_biasprm[self.ids, 1:3] = 0.0
-            self.q_ref = None
-        else:
-            self.q_ref = _table(q_ref, len(joints), "human q_ref")
-        self._ctrl = data.ctrl
-
-    def update(self, k: int) -> None:
-        if self.q_ref is not None:
-            self._ctrl[self.ids] = self.q_ref[k if k < len(self.q_ref) else len(self.q_ref) - 1]
-
-
-class JointDisturbance:
-    """An external force ``w(t)`` along SEA rods, applied as the joint torque r(q) w (``qfrc_applied``).
-
-    It acts between the SEA's spring and the joint (at the SEA output), so the force loop does not
-    see it directly: the joint impedance has to hold it. ``w`` is (n_samples, n_joints) [N].
-    """
-
-    def __init__(self, model, data, exo, joints, w):
-        self.data, self.exo = data, exo
-        self.sea = np.array([exo.names.index(j) for j in joints], dtype=np.intp)
-        self.dofs = np.array([model.jnt_dofadr[model.joint(j).id] for j in joints], dtype=np.intp)
-        self.q_adr = sensor_addresses(model, [p + "joint_pos" for p in exo.prefixes])
-        self.w = _table(w, len(joints), "disturbance")
-        n = len(exo.mounts)
-        self.q, self.r, self.w1, self.w2 = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
-        self.tau = np.zeros(len(joints))
-
-    def update(self, k: int) -> None:
-        np.take(self.data.sensordata, self.q_adr, out=self.q, mode="clip")
-        self.exo.arms.r_into(self.q, self.r, self.w1, self.w2)
-        np.take(self.r, self.sea, out=self.tau)
-        self.tau *= self.w[k if k < len(self.w) else len(self.w) - 1]
-        self.data.qfrc_applied[self.dofs] = self.tau
-
-
 def actuator_reference(exo, q_ref, tau_ff=None, laws=None) -> np.ndarray:
     """Actuator-space reference x_ref [m] of each SEA for the joint reference ``q_ref`` (n_samples, n).
 
@@ -348,37 +276,3 @@ def actuator_reference(exo, q_ref, tau_ff=None, laws=None) -> np.ndarray:
         tau = np.broadcast_to(np.asarray(tau_ff, float), q.shape)
         x = x - sig * (tau / exo.arms.r(q)) / kv
     return np.ascontiguousarray(x)
-
-
-def gravity_torque(model: mujoco.MjModel, exo, q: np.ndarray, person: bool = True) -> np.ndarray:
-    """Joint torques [N m] that hold the exo and the person still against gravity at poses ``q``.
-
-    ``q`` is (n_samples, n) exo joint angles (the person's joints follow, as in
-    :func:`~seasim.exo.model.poses.pose_qpos`). The torque at joint j balances the weight of everything
-    distal of it: the exo subtree of j's child link (SEAs and cuffs mounted on it included) and
-    the person's segments below the matching human joint, whose axis coincides with the exo's.
-    A model-based feed-forward (what a designer with the exo's CAD and the wearer's anthropometry
-    would compute), evaluated offline for a reference trajectory. ``person=False``: the exo's own
-    weight only (exo weight compensation, ``exo_transparency --weight-comp``).
-    """
-    q = np.atleast_2d(np.asarray(q, float))
-    data = mujoco.MjData(model)
-    jids = [model.joint(j.name if hasattr(j, "name") else j).id for j in exo.names]
-    child = [model.jnt_bodyid[j] for j in jids]
-    human = []
-    for name in exo.names:
-        h = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, "human_" + name)
-        human.append(model.jnt_bodyid[h] if h >= 0 and person else -1)
-    g = model.opt.gravity.copy()
-    out = np.zeros_like(q)
-    for k, qk in enumerate(q):
-        pose_qpos(model, exo, dict(zip(exo.names, qk)), data)
-        for i, j in enumerate(jids):
-            p, a = data.xanchor[j], data.xaxis[j]
-            tau = 0.0
-            for b in (child[i], human[i]):
-                if b >= 0:
-                    M = model.body_subtreemass[b]
-                    tau += float(np.dot(np.cross(data.subtree_com[b] - p, M * g), a))
-            out[k, i] = -tau
-    return out

@@ -3,8 +3,8 @@
 :func:`exo_update` turns an :class:`~seasim.exo.control.cascade.ExoController` into a
 :class:`~seasim.native.callback.NativeUpdate`: the C function ``seasim_exo_update`` does, per
 sample and in the same order and arithmetic as :meth:`ExoController.update`, the world's step
-(:class:`~seasim.exo.control.cascade.HumanDriver`'s servo references or the
-:class:`~seasim.exo.control.cascade.JointDisturbance` torque r(q) w), the joint encoders, the joint
+(:class:`~seasim.exo.control.world.HumanDriver`'s servo references or the
+:class:`~seasim.exo.control.world.JointDisturbance` torque r(q) w), the joint encoders, the joint
 impedance ``tau = K (q_ref - q) + B (qd_ref - qd) + tau_ff``, the moment arm r(q) in closed form,
 ``F_ref = clip(tau / r, +-F_max)``, the mode (impedance, zero_force, unpowered, sea_impedance),
 the inner force loops (PID with back-calculation, H-infinity with or without Hanus conditioning,

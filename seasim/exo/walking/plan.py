@@ -13,7 +13,7 @@
    then corrected: the ZMP of the full model along the reference (:mod:`.zmp`) is computed, its
    error against the desired ZMP is fed back through the same cart-table solve, a few times;
 5. the joints by inverse kinematics (:mod:`.ik`), and a model-based feed-forward torque: the
-   weight of everything distal of each joint (as :func:`seasim.exo.control.cascade.gravity_torque`) plus
+   weight of everything distal of each joint (as :func:`seasim.exo.control.feedforward.gravity_torque`) plus
    the torque that gives it its planned angular momentum change, minus the moment about the
    joint of the planned ground reaction force acting at the planned ZMP (in double support
    shared between the feet in proportion to where the ZMP lies between them).

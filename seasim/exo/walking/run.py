@@ -20,9 +20,9 @@ from ...drive.presets import resolve_sea
 from ...errors import SeasimError, check
 from ...params import SEAParams
 from ...runtime import SEAChannels, simulate
-from ..control.cascade import HumanDriver
 from ..control.drives import mount_drives
 from ..control.loops import INNER_KINDS, WEIGHTS, force_loops
+from ..control.world import HumanDriver
 from ..model.options import ExoModel
 from ..model.shipped import shipped_exo
 from .contact import FALL_HEIGHT, GroundRecorder
