@@ -29,6 +29,8 @@ __all__ = [
     "EXIT_DIVERGED",
     "EXIT_INTERRUPTED",
     "EXIT_TERMINATED",
+    "MAX_WORKERS",
+    "check_workers",
 ]
 
 MAX_VALUE_CHARS = 200
@@ -160,11 +162,40 @@ class _StdoutError(OSError):
     """Standard output could not take what was printed."""
 
 
+MAX_WORKERS = 1024
+"""Most worker processes any command may ask for (``--workers``): a work bound, checked when parsed."""
+
+
+def check_workers(value: object, field: str = "--workers") -> int | None:
+    """``value`` if it is None or an integer in [1, :data:`MAX_WORKERS`]; else our error naming ``field``."""
+    check(
+        value is None or (isinstance(value, int) and not isinstance(value, bool) and 1 <= value <= MAX_WORKERS),
+        field,
+        value,
+        f"an integer in [1, {MAX_WORKERS}] (worker processes)",
+    )
+    return value  # type: ignore[return-value]
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """argparse, but usage errors use our one-line format and exit code 2."""
+    """argparse, but usage errors use our one-line format and exit code 2.
+
+    Every option named ``--workers`` of every seasim parser (commands, their actions, the scenario
+    parsers) is bounded here, when parsed and before any work: :func:`check_workers`.
+    """
 
     def error(self, message):  # noqa: D401 - argparse API
         self.exit(EXIT_USER_ERROR, f"seasim: error: {' '.join(str(message).split())}\n")
+
+    def parse_known_args(self, args=None, namespace=None):  # noqa: D401 - argparse API
+        ns, rest = super().parse_known_args(args, namespace)
+        for action in self._actions:  # argument groups share this list
+            if "--workers" in action.option_strings:
+                try:
+                    check_workers(getattr(ns, action.dest, None))
+                except SeasimError as exc:
+                    self.error(str(exc))
+        return ns, rest
 
 
 def _raise_terminated(signum, frame):
@@ -186,10 +217,59 @@ def _sigterm_as_interrupt():
 
 def _say(line: str) -> None:
     """One line on standard error (newlines inside a message are folded)."""
+    if sys.stderr is None:  # closed (2>&-): print(file=None) would write to standard output
+        return
     try:
         print(" ".join(line.split("\n")), file=sys.stderr, flush=True)
     except (OSError, ValueError):
         pass
+
+
+def _fd_open(fd: int) -> bool:
+    try:
+        os.fstat(fd)
+    except OSError:
+        return False
+    return True
+
+
+def _guard_std_streams() -> None:
+    """The one guard of the standard streams, before any work (:func:`guarded`).
+
+    - a closed descriptor 0, 1 or 2 (``>&-``) is pointed at ``/dev/null`` first, so that no file
+      seasim opens later can get it (a C library's ``printf`` would then write into that file);
+    - a closed standard output is refused (what the command prints would be lost): one line,
+      exit 2, before anything runs;
+    - text that the terminal's encoding cannot show (a non-ASCII path under ``LC_ALL=C`` or
+      ``PYTHONIOENCODING=ascii``) is written with backslash escapes instead of raising.
+    """
+    closed = [fd for fd in (0, 1, 2) if not _fd_open(fd)]
+    for fd in closed:
+        try:
+            devnull = os.open(os.devnull, os.O_RDWR)
+            if devnull != fd:
+                os.dup2(devnull, fd)
+                os.close(devnull)
+        except OSError:
+            pass
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            try:
+                reconfigure(errors="backslashreplace")
+            except (OSError, ValueError, AttributeError):
+                pass
+    if sys.stdout is None or 1 in closed:
+        try:
+            is_fd1 = sys.stdout is None or sys.stdout.fileno() == 1
+        except (OSError, ValueError, AttributeError):  # a captured stream (tests): not fd 1
+            is_fd1 = False
+        if is_fd1:
+            raise SeasimError(
+                "standard output",
+                "closed",
+                "an open standard output (redirect it to /dev/null to discard what seasim prints)",
+            )
 
 
 def _stdout_failed() -> bool:
@@ -230,6 +310,25 @@ def _os_error_line(exc: OSError) -> str:
     return f"seasim: error: {' -> '.join(names)}: {reason}"
 
 
+def _is_compile_error(exc: BaseException) -> bool:
+    """Whether ``exc`` is :class:`seasim.native.build.CompileError` (imported only when one is raised)."""
+    build = sys.modules.get("seasim.native.build")
+    return build is not None and isinstance(exc, build.CompileError)
+
+
+def _compile_error_line(exc: BaseException) -> str:
+    """One line for a C compiler that failed (``$CC``, ``cc``; ``--native on``, ``export-c``)."""
+    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
+    first = lines[0] if lines else type(exc).__name__
+    detail = next((ln for ln in lines[1:] if "error" in ln.lower()), lines[1] if len(lines) > 1 else "")
+    what = short_repr(os.environ.get("CC") or "cc")
+    reason = " ".join(f"{first} {detail}".split())[:300]
+    return (
+        f"seasim: error: C compiler (CC) = {what} is invalid: allowed a compiler that builds seasim's C "
+        f"({reason}); set CC to a working one, or run without native code (--native off)"
+    )
+
+
 def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
     """Run ``body()`` and return its exit code; every error becomes one line and an exit code.
 
@@ -238,6 +337,8 @@ def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
     ============================================  =========  ======================================
     :class:`SeasimError` (user mistake)           2          ``seasim: error: <field> = ...``
     ``OSError`` (file system, standard output)    2          ``seasim: error: <path>: <reason>``
+    closed standard output (checked first)        2          ``seasim: error: standard output = ...``
+    ``CompileError`` (a C compiler that fails)    2          ``seasim: error: C compiler (CC) = ...``
     :class:`SimulationDiverged`                   3          ``seasim: simulation diverged ...``
     Ctrl-C (SIGINT)                               130        ``seasim: interrupted ...``
     SIGTERM (:class:`Terminated`)                 143        ``seasim: terminated (SIGTERM) ...``
@@ -247,6 +348,7 @@ def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
     ``debug`` re-raises instead (tracebacks).
     """
     try:
+        _guard_std_streams()
         with _sigterm_as_interrupt():
             code = int(body() or 0)
             try:
@@ -293,4 +395,9 @@ def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
             "seasim: error: input = <nested too deeply> is invalid: allowed input nested at most a few "
             "hundred levels deep"
         )
+        return EXIT_USER_ERROR
+    except RuntimeError as exc:
+        if debug or not _is_compile_error(exc):
+            raise
+        _say(_compile_error_line(exc))
         return EXIT_USER_ERROR

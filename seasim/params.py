@@ -22,7 +22,32 @@ from dataclasses import dataclass
 
 from .errors import check
 
-__all__ = ["SEAParams", "PAPER_SEA", "GAIT_SEA", "SEA_PRESETS", "sea_preset"]
+__all__ = ["SEAParams", "SEA_RANGES", "PAPER_SEA", "GAIT_SEA", "SEA_PRESETS", "sea_preset"]
+
+
+SEA_RANGES: dict[str, tuple[float, float, str]] = {
+    # field: (lowest, highest, unit). Physical bounds, checked when an SEA is made or loaded, so that
+    # an absurd value is one line (exit 2) instead of a diverged or overflowing run. Each range holds
+    # the paper's SEA, the gait SEA and every sweep study's scaling of them (m, b, k times 1e-3..100,
+    # seasim.sweep.studies) with room to spare.
+    "m_m": (1e-3, 1e5, "kg"),  # reflected rotor mass: a gram (micro drives) to 100 t (gait SEA x 100: 34 t)
+    "k_s": (1.0, 1e9, "N/m"),  # spring: a rubber band (~10 N/m) to a short steel rod (EA/L ~ 1e9 N/m)
+    "b_m": (1e-3, 1e9, "N s/m"),  # eq. 3: F_max / V_max
+    "f_max": (1e-3, 1e7, "N"),  # stall force: 1 mN to the largest ball screws' ~1 MN rating x 10
+    "lead_m": (1e-4, 0.1, "m/rev"),  # ball-screw leads: 0.1 mm (precision) to 100 mm (catalogue max ~ 50 mm)
+    "nut_mass": (1e-5, 1e4, "kg"),  # part of m_m (checked below)
+    "ee_mass": (1e-4, 1e4, "kg"),
+    "spring_travel": (1e-5, 10.0, "m"),
+    "nut_travel": (1e-4, 100.0, "m"),
+    "load_mass": (0.0, 1e5, "kg"),
+    "env_stiffness": (0.0, 1e9, "N/m"),  # as k_s
+    "env_damping": (0.0, 1e9, "N s/m"),
+}
+"""Admissible range of every :class:`SEAParams` field (inclusive; see the comments for the sources)."""
+
+
+def _range_text(low: float, high: float, unit: str) -> str:
+    return f"a number in [{low:g}, {high:g}] {unit}"
 
 
 @dataclass(frozen=True)
@@ -107,7 +132,6 @@ class SEAParams:
 
         Returns ``self`` so that ``SEAParams(...).validate()`` can be chained.
         """
-        positive = ("m_m", "k_s", "b_m", "f_max", "lead_m", "nut_mass", "ee_mass", "spring_travel", "nut_travel")
         for name in dataclasses.fields(self):
             value = getattr(self, name.name)
             check(
@@ -116,12 +140,9 @@ class SEAParams:
                 value,
                 "a finite number",
             )
-        for name in positive:
+        for name, (low, high, unit) in SEA_RANGES.items():
             value = getattr(self, name)
-            check(value > 0, f"SEAParams.{name}", value, "a number > 0")
-        for name in ("load_mass", "env_stiffness", "env_damping"):
-            value = getattr(self, name)
-            check(value >= 0, f"SEAParams.{name}", value, "a number >= 0")
+            check(low <= value <= high, f"SEAParams.{name}", value, _range_text(low, high, unit))
         check(
             self.nut_mass < self.m_m,
             "SEAParams.nut_mass",

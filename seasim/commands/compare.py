@@ -18,15 +18,21 @@ overlay figure ``compare.<fmt>`` into ``--out`` (default ``out/compare``).
 from __future__ import annotations
 
 import argparse
+import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from ..atomic import write_json
+from ..atomic import TEMP_TAG, check_target, make_out_folder, write_json
 from ..errors import OneLineParser, SeasimError, check
 
-__all__ = ["register", "read_measured", "compare_traces"]
+__all__ = ["register", "read_measured", "compare_traces", "MAX_MEASURED"]
+
+MAX_MEASURED = 1e9
+"""Largest magnitude of a measured value (s, N, m, m/s): beyond any bench (and what a figure can lay out)."""
 
 
 def register(sub) -> None:
@@ -85,6 +91,13 @@ def read_measured(path) -> dict[str, np.ndarray]:
         rows.append(row)
     data = np.array(rows)
     check(bool(np.all(np.isfinite(data))), path.name, "a non-finite value", "finite numbers")
+    big = float(np.max(np.abs(data)))
+    check(
+        big <= MAX_MEASURED,
+        path.name,
+        big,
+        f"numbers of magnitude at most {MAX_MEASURED:g} (SI units: s, N, m, m/s)",
+    )
     cols = {n: data[:, j] for j, n in enumerate(names)}
     check(bool(np.all(np.diff(cols["t_s"]) > 0)), f"{path.name}: t_s", "not increasing", "increasing times")
     return cols
@@ -157,6 +170,18 @@ def _figure(measured, trace, report, path: Path, title: str) -> Path:
     return save_figure(fig, path)
 
 
+def _publish(staging: Path, final: Path) -> None:
+    """Give the staged run the name ``final`` (replacing an earlier run's folder)."""
+    old = None
+    if final.exists():
+        old = final.with_name(f".simulated{TEMP_TAG}{os.getpid()}-old")
+        shutil.rmtree(old, ignore_errors=True)
+        os.replace(final, old)
+    os.replace(staging, final)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
 def _handler(cli_args) -> int:
     from .. import scenarios
 
@@ -164,25 +189,45 @@ def _handler(cli_args) -> int:
         _parser().print_help()
         return 0
     args, rest = _parser().parse_known_args(cli_args.argv)
+    # validate everything before any work or output
     scenarios.get(args.scenario)
     measured = read_measured(args.measured)
     rest = [a for a in rest if a != "--"]
     options = scenarios.parse_options(
         args.scenario, rest, prog=f"seasim compare MEASURED.csv --scenario {args.scenario}"
     )
-    result = scenarios.run(args.scenario, options, out=args.out / "simulated")
-    check(bool(result.traces), "--scenario", args.scenario, "a scenario that writes a trace")
-    name = args.trace or next(iter(result.traces))
-    check(name in result.traces, "--trace", name, "one of " + ", ".join(result.traces))
-    trace = result.traces[name]
-    report = compare_traces(measured, trace)
-    fig = _figure(
-        measured,
-        trace,
-        report,
-        args.out / f"compare.{args.figure_format}",
-        f"{args.measured.name} against {args.scenario} ({name})",
+    options.validate()
+    fig_path = args.out / f"compare.{args.figure_format}"
+    for target, field in ((fig_path, "--out"), (args.out / "compare.json", "--out")):
+        check_target(target, field)
+    final = args.out / "simulated"
+    check(
+        not final.exists() or (final.is_dir() and not final.is_symlink()),
+        "--out",
+        str(final),
+        "a folder whose simulated/ is a folder or new",
     )
+    make_out_folder(args.out)
+    # the run goes into a staging folder that becomes simulated/ only once every check has passed
+    staging = Path(tempfile.mkdtemp(prefix=f".simulated{TEMP_TAG}{os.getpid()}-", dir=args.out))
+    try:
+        result = scenarios.run(args.scenario, options, out=staging)
+        check(bool(result.traces), "--scenario", args.scenario, "a scenario that writes a trace")
+        name = args.trace or next(iter(result.traces))
+        check(name in result.traces, "--trace", name, "one of " + ", ".join(result.traces))
+        trace = result.traces[name]
+        report = compare_traces(measured, trace)
+        fig = _figure(
+            measured,
+            trace,
+            report,
+            fig_path,
+            f"{args.measured.name} against {args.scenario} ({name})",
+        )
+        _publish(staging, final)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
     out = {
         "measured": str(args.measured),
         "scenario": args.scenario,

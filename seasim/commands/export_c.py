@@ -125,7 +125,7 @@ def python_commands(d, inputs: np.ndarray, anti_windup: str = "none") -> np.ndar
 
     f_max = float(d.params.f_max)
     if anti_windup == "hanus":
-        from ..exo.loops import ConditionedForceLoop
+        from ..exo.control.loops import ConditionedForceLoop
 
         ctrl = ConditionedForceLoop(d.runtime, 1, f_max)
     else:
@@ -140,25 +140,89 @@ def python_commands(d, inputs: np.ndarray, anti_windup: str = "none") -> np.ndar
     return out
 
 
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+"""Largest finite float32 (3.4e38): a larger number in a ``--float32`` module is ``inf`` and does not compile."""
+
+
+def generate_names(prefix: str) -> list[str]:
+    """The names of the module files :func:`seasim.native.codegen.generate` writes for ``prefix``."""
+    return [f"{prefix}.h", f"{prefix}.c", f"{prefix}_test.c"]
+
+
+def check_float32(d, path: Path) -> None:
+    """Every number a ``--float32`` module holds fits a float; else one line naming the file and entry."""
+    from ..errors import check
+
+    K = d.runtime
+    for name in ("A", "B", "C", "D"):
+        m = np.atleast_2d(np.asarray(getattr(K, name), float))
+        if m.size == 0:
+            continue
+        i, j = np.unravel_index(int(np.argmax(np.abs(m))), m.shape)
+        check(
+            abs(float(m[i, j])) <= FLOAT32_MAX,
+            f"{path.name}: runtime.{name}[{i}][{j}] (--float32)",
+            float(m[i, j]),
+            f"a number of magnitude at most {FLOAT32_MAX:.4g} (float), or export without --float32",
+        )
+    check(
+        float(d.params.f_max) <= FLOAT32_MAX,
+        f"{path.name}: params.f_max (--float32)",
+        float(d.params.f_max),
+        f"a number of magnitude at most {FLOAT32_MAX:.4g} (float)",
+    )
+
+
 def _handler(args) -> int:
-    from ..atomic import write_json
+    from ..atomic import check_target, write_json
     from ..design.ctrlfile import load_controller
-    from ..native.build import STRICT_FLAGS, CompileError, find_compiler
+    from ..native.build import STRICT_FLAGS, find_compiler
     from ..native.codegen import c_identifier, generate
     from ..native.export import compare, run_test_program, write_module, write_trace
 
+    # validate everything, compile and replay before anything is written: a refused export leaves nothing
     if args.prefix is not None:
         c_identifier(args.prefix, "--prefix")  # before anything is read or written
     path = Path(args.controller)
     d = load_controller(path)
     prefix = args.prefix or f"seasim_{d.kind}"
     real = "float" if args.float32 else "double"
+    if args.float32:
+        check_float32(d, path)
+    out = Path(args.out)
+    names = [*generate_names(prefix), f"{prefix}_ref.csv", f"{prefix}_export.json"]
+    for name in names:
+        check_target(out / name, "--out")
     law = claw_from_design(d, path, args.anti_windup)
     files = generate(law, prefix, real)
-    out = Path(args.out)
-    written = write_module(files, out)
     inputs = reference_inputs(d)
     ref = python_commands(d, inputs, args.anti_windup)
+    report = {
+        "prefix": prefix,
+        "real": real,
+        "anti_windup": args.anti_windup,
+        "rate_hz": d.rate_hz,
+        "samples": len(inputs),
+        "files": [*files, f"{prefix}_ref.csv"],
+        "compiler": find_compiler() and Path(find_compiler()).name,
+        "flags": " ".join(STRICT_FLAGS),
+        "tolerance": TOLERANCE,
+    }
+    ok = True
+    if report["compiler"] is None:
+        report["checked"] = False
+        report["note"] = "no C compiler found: the module was written but not compiled or checked"
+    else:
+        # a compiler that fails is one line, exit 2 (seasim.errors.guarded), and nothing is written
+        c64 = run_test_program(law, inputs, prefix, "double")
+        c32 = run_test_program(law, inputs, prefix, "float") if args.float32 else None
+        report["float64_vs_python"] = compare(c64[:, 0], ref[:, 0])
+        report["checked"] = True
+        ok = report["float64_vs_python"]["max_rel_diff"] <= TOLERANCE
+        if c32 is not None:
+            report["float32_vs_python_float64"] = compare(c32[:, 0], ref[:, 0])
+        report["passed"] = ok
+    written = write_module(files, out)
     written.append(
         write_trace(
             out / f"{prefix}_ref.csv",
@@ -169,34 +233,6 @@ def _handler(args) -> int:
             f"{len(inputs)} samples at {d.rate_hz:g} Hz",
         )
     )
-    report = {
-        "prefix": prefix,
-        "real": real,
-        "anti_windup": args.anti_windup,
-        "rate_hz": d.rate_hz,
-        "samples": len(inputs),
-        "files": [p.name for p in written],
-        "compiler": find_compiler() and Path(find_compiler()).name,
-        "flags": " ".join(STRICT_FLAGS),
-        "tolerance": TOLERANCE,
-    }
-    ok = True
-    if report["compiler"] is None:
-        report["checked"] = False
-        report["note"] = "no C compiler found: the module was written but not compiled or checked"
-    else:
-        try:
-            c64 = run_test_program(law, inputs, prefix, "double")
-            c32 = run_test_program(law, inputs, prefix, "float") if args.float32 else None
-        except CompileError as exc:  # a bug of the generator or a broken compiler, not a user mistake
-            print(f"seasim: error: the written module did not compile ({out}): {exc}", file=sys.stderr)
-            return 1
-        report["float64_vs_python"] = compare(c64[:, 0], ref[:, 0])
-        report["checked"] = True
-        ok = report["float64_vs_python"]["max_rel_diff"] <= TOLERANCE
-        if c32 is not None:
-            report["float32_vs_python_float64"] = compare(c32[:, 0], ref[:, 0])
-        report["passed"] = ok
     write_json(out / f"{prefix}_export.json", report)
     if args.json:
         print(json.dumps(report, indent=2))

@@ -17,7 +17,7 @@ def register(sub) -> None:
         "--quick", action="store_true", help="fewer Monte Carlo samples and Bode frequencies (what the tests run)"
     )
     parser.add_argument("--weights", default="paper,tuned", help="weight sets, comma-separated (paper,tuned,robust)")
-    parser.add_argument("--workers", type=int, default=None, help="worker processes (default: all cores)")
+    parser.add_argument("--workers", type=int, default=None, help="worker processes, 1 to 1024 (default: all cores)")
     parser.add_argument(
         "--rate",
         type=float,
@@ -36,11 +36,9 @@ def register(sub) -> None:
 
 
 def _handler(args) -> int:
-    from ..errors import check
     from ..reproduce.orchestrate import REPRODUCE_RATE_HZ, parse_weights, reproduce
 
     weights = parse_weights(args.weights)
-    check(args.workers is None or 1 <= args.workers <= 1024, "--workers", args.workers, "an integer in [1, 1024]")
     from ..design.implement import check_rate
 
     rate = REPRODUCE_RATE_HZ if args.rate is None else check_rate(args.rate, "--rate")

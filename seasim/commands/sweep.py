@@ -11,11 +11,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..errors import MAX_WORKERS  # --workers: bounded for every command by OneLineParser
+
 __all__ = ["register", "check_dask_address", "MAX_WORKERS"]
-
-
-MAX_WORKERS = 1024
-"""Most worker processes one sweep may ask for."""
 
 DASK_SCHEMES = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
 """Address schemes of a Dask scheduler."""
@@ -37,7 +35,6 @@ def _int_in(minimum: int, maximum: int):
     return parse
 
 
-_positive_int = _int_in(1, MAX_WORKERS)
 _count = _int_in(0, 10**9)
 
 
@@ -72,7 +69,7 @@ def register(sub) -> None:
     )
     parser.add_argument(
         "--workers",
-        type=_positive_int,
+        type=int,
         default=None,
         help=f"worker processes, 1 to {MAX_WORKERS} (default: every CPU; 1 runs in this process)",
     )

@@ -33,7 +33,7 @@ from typing import Any
 from ..errors import check
 from ..params import SEAParams
 
-__all__ = ["MODES", "TERMINALS", "ThermalParams", "DriveParams"]
+__all__ = ["MODES", "TERMINALS", "THERMAL_RANGES", "DRIVE_RANGES", "ThermalParams", "DriveParams"]
 
 MODES = ("voltage", "current")
 """Control modes of the power stage: terminal voltage (the paper's model) or current."""
@@ -46,6 +46,41 @@ off: open until the back-EMF exceeds the supply, then the free-wheel diodes cond
 
 COPPER_ALPHA_PER_K = 0.00393
 """Temperature coefficient of the copper winding's resistance, 1/K (maxon: 0.0039)."""
+
+
+THERMAL_RANGES: dict[str, tuple[float, float, str]] = {
+    # field: (lowest, highest, unit), inclusive, on top of the signs checked in validate. maxon's
+    # catalogue spans R_th 0.2-40 K/W, tau_w 1-100 s, tau_h 100-3000 s; the bounds leave decades around.
+    "r_th_winding_housing_K_per_W": (1e-4, 1e4, "K/W"),
+    "r_th_housing_ambient_K_per_W": (1e-4, 1e4, "K/W"),
+    "tau_winding_s": (1e-3, 1e6, "s"),
+    "tau_housing_s": (1e-3, 1e7, "s"),
+    "winding_temp_max_C": (-50.0, 1000.0, "deg C"),  # insulation classes go to 220 deg C
+    "ambient_temp_C": (-100.0, 500.0, "deg C"),
+}
+"""Admissible range of every :class:`ThermalParams` field."""
+
+DRIVE_RANGES: dict[str, tuple[float, float, str]] = {
+    # field: (lowest, highest, unit), inclusive, on top of the signs checked in validate: physical
+    # bounds (seasim.drive.motors, maxon and Kollmorgen catalogues: k_t 1e-3-10 N m/A, R 0.01-1000 ohm,
+    # J 1e-8-1e-1 kg m^2, supplies 1-1000 V) with decades to spare, so that a typo is one line.
+    "torque_constant_Nm_per_A": (1e-6, 1e3, "N m/A"),
+    "resistance_ohm": (1e-6, 1e6, "ohm"),
+    "inductance_H": (0.0, 1e3, "H"),
+    "current_loop_hz": (0.0, 1e7, "Hz"),
+    "supply_voltage_V": (1e-3, 1e5, "V"),
+    "peak_current_A": (1e-6, 1e5, "A"),
+    "continuous_current_A": (1e-6, 1e5, "A"),
+    "motor_nominal_current_A": (0.0, 1e5, "A"),
+    "motor_max_speed_rpm": (0.0, 1e7, "rpm"),
+    "lead_m": (1e-4, 0.1, "m/rev"),  # as SEAParams.lead_m
+    "screw_efficiency": (1e-3, 1.0, "(a fraction)"),
+    "rotor_inertia_kgm2": (1e-12, 1e3, "kg m^2"),
+    "screw_inertia_kgm2": (0.0, 1e3, "kg m^2"),
+    "viscous_friction_Nms_per_rad": (0.0, 1e4, "N m s/rad"),
+    "coulomb_friction_Nm": (0.0, 1e5, "N m"),
+}
+"""Admissible range of every numeric :class:`DriveParams` field."""
 
 
 @dataclass(frozen=True)
@@ -82,6 +117,9 @@ class ThermalParams:
             )
         for name in ("r_th_winding_housing_K_per_W", "r_th_housing_ambient_K_per_W", "tau_winding_s", "tau_housing_s"):
             check(getattr(self, name) > 0, f"drive.thermal.{name}", getattr(self, name), "a number > 0")
+        for name, (low, high, unit) in THERMAL_RANGES.items():
+            v = getattr(self, name)
+            check(low <= v <= high, f"drive.thermal.{name}", v, f"a number in [{low:g}, {high:g}] {unit}")
         check(
             self.winding_temp_max_C > self.ambient_temp_C,
             "drive.thermal.winding_temp_max_C",
@@ -270,6 +308,9 @@ class DriveParams:
                 v,
                 "a number >= 0" if allowed_zero else "a number > 0",
             )
+        for name, (low, high, unit) in DRIVE_RANGES.items():
+            v = getattr(self, name)
+            check(low <= v <= high, f"drive.{name}", v, f"a number in [{low:g}, {high:g}] {unit}")
         check(self.screw_efficiency <= 1.0, "drive.screw_efficiency", self.screw_efficiency, "a fraction in (0, 1]")
         check(
             self.continuous_current_A <= self.peak_current_A,

@@ -78,6 +78,27 @@ def _sea(base: SEAParams, table: Any, where: str) -> SEAParams:
         raise SeasimError(f"{where}: {exc.field}", exc.value, exc.allowed) from None
 
 
+TEXT_FIELDS = ("motor", "controller", "mode", "terminal")
+"""The ``[drive]`` fields that are text (names for reports and figures, and the two choices)."""
+
+MAX_TEXT_CHARS = 120
+"""Longest text field of an SEA file (a data-sheet name with its order number fits many times)."""
+
+
+def _check_texts(table: dict[str, Any], name: str) -> None:
+    """Text fields must be strings of printable characters (no list, number, newline or terminal escape)."""
+    for key in TEXT_FIELDS:
+        if key not in table:
+            continue
+        val = table[key]
+        check(
+            isinstance(val, str) and val.isprintable() and 0 < len(val) <= MAX_TEXT_CHARS,
+            f"{name}: drive.{key}",
+            val,
+            f"a string of 1 to {MAX_TEXT_CHARS} printable characters (a name, as examples/sea/paper.toml)",
+        )
+
+
 def _parse(path: PathLike, option: str) -> tuple[SEAParams, DriveParams, dict[str, Any]]:
     data = _toml(path, option)
     name = Path(path).name
@@ -88,6 +109,7 @@ def _parse(path: PathLike, option: str) -> tuple[SEAParams, DriveParams, dict[st
     sea = _sea(PAPER_SEA, data.get("sea", {}), f"{name}: sea")
     table = data.get("drive", {})
     check(isinstance(table, dict), f"{name}: [drive]", table, "a table of DriveParams fields")
+    _check_texts(table, name)
     try:
         drive = DriveParams.from_dict({"lead_m": sea.lead_m, **table})
     except SeasimError as exc:

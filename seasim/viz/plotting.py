@@ -13,9 +13,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..atomic import atomic_path  # noqa: E402
-from ..errors import check  # noqa: E402
+from ..errors import SeasimError, check  # noqa: E402
 
-__all__ = ["plt", "save_figure", "figure_format", "FIGURE_FORMATS"]
+__all__ = ["plt", "save_figure", "figure_format", "plain_texts", "FIGURE_FORMATS"]
 
 FIGURE_FORMATS = ("png", "pdf", "svg")
 """Figure file formats (``--figure-format``); PDF and SVG are vector output."""
@@ -35,6 +35,40 @@ def figure_format(fmt: str | None):
         _FORMAT.reset(token)
 
 
+def _mathtext_ok(text: str, parser) -> bool:
+    try:
+        parser.parse(text, dpi=72)
+    except Exception:  # noqa: BLE001 - pyparsing and matplotlib raise several kinds
+        return False
+    return True
+
+
+def plain_texts(fig) -> int:
+    """The one sanitiser of figure text: make every text of ``fig`` drawable; returns how many changed.
+
+    Titles, labels and legends may hold text from input files (a motor name, a column name, a file
+    name). Characters that are not printable become ``?``; a text with ``$`` that matplotlib's
+    mathtext cannot parse (``$\\frac{$``) has its ``$`` escaped, so it is drawn as written instead
+    of failing the save. seasim's own mathtext labels (``$W_e^{-1}$``) parse and are kept.
+    """
+    from matplotlib.mathtext import MathTextParser
+    from matplotlib.text import Text
+
+    parser = MathTextParser("path")
+    changed = 0
+    for artist in fig.findobj(Text):
+        text = artist.get_text()
+        if not isinstance(text, str) or not text:
+            continue
+        new = "".join(c if c.isprintable() or c == "\n" else "?" for c in text)
+        if "$" in new and not _mathtext_ok(new, parser):
+            new = new.replace("\\$", "$").replace("$", "\\$")
+        if new != text:
+            artist.set_text(new)
+            changed += 1
+    return changed
+
+
 def save_figure(fig, path: os.PathLike, dpi: int = 120, fmt: str | None = None) -> Path:
     """Save ``fig`` atomically in ``fmt`` (default: the path's suffix, else PNG) and close it.
 
@@ -45,7 +79,16 @@ def save_figure(fig, path: os.PathLike, dpi: int = 120, fmt: str | None = None) 
     fmt = fmt or _FORMAT.get() or (path.suffix[1:].lower() if path.suffix[1:].lower() in FIGURE_FORMATS else "png")
     check(fmt in FIGURE_FORMATS, "--figure-format", fmt, "one of " + ", ".join(FIGURE_FORMATS))
     path = path.with_suffix("." + fmt)
-    with atomic_path(path, suffix="." + fmt) as tmp:
-        fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=fmt)
-    plt.close(fig)
+    plain_texts(fig)
+    try:
+        with atomic_path(path, suffix="." + fmt) as tmp:
+            fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=fmt)
+    except (ValueError, OverflowError) as exc:  # values beyond what matplotlib can lay out (1e308, inf)
+        raise SeasimError(
+            f"figure {path.name}",
+            " ".join(str(exc).split())[:120],
+            "data that matplotlib can draw (finite values of moderate magnitude in the input)",
+        ) from None
+    finally:
+        plt.close(fig)
     return path

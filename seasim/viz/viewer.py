@@ -52,6 +52,32 @@ def _has_display() -> bool:
     return not sys.platform.startswith("linux") or bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
+def _probe_display() -> None:
+    """Open and close GLFW once; a display that cannot be reached is our one-line error naming ``--viewer``.
+
+    ``mujoco.viewer.launch_passive`` prints ``ERROR: could not initialize GLFW`` and ends the whole
+    process with exit code 1 when GLFW cannot start (``DISPLAY`` names a display that is not there);
+    asking GLFW first turns that into exit 2 before anything runs.
+    """
+    try:
+        import glfw
+    except Exception:  # noqa: BLE001 - no GLFW binding: the viewer reports it itself
+        return
+    previous = getattr(glfw, "ERROR_REPORTING", None)
+    try:
+        glfw.ERROR_REPORTING = "ignore"  # its own warnings would be extra lines
+        ok = bool(glfw.init())
+        if ok:
+            glfw.terminate()
+    except Exception:  # noqa: BLE001 - a broken binding counts as no display
+        ok = False
+    finally:
+        if previous is not None:
+            glfw.ERROR_REPORTING = previous
+    where = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or "no display"
+    check(ok, "--viewer", f"display {where} cannot be opened", DISPLAY_HINT)
+
+
 class LiveViewer:
     """Observer that shows a run in the passive MuJoCo viewer, paced to ``speed`` x real time.
 
@@ -79,6 +105,8 @@ class LiveViewer:
             "simulated seconds per wall second in (0, 100]",
         )
         check(launch is not None or _has_display(), "--viewer", "no display", DISPLAY_HINT)
+        if launch is None:
+            _probe_display()  # before any work: MuJoCo's viewer exits the process (code 1) on a bad one
         self.speed = float(speed)
         self.overlay = overlay
         self.period_s = self.speed / DISPLAY_HZ

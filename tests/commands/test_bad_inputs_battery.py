@@ -9,6 +9,7 @@ temporary file left), every special file of the folder still what it was, and un
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import subprocess
@@ -137,6 +138,39 @@ OUTPUT_ROWS = [
     (["run", "--bogus"], ["unrecognized arguments", "--bogus"], 2),
 ]
 
+# issue 29, round three: classes 3 to 9 (docs/reliability.md, "Round three")
+ROUND_THREE_ROWS = [
+    # 3: --workers bounded for every command when parsed (OneLineParser), before any work
+    (["robust", "analyse", "force", "--workers", "100000"], ["--workers = 100000", "[1, 1024]"], 2),
+    (["robust", "analyse", "force", "--workers", "0"], ["--workers = 0", "[1, 1024]"], 2),
+    (["robust", "check", "force", "--workers", "-1"], ["--workers = -1"], 2),
+    (["run", "step_uncertainty", "--workers", "5000"], ["--workers = 5000"], 2),
+    (["reproduce", "--workers", "0", "--out", "{d}/r"], ["--workers = 0"], 2),
+    # 4: a number beyond float in a --float32 export: refused before anything is generated
+    (["export-c", "{d}/f32_overflow.json", "--out", "{d}/e", "--float32"], ["f32_overflow.json", "--float32"], 2),
+    # 6, 7: huge values in a measured CSV; checks that need the run leave no simulated run behind
+    (["compare", "{d}/m_huge.csv", "--scenario", "pid_step", "--out", "{d}/c1"], ["m_huge.csv", "1e+09"], 2),
+    (
+        ["compare", "{d}/m_badcol.csv", "--scenario", "pid_step", "--duration", "0.2", "--out", "{d}/c2"],
+        ["MEASURED.csv column", "bogus"],
+        2,
+    ),
+    (
+        ["compare", "{d}/m_ok.csv", "--scenario", "pid_step", "--duration", "0.2", "--trace", "no", "--out", "{d}/c3"],
+        ["--trace = 'no'"],
+        2,
+    ),
+    # 8: typed text fields in SEA files; 9 and ranges: every SEA / drive field in a physical range
+    (["size", "--sea", "{d}/motor_list.toml", "--out", "{d}/s"], ["motor_list.toml", "drive.motor", "string"], 2),
+    (["size", "--sea", "{d}/motor_escape.toml", "--out", "{d}/s"], ["drive.motor", "printable"], 2),
+    (["size", "--sea", "{d}/mode_number.toml", "--out", "{d}/s"], ["drive.mode"], 2),
+    (["size", "--sea", "{d}/mass_huge.toml", "--out", "{d}/s"], ["SEAParams.m_m = 1e+308", "kg"], 2),
+    (["run", "pid_step", "--sea-params", "{d}/k_absurd.toml", "--out", "{d}/o"], ["SEAParams.k_s", "N/m"], 2),
+    (["design", "force", "--sea-params", "{d}/ee_tiny.toml"], ["SEAParams.ee_mass", "kg"], 2),
+    (["size", "--sea", "{d}/supply_huge.toml", "--out", "{d}/s"], ["drive.supply_voltage_V", "V"], 2),
+    (["size", "--sea", "{d}/tau_huge.toml", "--out", "{d}/s"], ["drive.thermal.tau_winding_s", " s"], 2),
+]
+
 CONTROLLER_FILES = {  # name -> change to a valid controller file (a dict -> dict function), or raw bytes
     "not_json.json": b"{ not json",
     "binary.json": bytes(range(256)),
@@ -222,6 +256,34 @@ def _controller_files(d: Path) -> None:
         (d / name).write_text(json.dumps(data))
 
 
+SEA_FILES = {
+    "motor_list.toml": "[drive]\nmotor = [1, 2]\n",
+    "motor_escape.toml": '[drive]\nmotor = "RE 40 \\u001b[2J"\n',
+    "mode_number.toml": "[drive]\nmode = 3\n",
+    "mass_huge.toml": "[sea]\nm_m = 1e308\n",
+    "k_absurd.toml": "[sea]\nk_s = 1e15\n",
+    "ee_tiny.toml": "[sea]\nee_mass = 1e-9\n",
+    "supply_huge.toml": "[drive]\nsupply_voltage_V = 1e9\n",
+    "tau_huge.toml": "[drive.thermal]\ntau_winding_s = 1e300\n",
+}
+
+MEASURED_FILES = {
+    "m_huge.csv": "t_s,F_l_N\n0,0\n0.1,1e308\n0.2,-1e308\n",
+    "m_badcol.csv": "t_s,F_l_N,bogus\n0,0,0\n0.1,1,1\n0.2,2,2\n",
+    "m_ok.csv": "t_s,F_l_N\n0,0\n0.1,1\n0.2,2\n",
+}
+
+
+def _round_three_files(d: Path) -> None:
+    for name, text in {**SEA_FILES, **MEASURED_FILES}.items():
+        (d / name).write_text(text)
+    good = json.loads((d / "good.json").read_text())
+    rt = good["runtime"]  # the same transfer function, a realisation whose B does not fit a float
+    rt["B"] = [[v * 1e45 for v in row] for row in rt["B"]]
+    rt["C"] = [[v * 1e-45 for v in row] for row in rt["C"]]
+    (d / "f32_overflow.json").write_text(json.dumps(good))
+
+
 @pytest.fixture(scope="module")
 def battery(tmp_path_factory):
     d = tmp_path_factory.mktemp("battery")
@@ -231,6 +293,7 @@ def battery(tmp_path_factory):
     _special_files(d)
     _journals(d)
     _controller_files(d)
+    _round_three_files(d)
     return d
 
 
@@ -276,7 +339,7 @@ def _call(argv):
         return exc.code
 
 
-ROWS = SWEEP_ROWS + OUTPUT_ROWS
+ROWS = SWEEP_ROWS + OUTPUT_ROWS + ROUND_THREE_ROWS
 
 
 def test_the_battery_is_large_enough():
@@ -372,3 +435,93 @@ def test_bad_input_end_to_end(argv, words, battery, tmp_path):
     )
     _check(battery, before, res.returncode, res.stderr, words, 2, time.monotonic() - t)
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
+def _run_shell(command: str, cwd: Path, **env: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        command,
+        shell=True,
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=120,
+        env={**os.environ, "PYTHONPATH": str(ROOT), **env},
+    )
+
+
+SEASIM = f"{sys.executable} -m seasim.cli"
+
+ROUND_THREE_SUBPROCESS = [
+    # 5: a closed standard output: one line, exit 2, before any work (no controller file written)
+    ("design force --json --out {d}/closed.json >&-", ["standard output", "closed"], {}),
+    ("list >&-", ["standard output"], {}),
+    # 4: a C compiler that fails (--native on): one line naming CC, exit 2
+    ("run pid_step --native on --duration 0.1 --out {d}/n", ["CC", "'false'", "--native off"], {"CC": "false"}),
+    # 9: --viewer on a display that cannot be reached: exit 2, not MuJoCo's exit 1 and three lines
+    ("run pid_step --viewer --duration 0.1 --out {d}/v", ["--viewer", ":99"], {"DISPLAY": ":99"}),
+]
+
+
+@pytest.mark.parametrize("command, words, env", ROUND_THREE_SUBPROCESS, ids=[r[0][:40] for r in ROUND_THREE_SUBPROCESS])
+def test_round_three_end_to_end(command, words, env, battery, tmp_path):
+    if "SEASIM_CACHE" not in env:  # a fresh build cache: CC=false must really be asked
+        env = {**env, "SEASIM_CACHE": str(tmp_path / "cache")}
+    before = _snapshot(battery)
+    t = time.monotonic()
+    res = _run_shell(f"exec {SEASIM} {command.replace('{d}', str(battery))}", tmp_path, **env)
+    _check(battery, before, res.returncode, res.stderr, words, 2, time.monotonic() - t)
+    assert not (battery / "closed.json").exists()
+
+
+def test_non_ascii_out_under_an_ascii_locale_runs(tmp_path):
+    """6: a path the terminal cannot encode is printed with backslash escapes, not a UnicodeEncodeError."""
+    out = tmp_path / "\u00e9t\u00e9"
+    res = _run_shell(
+        f"exec {SEASIM} run pid_step --duration 0.2 --out '{out}'", tmp_path, LC_ALL="C", PYTHONIOENCODING="ascii"
+    )
+    assert res.returncode == 0 and not res.stderr.strip(), res.stderr
+    assert "\\xe9t\\xe9" in res.stdout and (out / "metrics.json").is_file()
+
+
+def test_tex_markup_in_a_motor_name_is_drawn_as_text(battery, tmp_path, capsys):
+    """6: text from an input file that mathtext cannot parse is escaped by the one sanitiser (viz.plotting)."""
+    (tmp_path / "tex.toml").write_text('[drive]\nmotor = "$\\\\frac{$ RE 40"\n')
+    rc = cli.main(["size", "--sea", str(tmp_path / "tex.toml"), "--out", str(tmp_path / "s"), "--no-propose"])
+    assert rc == 0, capsys.readouterr().err
+    assert (tmp_path / "s" / "size_envelopes.png").stat().st_size > 0
+
+    from seasim.viz.plotting import plain_texts, plt
+
+    fig, ax = plt.subplots()
+    ax.set_title("$\\frac{$")
+    ax.set_ylabel("$W_e^{-1}$")
+    assert plain_texts(fig) == 1
+    assert ax.get_title() == "\\$\\frac{\\$" and ax.get_ylabel() == "$W_e^{-1}$"
+    plt.close(fig)
+
+
+def test_every_workers_option_is_bounded_when_parsed():
+    """3: one place bounds --workers (seasim.errors.OneLineParser): every command and scenario that has one."""
+    from seasim import scenarios
+    from seasim.errors import MAX_WORKERS, SeasimError, check_workers
+
+    assert check_workers(None) is None and check_workers(MAX_WORKERS) == MAX_WORKERS
+    for bad in (0, -1, MAX_WORKERS + 1, True, 2.0):
+        with pytest.raises(SeasimError):
+            check_workers(bad)
+    parsers = []
+
+    def walk(parser):
+        parsers.append(parser)
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):  # subcommands (and robust's actions)
+                for sub in action.choices.values():
+                    walk(sub)
+
+    walk(cli.build_parser())
+    for name in scenarios.SCENARIOS:
+        walk(scenarios.parser_for(name))
+    from seasim.errors import OneLineParser
+
+    assert all(isinstance(p, OneLineParser) for p in parsers)
+    assert sum("--workers" in a.option_strings for p in parsers for a in p._actions) >= 4
