@@ -124,7 +124,8 @@ class RobotHooks:
 
 
 def _robot_defaults(spec: mujoco.MjSpec, options: RobotOptions) -> None:
-    """Classes ``exo`` (the robot's joints), ``visual``, ``sole``, ``marker`` and the SEA classes."""
+    """Classes ``exo`` (the robot's joints; the name is kept from the exo, every compiled model carries it),
+    ``visual``, ``sole``, ``marker`` and the SEA classes."""
     exo = spec.add_default("exo", spec.default)
     exo.joint.type = mujoco.mjtJoint.mjJNT_HINGE
     exo.joint.damping = [float(options.joint_damping), 0.0, 0.0]

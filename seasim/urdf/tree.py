@@ -8,12 +8,15 @@ from the URDF are attribute values of spec elements: they can never become marku
 
 from __future__ import annotations
 
+from typing import Callable
+
 import mujoco
 import numpy as np
 
 from ..errors import check
 from ..model import mat2quat, set_xyaxes
 from ..model.spec import GEOM_TYPES
+from .kinematics import Kinematics
 
 __all__ = ["kinematic_tree", "add_link_geom", "MJ_JOINT_TYPES", "BASES", "MAX_CHAIN"]
 
@@ -89,7 +92,14 @@ def _root_body(spec, kin, options):
     return body
 
 
-def kinematic_tree(spec: mujoco.MjSpec, kin, options, meshes: dict, primitives: dict, extras) -> None:
+def kinematic_tree(
+    spec: mujoco.MjSpec,
+    kin: Kinematics,
+    options,
+    meshes: dict,
+    primitives: dict,
+    extras: Callable[[mujoco.MjsBody, str, bool], None],
+) -> None:
     """Add the robot's bodies to the spec's world body.
 
     Parameters
@@ -97,7 +107,7 @@ def kinematic_tree(spec: mujoco.MjSpec, kin, options, meshes: dict, primitives: 
     spec : mujoco.MjSpec
         With the ``exo`` classes.
     kin : Kinematics
-    options : ExoOptions
+    options : RobotOptions
         ``base``, ``base_height`` are used.
     meshes : dict
         Geom name -> mesh asset name, for resolved meshes.
