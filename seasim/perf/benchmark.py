@@ -45,6 +45,7 @@ import numpy as np
 
 from ..controllers.laws import SCENARIO_RATE_HZ
 from ..errors import check
+from ..model import names as N
 from .native_bench import NATIVE_KEYS, NATIVE_TARGETS, native_figures
 
 __all__ = ["KEYS", "NATIVE_KEYS", "TARGETS", "run_benchmark", "BENCH_RATE_HZ"]
@@ -117,7 +118,7 @@ def _exo_controller(m, d, exo, channels, rate_hz, notes):
 
     inner, label = _force_controller(channels.n, channels.f_max, rate_hz, notes)
     mujoco.mj_forward(m, d)
-    q0 = np.array([d.sensor(p + "joint_pos").data[0] for p in exo.prefixes])
+    q0 = np.array([d.sensor(p + N.JOINT_POS).data[0] for p in exo.prefixes])
     ctrl = ExoController(m, d, exo, inner, stiffness=50.0, damping=2.0, q_ref=q0, f_max=channels.f_max)
     return ctrl, {}, f"ExoController (joint impedance K = 50 N m/rad, B = 2 N m s/rad, inner {label})"
 

@@ -21,6 +21,7 @@ from ..controllers.laws import ImpedanceLaw
 from ..design.impedance import impedance_closed_loop, impedance_tf
 from ..errors import check
 from ..metrics import peak, rms
+from ..model import names as N
 from ..params import PAPER_SEA, SEAParams
 from ..runtime import SEAChannels, simulate
 from ..trace import Trace
@@ -28,7 +29,7 @@ from .model import RigOptions, load_rig
 
 __all__ = ["run_impedance", "impedance_metrics", "DISTURBANCE_AT"]
 
-DISTURBANCE_AT = {"input": "disturbance", "load": "load_force"}
+DISTURBANCE_AT = {"input": N.DISTURBANCE, "load": N.LOAD_FORCE}
 
 
 def run_impedance(

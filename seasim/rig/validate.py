@@ -25,6 +25,7 @@ import numpy as np
 
 from ..design.plant import force_frf
 from ..errors import check
+from ..model import names as N
 from ..params import PAPER_SEA, SEAParams
 from ..signals import harmonic_grid, multisine
 from .model import RigOptions, load_rig
@@ -103,8 +104,8 @@ def measure_frf(
     sl = slice(n_settle, None)
     tt = t[sl]
     U = phasors(tt, u[sl], w) * np.exp(-0.5j * w * h) * np.sinc(w * h / (2 * np.pi))
-    F_l = phasors(tt, sens[sl, adr["ee_force"]], w)
-    X_m = phasors(tt, sens[sl, adr["nut_pos"]], w)
+    F_l = phasors(tt, sens[sl, adr[N.EE_FORCE]], w)
+    X_m = phasors(tt, sens[sl, adr[N.NUT_POS]], w)
     frf = F_l / U
     theory = force_frf(p, w)
     ratio = frf / theory

@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from ..native.callback import NativeUpdate
     from ..trace import Trace
 
-__all__ = ["Controller", "ControllerBase", "ControllerWrapper", "ConditionedLaw", "LinearCore"]
+__all__ = ["Controller", "ControllerBase", "ControllerWrapper", "ConditionedLaw", "JointControl", "LinearCore"]
 
 ConditionedLaw = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 """``(X, g, sea_idx, a)``: an anti-windup law's conditioned states ``X`` (rows, m, a view), their gains
@@ -58,6 +58,23 @@ class LinearCore:
     native_anti_windup: dict | None = None
     """``on_saturation`` as data, for the native loop: ``{"offset", "stride", "gain", "u_max"}`` means
     ``x_next[offset + stride i] += gain (clip(u_i, +-u_max_i) - u_i)`` (None: no native form)."""
+
+
+@runtime_checkable
+class JointControl(Protocol):
+    """What a joint-space controller (the exo's cascade) shows of itself: where q is read, its reference
+    table, and the force references it logged."""
+
+    q_adr: np.ndarray
+    """``sensordata`` address of each SEA's joint angle sensor."""
+    q_ref: np.ndarray
+    """Joint reference, rad, (n_samples, n)."""
+    F_ref: np.ndarray
+    """Force reference of the last sample, N, (n,)."""
+    log_F_ref: np.ndarray
+    """Force reference of each logged sample, N, (n_log, n)."""
+    n_log: int
+    """Samples logged."""
 
 
 @runtime_checkable
@@ -141,6 +158,10 @@ class Controller(Protocol):
         """Add the controller's records (e.g. a trip) to ``trace``; returns it."""
         ...
 
+    def joint_control(self) -> JointControl | None:
+        """The joint-space controller inside (what a video panel shows of q and q_ref), or None."""
+        ...
+
 
 class ControllerBase:
     """Defaults of the optional members of :class:`Controller`: a law without any of them.
@@ -196,6 +217,10 @@ class ControllerBase:
         """Nothing to add."""
         return trace
 
+    def joint_control(self) -> JointControl | None:
+        """No joint-space controller."""
+        return None
+
 
 class ControllerWrapper(ControllerBase):
     """A controller around ``inner``: forwards the states, the trip, the conditioned laws and the trace.
@@ -241,3 +266,7 @@ class ControllerWrapper(ControllerBase):
     def annotate(self, trace: Trace) -> Trace:
         """The inner controller's annotation."""
         return self.inner.annotate(trace)
+
+    def joint_control(self) -> JointControl | None:
+        """The inner controller's."""
+        return self.inner.joint_control()

@@ -24,6 +24,7 @@ import numpy as np
 
 from ..errors import check
 from ..model import add_sea_classes, new_spec, spec_text
+from ..model import names as N
 from ..rig.model import DEFAULT_TIMESTEP, INTEGRATORS
 from .kinematics import Kinematics
 from .mjcf import add_passthrough
@@ -227,10 +228,12 @@ def build_robot(
 
     def extras(body: mujoco.MjsBody, name: str, is_root: bool) -> None:
         for i in by_child.get(name, []):
-            body.add_site(default=marker, name=f"{mounts[i].prefix}distal_pin", pos=list(map(float, mounts[i].distal)))
+            body.add_site(
+                default=marker, name=mounts[i].prefix + N.DISTAL_PIN_SITE, pos=list(map(float, mounts[i].distal))
+            )
         for i in by_parent.get(name, []):
             body.add_site(
-                default=marker, name=f"{mounts[i].prefix}proximal_pin", pos=list(map(float, mounts[i].proximal))
+                default=marker, name=mounts[i].prefix + N.PROXIMAL_PIN_SITE, pos=list(map(float, mounts[i].proximal))
             )
             sea_body(spec, body, kin, mounts[i], float(L0[i]), float(nut_ref[i]))
         hooks.body(spec, body, name, is_root)

@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 
 from ..errors import check
+from ..model import names as N
 
 __all__ = ["FrameAnnotations", "ARROW_RGBA"]
 
@@ -68,7 +69,7 @@ class FrameAnnotations:
         if not self.force_arrows:
             return
         ch = loop.ch
-        F_l = -ch.spring_stiffness * data.sensordata[ch.sensor_adr(model, "spring_pos")]
+        F_l = -ch.spring_stiffness * data.sensordata[ch.sensor_adr(model, N.SPRING_POS)]
         for prefix, F in zip(ch.prefixes, F_l):
             if scene.ngeom >= scene.maxgeom:
                 return

@@ -13,6 +13,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from ..model import names as N
+
 __all__ = ["signal_table", "layout", "draw_panel", "panel_height", "paint_sky", "SKY_TOP", "SKY_HORIZON", "PAD"]
 
 SKY_TOP = np.array([0.40, 0.60, 0.85])
@@ -25,25 +27,13 @@ _GAP = 14
 """Space between the panel's columns, pixels."""
 
 
-def joint_controller(loop):
-    """The exo's joint controller inside the loop's controller wrappers (drive, faults, safety), or None."""
-    obj = getattr(loop, "ctrl", None)
-    for _ in range(8):
-        if obj is None:
-            return None
-        if hasattr(obj, "q_ref") and hasattr(obj, "log_F_ref") and hasattr(obj, "q_adr"):
-            return obj
-        obj = getattr(obj, "inner", None)
-    return None
-
-
 def signal_table(data, loop) -> tuple[str, list[list[str]]]:
     """``(title, rows)``: the time and units line, and a table (header row first) of the per-SEA signals."""
     ch = loop.ch
     k = max(0, int((data.time - loop.t0) * loop.rate_hz + 1e-6))
-    F_l = -ch.spring_stiffness * data.sensordata[ch.sensor_adr(loop.model, "spring_pos")]
+    F_l = -ch.spring_stiffness * data.sensordata[ch.sensor_adr(loop.model, N.SPRING_POS)]
     F_m, w = data.ctrl[ch.motor_ids], data.ctrl[ch.disturbance_ids]
-    jc = joint_controller(loop)
+    jc = loop.ctrl.joint_control()  # the Controller protocol's member: None but for a joint cascade
     header, cols, fmt = ["SEA"], [], []
     if jc is not None:
         q = data.sensordata[jc.q_adr]

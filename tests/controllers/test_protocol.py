@@ -49,7 +49,7 @@ def _wrappers():
 def test_the_protocol_lists_the_contract():
     assert MEMBERS == sorted(
         "kind inputs n n_states dt rate_hz v can_trip tripped reset update state_vector linear_core "
-        "native_update conditioned_laws columns annotate".split()
+        "native_update conditioned_laws columns annotate joint_control".split()
     )
 
 

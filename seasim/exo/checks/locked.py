@@ -17,6 +17,7 @@ import mujoco.rollout
 import numpy as np
 
 from ...design.plant import force_frf
+from ...model import names as N
 from ...rig.validate import phasors as _phasors
 from ...runtime import element_id
 from ...signals import harmonic_grid as _harmonic_grid
@@ -90,7 +91,7 @@ def locked_frf(
     state0 = np.zeros(mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS))
     mujoco.mj_getState(model, data, state0, mujoco.mjtState.mjSTATE_FULLPHYSICS)
     _, sens = mujoco.rollout.rollout(model, data, state0[None], ctrl)
-    q_s = sens[0, :, model.sensor_adr[model.sensor(mount.prefix + "spring_pos").id]]
+    q_s = sens[0, :, model.sensor_adr[model.sensor(mount.prefix + N.SPRING_POS).id]]
     sl = slice(n_settle, None)
     U = _phasors(t[sl], u[sl], w) * np.exp(-0.5j * w * h) * np.sinc(w * h / (2 * np.pi))
     F = _phasors(t[sl], -p.k_s * q_s[sl], w)
@@ -132,7 +133,7 @@ def static_torque(
         J = np.zeros((data.nefc, model.nv))
         mujoco.mju_sparse2dense(J, data.efc_J, data.efc_J_rownnz, data.efc_J_rowadr, data.efc_J_colind)
     tau_lock = float(J[rows, dof] @ data.efc_force[rows])
-    qs = data.sensor(mount.prefix + "spring_pos").data[0]
+    qs = data.sensor(mount.prefix + N.SPRING_POS).data[0]
     F_l = -mount.params.k_s * qs
     r = float(exo.arms.r(np.array([q if k == i else 0.0 for k in range(len(exo.mounts))]))[i])
     return TorqueCheck(sea, q, r, float(F_l), tau_lock)

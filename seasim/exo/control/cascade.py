@@ -33,6 +33,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...errors import check
+from ...model import names as N
 from ...native.callback import NativeUpdate
 from ...runtime import Controller, ControllerWrapper, sensor_addresses
 from .world import HumanDriver, JointDisturbance, sample_table
@@ -130,8 +131,8 @@ class ExoController(ControllerWrapper):
         self.arms = exo.arms
         a = exo.arms
         self._c13, self._c2, self._c3, self._s = (np.array(x, float) for x in (a.c1 - a.c3, a.c2, a.c3, a.s))
-        self.q_adr = sensor_addresses(model, [p + "joint_pos" for p in exo.prefixes])
-        self.qd_adr = sensor_addresses(model, [p + "joint_vel" for p in exo.prefixes])
+        self.q_adr = sensor_addresses(model, [p + N.JOINT_POS for p in exo.prefixes])
+        self.qd_adr = sensor_addresses(model, [p + N.JOINT_VEL for p in exo.prefixes])
         self.log_names = tuple(log_sensors)
         self.x_adr = sensor_addresses(model, self.log_names)
         self.sensordata = data.sensordata
@@ -256,6 +257,10 @@ class ExoController(ControllerWrapper):
         for j, name in enumerate(self.log_names):
             cols[f"sensor/{name}"] = self.log_x[:k, j].copy()
         return cols
+
+    def joint_control(self) -> "ExoController":
+        """This cascade: its joint angles, reference table and logged force references (the video panel's)."""
+        return self
 
 
 def actuator_reference(exo, q_ref, tau_ff=None, laws=None) -> np.ndarray:

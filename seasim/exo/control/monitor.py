@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...controllers.safety import SafetyLimits
+from ...model import names as N
 from ...runtime import sensor_addresses
 from ..model.person import CUFFS
 
@@ -25,7 +26,7 @@ class ExoMonitor:
     def __init__(self, model, data, exo, limits: SafetyLimits):
         self.data, self.limits = data, limits.validate()
         self.names = tuple(exo.names)
-        self.q_adr = sensor_addresses(model, [p + "joint_pos" for p in exo.prefixes])
+        self.q_adr = sensor_addresses(model, [p + N.JOINT_POS for p in exo.prefixes])
         rng = np.array([model.jnt_range[model.joint(n).id] for n in exo.names], float)
         limited = np.array([bool(model.jnt_limited[model.joint(n).id]) for n in exo.names])
         self.lo = np.where(limited, rng[:, 0] - limits.joint_margin_rad, -np.inf)

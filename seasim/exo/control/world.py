@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 
 from ...errors import check
+from ...model import names as N
 from ...runtime import element_ids, sensor_addresses
 from ..model.options import ExoModel
 
@@ -71,7 +72,7 @@ class JointDisturbance:
         self.data, self.exo = data, exo
         self.sea = np.array([exo.names.index(j) for j in joints], dtype=np.intp)
         self.dofs = np.array([model.jnt_dofadr[model.joint(j).id] for j in joints], dtype=np.intp)
-        self.q_adr = sensor_addresses(model, [p + "joint_pos" for p in exo.prefixes])
+        self.q_adr = sensor_addresses(model, [p + N.JOINT_POS for p in exo.prefixes])
         self.w = sample_table(w, len(joints), "disturbance")
         n = len(exo.mounts)
         self.q, self.r, self.w1, self.w2 = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
