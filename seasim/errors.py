@@ -16,6 +16,8 @@ import threading
 from contextlib import contextmanager
 from typing import Callable
 
+from .streams import guard_std_streams, say, silence_stdout, stdout_failed
+
 __all__ = [
     "PicklableError",
     "SeasimError",
@@ -215,83 +217,6 @@ def _sigterm_as_interrupt():
         signal.signal(signal.SIGTERM, previous)
 
 
-def _say(line: str) -> None:
-    """One line on standard error (newlines inside a message are folded)."""
-    if sys.stderr is None:  # closed (2>&-): print(file=None) would write to standard output
-        return
-    try:
-        print(" ".join(line.split("\n")), file=sys.stderr, flush=True)
-    except (OSError, ValueError):
-        pass
-
-
-def _fd_open(fd: int) -> bool:
-    try:
-        os.fstat(fd)
-    except OSError:
-        return False
-    return True
-
-
-def _guard_std_streams() -> None:
-    """The one guard of the standard streams, before any work (:func:`guarded`).
-
-    - a closed descriptor 0, 1 or 2 (``>&-``) is pointed at ``/dev/null`` first, so that no file
-      seasim opens later can get it (a C library's ``printf`` would then write into that file);
-    - a closed standard output is refused (what the command prints would be lost): one line,
-      exit 2, before anything runs;
-    - text that the terminal's encoding cannot show (a non-ASCII path under ``LC_ALL=C`` or
-      ``PYTHONIOENCODING=ascii``) is written with backslash escapes instead of raising.
-    """
-    closed = [fd for fd in (0, 1, 2) if not _fd_open(fd)]
-    for fd in closed:
-        try:
-            devnull = os.open(os.devnull, os.O_RDWR)
-            if devnull != fd:
-                os.dup2(devnull, fd)
-                os.close(devnull)
-        except OSError:
-            pass
-    for stream in (sys.stdout, sys.stderr):
-        reconfigure = getattr(stream, "reconfigure", None)
-        if reconfigure is not None:
-            try:
-                reconfigure(errors="backslashreplace")
-            except (OSError, ValueError, AttributeError):
-                pass
-    if sys.stdout is None or 1 in closed:
-        try:
-            is_fd1 = sys.stdout is None or sys.stdout.fileno() == 1
-        except (OSError, ValueError, AttributeError):  # a captured stream (tests): not fd 1
-            is_fd1 = False
-        if is_fd1:
-            raise SeasimError(
-                "standard output",
-                "closed",
-                "an open standard output (redirect it to /dev/null to discard what seasim prints)",
-            )
-
-
-def _stdout_failed() -> bool:
-    """Whether standard output cannot take what was printed (closed pipe, full device)."""
-    try:
-        sys.stdout.flush()
-    except (OSError, ValueError):
-        return True
-    return False
-
-
-def _silence_stdout() -> None:
-    """Point a failed standard output at /dev/null so that the exit-time flush does not fail again."""
-    try:
-        fd = sys.stdout.fileno()
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, fd)
-        os.close(devnull)
-    except (OSError, ValueError, AttributeError):  # io.UnsupportedOperation is both: captured streams
-        pass
-
-
 def _os_error_line(exc: OSError) -> str:
     reason = exc.strerror or str(exc) or type(exc).__name__
     names = [str(n) for n in (exc.filename, getattr(exc, "filename2", None)) if n is not None]
@@ -299,9 +224,9 @@ def _os_error_line(exc: OSError) -> str:
         if (
             isinstance(exc, (BrokenPipeError, _StdoutError))
             or exc.errno in (errno.EPIPE, errno.ENOSPC)
-            or _stdout_failed()
+            or stdout_failed()
         ):
-            _silence_stdout()
+            silence_stdout()
             names = ["standard output"]
             if exc.errno == errno.EPIPE:
                 reason = "the reader closed the pipe (Broken pipe)"
@@ -348,7 +273,12 @@ def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
     ``debug`` re-raises instead (tracebacks).
     """
     try:
-        _guard_std_streams()
+        if guard_std_streams():
+            raise SeasimError(
+                "standard output",
+                "closed",
+                "an open standard output (redirect it to /dev/null to discard what seasim prints)",
+            )
         with _sigterm_as_interrupt():
             code = int(body() or 0)
             try:
@@ -359,31 +289,31 @@ def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
     except SeasimError as exc:
         if debug:
             raise
-        _say(f"seasim: error: {exc}")
+        say(f"seasim: error: {exc}")
         return EXIT_USER_ERROR
     except SimulationDiverged as exc:
         if debug:
             raise
         saved = getattr(exc, "partial_path", None)
-        _say(f"seasim: {exc}" + (f" (partial trace kept: {saved})" if saved else ""))
+        say(f"seasim: {exc}" + (f" (partial trace kept: {saved})" if saved else ""))
         return EXIT_DIVERGED
     except KeyboardInterrupt as exc:
         if debug:
             raise
         saved = getattr(exc, "partial_path", None)
         what = "terminated (SIGTERM)" if isinstance(exc, Terminated) else "interrupted"
-        _say(f"seasim: {what}" + (f" (partial trace kept: {saved})" if saved else ""))
+        say(f"seasim: {what}" + (f" (partial trace kept: {saved})" if saved else ""))
         return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
     except OSError as exc:
         if debug:
             raise
-        _say(_os_error_line(exc))
+        say(_os_error_line(exc))
         return EXIT_USER_ERROR
     except MemoryError as exc:
         if debug:
             raise
         what = " ".join(str(exc).split())[:160] or "out of memory"
-        _say(
+        say(
             f"seasim: error: memory = {what!r} is invalid: allowed options whose work fits in memory "
             "(lower a rate, duration, count or size)"
         )
@@ -391,7 +321,7 @@ def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
     except RecursionError:
         if debug:
             raise
-        _say(
+        say(
             "seasim: error: input = <nested too deeply> is invalid: allowed input nested at most a few "
             "hundred levels deep"
         )
@@ -399,5 +329,5 @@ def guarded(body: Callable[[], int | None], debug: bool = False) -> int:
     except RuntimeError as exc:
         if debug or not _is_compile_error(exc):
             raise
-        _say(_compile_error_line(exc))
+        say(_compile_error_line(exc))
         return EXIT_USER_ERROR

@@ -177,7 +177,8 @@ def _handler(args) -> int:
     from ..atomic import check_target, write_json
     from ..design.ctrlfile import load_controller
     from ..native.build import STRICT_FLAGS, find_compiler
-    from ..native.codegen import c_identifier, generate
+    from ..native.c_text import c_identifier
+    from ..native.codegen import generate
     from ..native.export import compare, run_test_program, write_module, write_trace
 
     # validate everything, compile and replay before anything is written: a refused export leaves nothing

@@ -70,7 +70,7 @@ def size_report(
             "body_weight_support": case.body_weight_support,
             "period_s": case.period_s,
             "cadence_steps_per_min": case.cadence_steps_per_min,
-            "reference": "CPG (synthetic, seasim.exo.gait)",
+            "reference": "CPG (synthetic, seasim.exo.control.gait)",
         },
         "drive": {
             "motor": drive.motor,

@@ -5,7 +5,8 @@ One concept per module: :mod:`.names` (element names and sensor suffixes), :mod:
 chain's bodies), :mod:`.sea_elements` (equalities, tendon, disturbance inputs, sensors), :mod:`.actuators`
 (the registry of actuator kinds: what drives the nut), :mod:`.scene`
 (floor, light, cameras, keyframe) and :mod:`.files` (the text of a model folder). The bench
-(:mod:`seasim.rig.model`) and the exoskeleton (:mod:`seasim.exo.builder`) build on it.
+(:mod:`seasim.rig.model`), any URDF with SEAs (:mod:`seasim.urdf.robot`) and the exoskeleton
+(:mod:`seasim.exo.model.build`) build on it.
 """
 
 from __future__ import annotations

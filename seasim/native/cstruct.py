@@ -7,8 +7,8 @@ the ctypes class from the same list means they cannot drift apart. Field kinds:
 array itself, which must be C-contiguous float64: never a copy), ``pi8`` int64_t *, ``ptr`` void *, and
 ``("fn", "C declarator with %s for the name")`` for a function pointer (a ``c_void_p`` in Python).
 Arrays are passed by address (:func:`pointer_to`): C reads and writes numpy's own memory.
-The struct and field names must be C identifiers (:func:`seasim.native.codegen.c_identifier`) and
-every comment reaches the C text through :func:`seasim.native.codegen.c_text`.
+The struct and field names must be C identifiers (:func:`seasim.native.c_text.c_identifier`) and
+every comment reaches the C text through :func:`seasim.native.c_text.c_text`.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ import ctypes
 
 import numpy as np
 
-from .codegen import c_identifier, c_text
+from .c_text import c_identifier, c_text
 
 __all__ = ["Struct", "pointer_to"]
 

@@ -1,6 +1,6 @@
 """Text from an input cannot leave the comment or string literal it is written into (issue 29).
 
-:func:`seasim.native.codegen.c_text` is the one door from input text into generated C. Checked
+:func:`seasim.native.c_text.c_text` is the one door from input text into generated C. Checked
 with the C compiler itself: arbitrary text (``*/``, ``\\n#include``, ``??/``, NUL, unicode, lone
 surrogates) encoded into comments beside hostile neighbours preprocesses to exactly the
 expected tokens, and encoded into string literals compiles strictly and holds exactly the text's
@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from seasim.native.build import STRICT_FLAGS
-from seasim.native.codegen import c_identifier, c_text
+from seasim.native.c_text import c_identifier, c_text
 
 GCC = shutil.which("gcc")
 needs_gcc = pytest.mark.skipif(GCC is None, reason="needs gcc")

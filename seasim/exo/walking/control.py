@@ -168,6 +168,7 @@ class WalkController(ExoController):
             n_log,
         )
         self._last = len(self.K_table) - 1
+        self.placements: list = []  # (t0, leg, shift m, landed x m) per step, for the record
         if self.foot_placement:
             check(
                 geometry is not None and base_height is not None and foot_imu_adr is not None,
@@ -191,7 +192,6 @@ class WalkController(ExoController):
             self._next = 0
             self._active = []
             self.foot_est = plan.feet[0, :, 0].copy()  # ankle x of each foot by odometry, m
-            self.placements = []  # (t0, leg, shift m, landed x m) per step, for the record
             self._dt_plan = float(plan.t[1] - plan.t[0])
             self.swing_from_stance = bool(swing_from_stance)
             ds = (0.5 - plan.gait.swing_fraction) * plan.gait.period_s

@@ -218,7 +218,7 @@ def walk(setup: WalkSetup, observers=(), log_states: bool = False) -> WalkRun:
             "foot_placement": setup.foot_placement,
             "swing_from_stance": setup.foot_placement and setup.swing_from_stance,
             "drive": metrics.get("drive"),
-            "foot_placement_shift_mm": [1e3 * pl[2] for pl in getattr(walker, "placements", [])],
+            "foot_placement_shift_mm": [1e3 * pl[2] for pl in walker.placements],
         }
     )
     return WalkRun(trace, rec, plan, metrics, model, exo, wm)
