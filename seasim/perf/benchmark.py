@@ -46,6 +46,7 @@ import numpy as np
 from ..controllers.laws import SCENARIO_RATE_HZ
 from ..errors import check
 from ..model import names as N
+from .env_bench import ENV_KEYS, env_figures
 from .native_bench import NATIVE_KEYS, NATIVE_TARGETS, native_figures
 
 __all__ = ["KEYS", "NATIVE_KEYS", "TARGETS", "run_benchmark", "BENCH_RATE_HZ"]
@@ -65,6 +66,7 @@ KEYS = (
     "sweep_runs_per_s_2",
     "sweep_efficiency_2",
     "render_fps_640x480",
+    *ENV_KEYS,
 )
 """The figures ``seasim bench --json`` prints, in order."""
 
@@ -73,6 +75,8 @@ TARGETS = {
     "bench_overhead_ratio": ("<=", 1.5),
     "sweep_efficiency_2": (">=", 0.9),
     "design_s": ("<=", 0.5),
+    "env_sea_force_steps_per_s": (">=", 2000.0),  # issue 27: env steps per CPU second at a 100 Hz policy
+    "env_exo_assist_steps_per_s": (">=", 700.0),
     **NATIVE_TARGETS,
 }
 """Issue 7's and issue 16's targets (checked by ``seasim bench``, never by unit tests)."""
@@ -384,6 +388,9 @@ def run_benchmark(quick: bool = False, progress=None) -> dict:
 
     say("render")
     out["render_fps_640x480"] = _render_fps(3 if quick else 60, notes)
+
+    say("gymnasium environments")
+    out.update(env_figures(quick, notes, extra))
 
     targets = {}
     for key, (op, limit) in TARGETS.items():

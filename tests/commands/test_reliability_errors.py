@@ -181,7 +181,7 @@ def test_every_command_module_is_registered():
 
 
 def test_diverged_run_writes_mujoco_log_into_its_folder_and_exits_3(tmp_path, monkeypatch, capsys):
-    from test_divergence import _nan_run_force
+    from shared import nan_run_force as _nan_run_force
 
     import seasim.scenarios.force_disturbance as fd
     from seasim.scenarios import main

@@ -164,7 +164,7 @@ def test_rerun_rate_decimates_the_signals(tmp_path):
 
 
 def test_exo_gait_rerun_has_cuff_force_arrows(tmp_path):
-    from test_rerun import _entities
+    from shared import rrd_entities as _entities
 
     from seasim.scenarios.exo_gait import ExoGaitOptions
     from seasim.viz.rerun_log import verify_recording
@@ -218,7 +218,7 @@ def test_magnified_deflection_and_force_arrow_make_the_bench_move(tmp_path):
 
 
 def test_rerun_recording_has_a_floor(tmp_path):
-    from test_rerun import _entities
+    from shared import rrd_entities as _entities
 
     path = tmp_path / "f.rrd"
     scenarios.run("pid_step", PidStepOptions(duration=0.05, rerun_save=path, fps=10), out=tmp_path / "o")

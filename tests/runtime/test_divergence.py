@@ -7,6 +7,7 @@ import json
 import mujoco
 import numpy as np
 import pytest
+from shared import NaNAfter, nan_run_force
 
 from seasim.controllers.pid import PIDController
 from seasim.errors import SimulationDiverged
@@ -14,22 +15,6 @@ from seasim.params import PAPER_SEA
 from seasim.rig.model import load_rig
 from seasim.runtime import SEAChannels, simulate
 from seasim.runtime.divergence import _sea_of_joint
-
-
-class NaNAfter(PIDController):
-    """A controller whose arithmetic breaks after ``k_bad`` samples."""
-
-    k_bad = 200
-
-    def update(self, v, out):
-        super().update(v, out)
-        if self.k >= self.k_bad:
-            out[:] = np.nan
-        self.k += 1
-
-    def reset(self):
-        super().reset()
-        self.k = 0
 
 
 @pytest.fixture(autouse=True)
@@ -78,20 +63,6 @@ def test_exo_joints_map_to_their_sea():
     assert _sea_of_joint(bench, SEAChannels.from_model(bench), bench.joint("spring").id) == "sea"
 
 
-def _nan_run_force(law, p, F_ref, w=None, **kw):
-    """``run_force`` stand-in: the real bench with a controller that breaks at 0.1 s."""
-    ctrl = NaNAfter(1, 1 / law.rate_hz, 2600.0)
-    ctrl.k_bad = int(0.1 * law.rate_hz)
-    return simulate(
-        load_rig(p),
-        ctrl,
-        len(F_ref) / law.rate_hz,
-        law.rate_hz,
-        {"F_ref": F_ref},
-        meta={"scenario": "force_disturbance"},
-    )
-
-
 def test_scenario_keeps_the_partial_trace_and_exits_3(tmp_path, monkeypatch, capsys):
     import seasim.scenarios.force_disturbance as fd
     from seasim.scenarios import main
@@ -100,7 +71,7 @@ def test_scenario_keeps_the_partial_trace_and_exits_3(tmp_path, monkeypatch, cap
     out = tmp_path / "out"
     out.mkdir()
     (out / "metrics.json").write_text('{"earlier": true}')
-    monkeypatch.setattr(fd, "run_force", _nan_run_force)
+    monkeypatch.setattr(fd, "run_force", nan_run_force)
     rc = main("force_disturbance", ["--out", str(out), "--duration", "0.5"])
     err = capsys.readouterr().err
     assert rc == 3 and "diverged" in err and "SEA sea" in err and "Traceback" not in err

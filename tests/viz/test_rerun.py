@@ -1,9 +1,9 @@
 """Rerun recordings: the file verifies with the bundled CLI and holds the scene and SEA signals."""
 
-import re
 import subprocess
 
 import pytest
+from shared import rrd_entities
 
 from seasim.scenarios import main
 from seasim.viz.rerun_log import rerun_executable, signal_path
@@ -12,19 +12,12 @@ RERUN = rerun_executable()
 pytestmark = pytest.mark.skipif(RERUN is None, reason="the rerun CLI of rerun-sdk is not installed")
 
 
-def _entities(path) -> set[str]:
-    r = subprocess.run([RERUN, "rrd", "stats", str(path)], capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr
-    section = r.stdout.split("Num chunks per entity", 1)[1].split("\n\n", 1)[0]
-    return set(re.findall(r"^(/\S+): \d+$", section, flags=re.M))
-
-
 def test_rrd_verifies_and_holds_scene_and_signals(tmp_path):
     rrd = tmp_path / "run.rrd"
     assert main("pid_step", ["--duration", "0.3", "--out", str(tmp_path / "o"), "--rerun-save", str(rrd)]) == 0
     r = subprocess.run([RERUN, "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr
-    paths = _entities(rrd)
+    paths = rrd_entities(rrd)
     for signal in (
         "F_ref",
         "F_l",
@@ -93,7 +86,7 @@ def test_several_traces_become_children_and_other_prefixes_stay_outside_sea(tmp_
 
     sink = RerunSink("seasim_test", save_path=tmp_path / "two.rrd")
     assert sink.finish({"run_a": trace(1.0), "run_b": trace(2.0)}) == [tmp_path / "two.rrd"]
-    paths = _entities(tmp_path / "two.rrd")
+    paths = rrd_entities(tmp_path / "two.rrd")
     assert {
         "/sea/knee_l/F_l/run_a",
         "/sea/knee_l/F_l/run_b",
