@@ -13,7 +13,7 @@ to the joint impedance's torque: F_ref = (K (q_ref - q) + B (qd_ref - qd) + tau_
 Observation (float32, 38): the six joint angles [rad] and velocities [rad/s] (the exo's encoders), the
 gait phase of the left leg as (sin, cos), the six cuff interaction forces [N] (thigh, shank, foot,
 left then right: strap stiffness and damping times the strap's deflection and rate), and per SEA F_l
-[N] and the motor speed [rad/s].
+[N] and the motor speed [rad/s], and the joint reference q_ref [rad] the person's servos track.
 
 Reward, per period, minus the sum of three normalised costs:
 ``w_human * mean((tau_h / 50 N m)^2)`` (the person's joint servo torques), ``w_cuff * mean((F_cuff / 100 N)^2)``
