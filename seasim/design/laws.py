@@ -30,16 +30,28 @@ def force_law(
     check(rate_hz > 0, "rate", rate_hz, "a control rate > 0 Hz")
     if kind == "pid":
         return ForceLaw("pid", None, float(rate_hz), pid_runtime_ss(PAPER_PID, 1.0 / rate_hz))
+    _designed(kind)
     check(weights in WEIGHT_SETS, "weights", weights, "one of " + ", ".join(WEIGHT_SETS))
-    return _hinf(weights, float(rate_hz), p)
+    return _hinf(kind, weights, float(rate_hz), p)
+
+
+def _designed(kind: str) -> None:
+    """A kind this module can design: the PID's gains are the paper's, a designed kind's law is H-infinity."""
+    check(
+        KINDS[kind].designed,
+        "controller",
+        kind,
+        "pid or a designed (H-infinity) kind: a fixed-gain kind brings its own law "
+        "(seasim.controllers.laws.ForceLaw, tests/controllers/test_toy_controller.py)",
+    )
 
 
 @lru_cache(maxsize=16)
-def _hinf(weights: str, rate_hz: float, p: SEAParams) -> ForceLaw:
+def _hinf(kind: str, weights: str, rate_hz: float, p: SEAParams) -> ForceLaw:
     design = design_force(p, weights, int(rate_hz), analyse=False)
     ss = runtime_ss(design)
     assert np.isclose(ss.dt, 1.0 / rate_hz)
-    return ForceLaw("hinf", weights, rate_hz, ss)
+    return ForceLaw(kind, weights, rate_hz, ss)
 
 
 def impedance_law(
@@ -47,6 +59,8 @@ def impedance_law(
 ) -> ImpedanceLaw:
     """The impedance controller ``kind`` for the free-load SEA ``p`` at ``rate_hz``."""
     check(kind in KINDS, "controller", kind, "one of " + ", ".join(KINDS))
+    if kind != "pid":
+        _designed(kind)
     check(weights in WEIGHT_SETS, "weights", weights, "one of " + ", ".join(WEIGHT_SETS))
     return _impedance(kind, weights, float(rate_hz), p)
 

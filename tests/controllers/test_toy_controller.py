@@ -62,3 +62,15 @@ def test_toy_controller_runs_in_the_rig(toy_kind):
 def test_unregistered_kind_is_gone(toy_kind):
     unregister("p_toy")
     assert "p_toy" not in KINDS and list(KINDS)[:2] == ["hinf", "pid"]
+
+
+def test_the_design_layer_designs_only_what_it_can(toy_kind):
+    """``force_law`` designs the PID and H-infinity kinds; a fixed-gain kind brings its own law (one line)."""
+    from seasim.design.laws import force_law, impedance_law
+    from seasim.errors import SeasimError
+
+    with pytest.raises(SeasimError, match="controller = 'p_toy'.*fixed-gain kind brings its own law"):
+        force_law("p_toy", "tuned")
+    with pytest.raises(SeasimError, match="controller = 'p_toy'"):
+        impedance_law("p_toy", "tuned")
+    assert force_law("hinf", "tuned").kind == "hinf" and force_law("pid", None).kind == "pid"
