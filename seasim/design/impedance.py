@@ -136,7 +136,7 @@ TUNED_IMPEDANCE = ImpedanceSpec(z_sign=-1, name="tuned").validate()
 ROBUST_IMPEDANCE = ImpedanceSpec(z_sign=-1, name="robust").validate()
 """The ``robust`` set's spec: the ``tuned`` reading of Z (passive target)."""
 
-IMPEDANCE_SPECS = {"paper": PAPER_IMPEDANCE, "tuned": TUNED_IMPEDANCE, "robust": ROBUST_IMPEDANCE}
+IMPEDANCE_SPECS = {s.name: s for s in (PAPER_IMPEDANCE, TUNED_IMPEDANCE, ROBUST_IMPEDANCE)}
 
 
 def impedance_tf(spec: ImpedanceSpec) -> control.TransferFunction:

@@ -177,10 +177,10 @@ ROBUST_IMPEDANCE_WEIGHTS = TUNED_IMPEDANCE_WEIGHTS.replace(name="robust")
 """Performance weights of the ``robust`` impedance set (the ``tuned`` ones; the controller is the
 multi-model cascade of :mod:`seasim.design.robust.synthesis`)."""
 
-WEIGHT_SETS = {"paper": PAPER_WEIGHTS, "tuned": TUNED_WEIGHTS, "robust": ROBUST_WEIGHTS}
+WEIGHT_SETS = {w.name: w for w in (PAPER_WEIGHTS, TUNED_WEIGHTS, ROBUST_WEIGHTS)}
 """Force-control weight sets by name."""
 
-IMPEDANCE_WEIGHT_SETS = {"paper": PAPER_WEIGHTS, "tuned": TUNED_IMPEDANCE_WEIGHTS, "robust": ROBUST_IMPEDANCE_WEIGHTS}
+IMPEDANCE_WEIGHT_SETS = {w.name: w for w in (PAPER_WEIGHTS, TUNED_IMPEDANCE_WEIGHTS, ROBUST_IMPEDANCE_WEIGHTS)}
 """Impedance-control weight sets by name (the paper reuses Table 1 for the impedance design)."""
 
 

@@ -72,3 +72,13 @@ def test_weight_set_names():
     with pytest.raises(SeasimError) as err:
         weight_set("literal")
     assert err.value.field == "weights" and "paper" in err.value.allowed
+
+
+def test_the_weight_sets_are_one_list():
+    """Force weights, impedance weights and impedance specs are keyed by the same names, each its object's own."""
+    from seasim.design.impedance import IMPEDANCE_SPECS
+    from seasim.design.weights import IMPEDANCE_WEIGHT_SETS, WEIGHT_SETS
+
+    assert list(WEIGHT_SETS) == list(IMPEDANCE_WEIGHT_SETS) == list(IMPEDANCE_SPECS) == ["paper", "tuned", "robust"]
+    for sets in (WEIGHT_SETS, IMPEDANCE_WEIGHT_SETS, IMPEDANCE_SPECS):
+        assert all(obj.name == name for name, obj in sets.items())
