@@ -62,6 +62,7 @@ COMMANDS = (
     "import-urdf",
     "export-c",
     "compare",
+    "models",
 )
 """Subcommand modules in :mod:`seasim.commands`, in the order ``--help`` lists them."""
 

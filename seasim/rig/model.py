@@ -60,6 +60,7 @@ __all__ = [
     "scene_xml",
     "load_rig",
     "write_default_models",
+    "model_files",
     "BENCH_GEOMETRY",
     "MODELS_DIR",
     "LOADS",
@@ -199,10 +200,12 @@ def load_rig(
     return compile_spec(spec, "sea_bench")
 
 
+def model_files() -> dict[str, str]:
+    """The committed files of ``models/sea_bench/`` (name -> text): the paper's SEA as the generator writes it."""
+    return {"sea_bench.xml": rig_xml(), "scene.xml": scene_xml()}
+
+
 def write_default_models(directory: os.PathLike | None = None) -> list[Path]:
     """Write the committed default files (``sea_bench.xml``, ``scene.xml``) into ``directory``."""
     directory = Path(directory) if directory is not None else MODELS_DIR / "sea_bench"
-    out = [directory / "sea_bench.xml", directory / "scene.xml"]
-    write_text(out[0], rig_xml())
-    write_text(out[1], scene_xml())
-    return out
+    return [write_text(directory / name, text) for name, text in model_files().items()]

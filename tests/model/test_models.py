@@ -87,3 +87,21 @@ def test_committed_exo_model_is_what_the_generator_writes():
 
     assert (EXO_DIR / "exo.xml").read_text() == load_exo()[1].xml
     assert (EXO_DIR / "scene.xml").read_text() == exo_scene_xml("exo.xml")
+
+
+def test_seasim_models_checks_and_rewrites_the_committed_files(tmp_path, cli):
+    """``seasim models --check`` passes on the repository; on a copy with one drifted file it names it, and
+    ``seasim models --out`` rewrites the copy to what the generators write."""
+    import shutil
+
+    from seasim.rig.model import MODELS_DIR
+
+    r = cli("models", "--check")
+    assert r.returncode == 0, r.stdout + r.stderr
+    copy = tmp_path / "models"
+    shutil.copytree(MODELS_DIR, copy)
+    (copy / "exo" / "scene.xml").write_text((copy / "exo" / "scene.xml").read_text().replace("0.6", "0.7", 1))
+    r = cli("models", "--check", "--out", copy)
+    assert r.returncode == 1 and "exo/scene.xml" in r.stdout and "sea_bench" not in r.stdout
+    assert cli("models", "--out", copy).returncode == 0
+    assert cli("models", "--check", "--out", copy).returncode == 0

@@ -37,6 +37,7 @@ __all__ = [
     "lowest_sole",
     "build_exo",
     "write_exo_models",
+    "model_files",
 ]
 
 EXO_DIR = MODELS_DIR / "exo"
@@ -115,8 +116,13 @@ def build_exo(q_poses, clearance: float, sea: SEAParams | None = None, **options
     return load_exo(person=True, sea=sea, base_height=float(base), **options)
 
 
+def model_files() -> dict[str, str]:
+    """The committed files of ``models/exo/`` (name -> text): the shipped exo with the default adult."""
+    _, exo = load_exo()
+    return {"exo.xml": exo.xml, "scene.xml": scene_xml("exo.xml")}
+
+
 def write_exo_models(directory: Path | str | None = None) -> list:
     """Write the committed ``exo.xml`` (robot with the default adult) and ``scene.xml``."""
     directory = Path(directory) if directory is not None else EXO_DIR
-    _, exo = load_exo()
-    return [write_text(directory / "exo.xml", exo.xml), write_text(directory / "scene.xml", scene_xml("exo.xml"))]
+    return [write_text(directory / name, text) for name, text in model_files().items()]
