@@ -8,7 +8,7 @@ from pathlib import Path
 from ..errors import SeasimError
 from ..model.names import GAIT_ROLES
 
-__all__ = ["register", "parse_range", "parse_mount", "parse_role"]
+__all__ = ["register", "parse_range", "parse_mount", "parse_role", "parse_base_height"]
 
 
 def register(sub) -> None:
@@ -34,9 +34,10 @@ def register(sub) -> None:
         "--mount",
         action="append",
         default=[],
-        metavar="JOINT=RHO,HOUSING,LATERAL",
+        metavar="JOINT=RHO,HOUSING,LATERAL|auto",
         help="SEA geometry, m: rod pin RHO and housing pin HOUSING from the joint, both offset LATERAL "
-        "along its axis (default: scaled to the link lengths); repeatable",
+        "along its axis; auto (the default, also JOINT=auto): pins searched within the links' geometry for a "
+        "moment arm of one sign >= 5 mm over the joint range, printed; repeatable",
     )
     p.add_argument(
         "--sea-params",
@@ -53,12 +54,12 @@ def register(sub) -> None:
     )
     p.add_argument(
         "--base-height",
-        type=float,
-        default=None,
-        help="root height added to its URDF pose, m (default: computed so the lowest geom clears the "
-        "floor by --clearance; 0 when a 'world' root link places the robot)",
+        default="auto",
+        metavar="METRES|auto",
+        help="root height added to its URDF pose, m; auto (default): the lowest geom starts --clearance above "
+        "the floor (0 when a 'world' root link places the robot above it)",
     )
-    p.add_argument("--clearance", type=float, default=0.02, help="gap below the lowest geom, m (default 0.02)")
+    p.add_argument("--clearance", type=float, default=0.001, help="gap below the lowest geom, m (default 0.001)")
     p.add_argument(
         "--package-path",
         action="append",
@@ -108,9 +109,18 @@ def parse_range(text: str) -> tuple:
 
 
 def parse_mount(text: str) -> tuple:
-    """``JOINT=RHO,HOUSING,LATERAL`` (m) -> (joint, (rho, housing, lateral))."""
+    """``JOINT=RHO,HOUSING,LATERAL`` (m) -> (joint, (rho, housing, lateral)); ``JOINT=auto`` -> (joint, "auto")."""
     name, rest = _split(text, "--mount", "JOINT=RHO,HOUSING,LATERAL in metres, e.g. knee=0.05,0.2,0.07")
+    if rest.strip() == "auto":
+        return name, "auto"
     return name, _floats(rest, ",", 3, f"--mount {name}", "RHO,HOUSING,LATERAL in metres, e.g. 0.05,0.2,0.07")
+
+
+def parse_base_height(text: str) -> float | str:
+    """``auto`` or metres."""
+    if str(text).strip() == "auto":
+        return "auto"
+    return _floats(str(text), ",", 1, "--base-height", "metres, or auto")[0]
 
 
 def parse_role(text: str) -> tuple:
@@ -128,10 +138,10 @@ def _run(args) -> int:
     opts = ImportOptions(
         sea=joints,
         ranges=dict(parse_range(t) for t in args.range),
-        mounts=dict(parse_mount(t) for t in args.mount),
+        mounts=dict(parse_mount(t) for t in args.mount if t.strip() != "auto"),
         sea_params=args.sea_params,
         base=args.base,
-        base_height=args.base_height,
+        base_height=parse_base_height(args.base_height),
         clearance=args.clearance,
         package_paths=tuple(args.package_path),
         allow_outside_package=args.allow_outside_package,

@@ -8,12 +8,14 @@ every geom of the robot against the floor at the starting pose.
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
 from ..errors import check
 
-__all__ = ["lowest_point", "check_above_floor", "FLOOR_TOLERANCE"]
+__all__ = ["lowest_point", "check_above_floor", "auto_height", "FLOOR_TOLERANCE"]
 
 FLOOR_TOLERANCE = 1e-4
 """How far a geom may start below z = 0 before the check fails, m."""
@@ -45,3 +47,16 @@ def check_above_floor(model: mujoco.MjModel, data: mujoco.MjData, field: str = "
         "give a larger --base-height, or leave it out to have it computed",
     )
     return low
+
+
+def auto_height(low: float, clearance: float, placed: bool) -> float:
+    """``--base-height auto``: the root height (m) that puts the lowest geom point ``low`` (at height 0)
+    ``clearance`` above the floor; 0 when a ``world`` root link ``placed`` the robot with every geom above it.
+    """
+    if not math.isfinite(low):
+        return 1.0
+    if placed and low >= 0.0:
+        return 0.0
+    height = float(-low + clearance)
+    check(-3 <= height <= 3, "--base-height", round(height, 4), "metres in [-3, 3] (computed from the geoms)")
+    return height

@@ -33,9 +33,10 @@ from ..drive.params_file import load_sea_joints
 from ..errors import SeasimError, check
 from ..model import add_home_key, spec_text
 from ..model.names import GAIT_ROLES
-from .floor import check_above_floor, lowest_point
+from .floor import auto_height, check_above_floor, lowest_point
 from .meshes import MeshOptions, mesh_geom_count, plan_meshes
 from .mount import auto_mounts, check_on_links
+from .mount_search import place_all
 from .raw import expand_xacro, xacro_marker
 from .reader import load_urdf
 from .robot import RobotModel, RobotOptions, build_robot
@@ -55,6 +56,8 @@ __all__ = [
 
 FORMAT = "seasim-import/1"
 """``seasim.json`` format tag."""
+AUTO = "auto"
+"""``--mount`` / ``--base-height`` value asking for the computed choice (the default)."""
 _CHECK_S = 0.1
 """Unpowered settling run of the import check, s."""
 
@@ -68,15 +71,17 @@ class ImportOptions:
     ranges: dict = field(default_factory=dict)
     """Joint -> (lo, hi), deg: the range the SEA must cover (overrides the URDF limit)."""
     mounts: dict = field(default_factory=dict)
-    """Joint -> (rho, housing, lateral), m: rod-pin and housing-pin distances from the joint, offset along it."""
+    """Joint -> (rho, housing, lateral), m: rod-pin and housing-pin distances from the joint, offset along it
+    (the scaled rule, :func:`~seasim.urdf.mount.auto_mounts`); a joint not named (or ``"auto"``): pins searched
+    on the links (:mod:`~seasim.urdf.mount_search`)."""
     sea_params: str | None = None
     """SEA parameter file (:mod:`seasim.drive.params_file`: ``[sea]``, ``[joint.NAME]``); None: the paper's SEA."""
     base: str | None = None
     """``bws``, ``fixed`` or ``free``; None: ``fixed``/``free`` as a ``world`` root says, else ``bws``."""
-    base_height: float | None = None
-    """Root height added to the URDF's root pose, m; None: computed so the lowest geom clears the floor
-    (0 when a ``world`` root link placed the robot)."""
-    clearance: float = 0.02
+    base_height: float | str | None = None
+    """Root height added to the URDF's root pose, m; None or ``"auto"``: computed so the lowest geom clears
+    the floor by ``clearance`` at the start pose (0 when a ``world`` root link placed the robot above it)."""
+    clearance: float = 0.001
     """Gap between the lowest geom and the floor when the height is computed, m."""
     package_paths: tuple = ()
     """Declared package folders for ``package://`` meshes."""
@@ -99,18 +104,20 @@ class ImportOptions:
             )
         for j, geo in self.mounts.items():
             check(
-                len(geo) == 3
+                geo == AUTO
+                or len(geo) == 3
                 and all(isinstance(v, (int, float)) and math.isfinite(v) for v in geo)
                 and 0.005 <= geo[0] <= 1.0
                 and 0.05 <= geo[1] <= 2.0
                 and abs(geo[2]) <= 1.0,
                 f"--mount {j}",
                 geo,
-                "rho,housing,lateral in m: rho in [0.005, 1], housing in [0.05, 2], |lateral| <= 1",
+                "auto, or rho,housing,lateral in m: rho in [0.005, 1], housing in [0.05, 2], |lateral| <= 1",
             )
         check(self.base is None or self.base in BASES, "--base", self.base, "one of " + ", ".join(BASES))
         check(
             self.base_height is None
+            or self.base_height == AUTO
             or (
                 isinstance(self.base_height, (int, float))
                 and math.isfinite(self.base_height)
@@ -118,7 +125,7 @@ class ImportOptions:
             ),
             "--base-height",
             self.base_height,
-            "metres in [-3, 3]",
+            "auto, or metres in [-3, 3]",
         )
         check(
             isinstance(self.clearance, (int, float)) and 0 <= self.clearance <= 0.5,
@@ -144,6 +151,8 @@ class ImportResult:
     """Mesh geoms in the MJCF."""
     urdf_mesh_geoms: int = 0
     """Mesh geoms the URDF declares (after frame links were merged)."""
+    notes: tuple = ()
+    """What the defaults chose (the pins of ``--mount auto``), one line each."""
 
 
 def with_ranges(kin, ranges: dict):
@@ -165,18 +174,42 @@ def base_of(kin, opts: ImportOptions) -> str:
     return opts.base or kin.base_hint or "bws"
 
 
-def prepare(urdf_path, opts: ImportOptions, text: str | None = None):
-    """(kin, mounts) of ``urdf_path`` under ``opts`` (steps 1-3)."""
+def prepare(urdf_path, opts: ImportOptions, text: str | None = None, notes: list | None = None):
+    """(kin, mounts, mesh plan) of ``urdf_path`` under ``opts`` (steps 1-4).
+
+    Joints in ``opts.mounts`` (with numbers) get the scaled rule with that geometry; every other SEA
+    joint gets ``--mount auto`` (:func:`~seasim.urdf.mount_search.place_or_explain`), its pins
+    noted in ``notes``.
+    """
     opts.validate()
     kin = load_urdf(urdf_path, text=text, xacro=opts.xacro)
     free = base_of(kin, opts) == "free"
     kin = with_ranges(kin, opts.ranges)
+    plan = plan_meshes(kin, MeshOptions(tuple(opts.package_paths), True, opts.allow_outside_package))
     params = load_sea_joints(opts.sea_params, list(opts.sea)) if opts.sea_params else {}
-    mounts = auto_mounts(kin, list(opts.sea), params, geometry=opts.mounts)
+    given = {j: g for j, g in opts.mounts.items() if g != AUTO}
+    mounts = list(auto_mounts(kin, list(opts.sea), params, geometry=given))
+    auto = [i for i, m in enumerate(mounts) if m.joint not in given]
+    for i, p in zip(auto, place_all(kin, [mounts[i] for i in auto], plan)):
+        mounts[i] = dataclasses.replace(mounts[i], proximal=p.proximal, distal=p.distal)
+        if notes is not None:
+            notes.append(_pin_note(kin, mounts[i].joint, p))
     for m in mounts:
         m.validate(kin)
-        check_on_links(kin, m, world_holds_root=not free)
-    return kin, mounts
+        if m.joint in given:  # auto pins lie on their links by construction
+            check_on_links(kin, m, world_holds_root=not free)
+    return kin, tuple(mounts), plan
+
+
+def _pin_note(kin, joint: str, p) -> str:
+    """The pins ``--mount auto`` chose for ``joint``, in mm, one line."""
+    j = kin.joints[joint]
+    mm = [round(1e3 * v, 1) for v in (*p.proximal, *p.distal)]
+    return (
+        f"--mount auto {joint}: housing pin {mm[:3]} mm on {j.parent!r} ({p.sources[0]} geometry), "
+        f"rod pin {mm[3:]} mm on {j.child!r} ({p.sources[1]}); |r| {1e3 * p.r_min:.1f}..{1e3 * p.r_max:.1f} mm "
+        f"over the joint range, stroke +-{1e3 * p.stroke:.0f} mm"
+    )
 
 
 def _roles(opts: ImportOptions) -> dict:
@@ -242,18 +275,21 @@ def _settle_check(model, label: str) -> None:
     model.opt.enableflags = flags
 
 
-def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, warn=None) -> ImportResult:
+def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, warn=None, note=None) -> ImportResult:
     """Build ``urdf_path`` with SEAs and write the import folder ``out_dir``.
 
     ``options``: an :class:`ImportOptions`, or the list of SEA joints (then ``base_height`` may
-    be given). Nothing is written unless every step passes.
+    be given). ``warn``: what the user should know (stand-in boxes, merged links, ...); ``note``: what
+    the defaults chose (the ``--mount auto`` pins); both one line per call, on stderr by default.
+    Nothing is written unless every step passes.
     """
     warn = warn or (lambda msg: print(f"seasim: warning: {msg}", file=sys.stderr))
+    note = note or (lambda msg: print(f"seasim: note: {msg}", file=sys.stderr))
     if not isinstance(options, ImportOptions):
         options = ImportOptions(sea=tuple(options), base_height=base_height)
     label = str(urdf_path)
-    kin, mounts = prepare(urdf_path, options)
-    plan = plan_meshes(kin, MeshOptions(tuple(options.package_paths), True, options.allow_outside_package))
+    mount_notes: list = []
+    kin, mounts, plan = prepare(urdf_path, options, notes=mount_notes)
     base = base_of(kin, options)
     check(
         base != "free" or kin.links[kin.root].mass > 0,
@@ -279,22 +315,24 @@ def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, w
         mujoco.mj_forward(model, data)
         return exo, model, data, home
 
-    height = options.base_height
+    given = options.base_height
+    height, lifted = (float(given) if isinstance(given, (int, float)) else None), None
     if height is None:
-        height = 0.0
-        if kin.base_hint is None:  # a 'world' root placed the robot itself: keep that pose
-            _, model, data, _ = make(0.0)
-            low, _ = lowest_point(model, data)
-            height = float(-low + options.clearance) if math.isfinite(low) else 1.0
-            check(-3 <= height <= 3, "--base-height", round(height, 4), "metres in [-3, 3] (computed from the geoms)")
+        _, model, data, _ = make(0.0)
+        low, _ = lowest_point(model, data)
+        height = auto_height(low, options.clearance, kin.base_hint is not None)
+        if kin.base_hint is not None and height:
+            lifted = f"the 'world' root link's pose puts a geom {-low:.4f} m under the floor: lifted {height:.4f} m"
     exo, model, data, home = make(height)
     check_above_floor(model, data)
     _settle_check(model, label)
-    notes = list(kin.notes)
+    notes = list(kin.notes) + ([lifted] if lifted else [])
     if plan.summary():
         notes.append(plan.summary())
     for n in notes:
         warn(n)
+    for n in mount_notes:
+        note(n)
     urdf_text = Path(urdf_path).read_text()
     if options.xacro and xacro_marker(urdf_text):
         urdf_text = expand_xacro(urdf_path)
@@ -326,4 +364,4 @@ def import_urdf(urdf_path, options, out_dir, base_height: float | None = None, w
         write_text(out / "scene.xml", scene_xml("robot.xml")),
         write_json(out / "seasim.json", meta),
     ]
-    return ImportResult(tuple(files), tuple(notes), model, len(plan.meshes), mesh_geom_count(kin))
+    return ImportResult(tuple(files), tuple(notes), model, len(plan.meshes), mesh_geom_count(kin), tuple(mount_notes))

@@ -19,7 +19,7 @@ import xml.etree.ElementTree as ET
 
 from ..errors import SeasimError, check
 
-__all__ = ["JOINT_TYPES", "xacro_marker", "expand_xacro", "check_raw", "mujoco_block", "PASSTHROUGH"]
+__all__ = ["JOINT_TYPES", "xacro_marker", "expand_xacro", "check_raw", "mujoco_block", "ignored_tags", "PASSTHROUGH"]
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating")
 """URDF joint types seasim builds (``floating`` only from a ``world`` root; ``planar`` is refused)."""
@@ -42,6 +42,8 @@ _BOUNDS = {  # attribute -> (lowest, highest, what) ; checked on every element t
 }
 for _k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
     _BOUNDS[_k] = (-1e5, 1e5, "a finite inertia within +-1e5 kg m^2")
+URDF_TAGS = ("link", "joint", "material", "mujoco")
+"""``<robot>`` children seasim reads; any other (``<gazebo>``, ``<transmission>``, ``<ros2_control>``, ...) is noted."""
 _COMMENT = re.compile(r"<!--.*?-->", re.S)
 _XACRO = re.compile(r"\$\{[^}]*\}|\$\([^)]*\)|<xacro:[A-Za-z_]+")
 
@@ -173,3 +175,15 @@ def mujoco_block(root) -> tuple[tuple, tuple]:
             check(not files, f"urdf <mujoco><{child.tag}>", files, "elements without a file attribute")
             extra.append(ET.tostring(child, encoding="unicode"))
     return tuple(extra), tuple(notes)
+
+
+def ignored_tags(root) -> str | None:
+    """One note naming the ``<robot>`` children seasim does not simulate (Gazebo, ROS control, ...), or None."""
+    counts: dict = {}
+    for child in root:
+        if isinstance(child.tag, str) and child.tag not in URDF_TAGS:
+            counts[child.tag] = counts.get(child.tag, 0) + 1
+    if not counts:
+        return None
+    found = ", ".join(f"<{t}> x{n}" for t, n in sorted(counts.items()))
+    return f"ignored (not simulated; Gazebo, ROS control and other tool tags): {found}"

@@ -27,7 +27,7 @@ from ..errors import SeasimError, check
 from ..model import mat2quat
 from .fixed_links import merge_frame_links
 from .kinematics import GeomInfo, JointInfo, Kinematics, LinkInfo, MimicInfo
-from .raw import check_raw, expand_xacro, mujoco_block, xacro_marker
+from .raw import check_raw, expand_xacro, ignored_tags, mujoco_block, xacro_marker
 
 __all__ = ["load_urdf", "MAX_LINKS", "MIN_MOMENT_RATIO"]
 
@@ -256,17 +256,18 @@ def load_urdf(
         sorted(set(joints) - set(ordered)),
         "joints reachable from the root link (no loops)",
     )
-    mimics = []
+    mimics, idle = [], []
     for j in robot.joints:
         if j.mimic is not None and j.name in ordered:
             check(
-                ordered[j.name].type != "fixed"
-                and ordered.get(j.mimic.joint) is not None
-                and ordered[j.mimic.joint].type != "fixed",
+                ordered.get(j.mimic.joint) is not None,
                 f"urdf joint {j.name!r} mimic",
                 j.mimic.joint,
-                "a moving joint mimicking another moving joint",
+                "a joint of the tree",
             )
+            if ordered[j.name].type == "fixed" or ordered[j.mimic.joint].type == "fixed":
+                idle.append(f"{j.name} -> {j.mimic.joint}")
+                continue
             mimics.append(
                 MimicInfo(
                     j.name,
@@ -275,6 +276,13 @@ def load_urdf(
                     float(j.mimic.offset if j.mimic.offset is not None else 0.0),
                 )
             )
+    if idle:
+        notes.append(
+            f"<mimic> with a fixed joint on either side ignored (a fixed joint does not move): {', '.join(idle[:8])}"
+        )
+    ignored = ignored_tags(root)
+    if ignored:
+        notes.append(ignored)
     kin = Kinematics(
         robot.name or "robot",
         root_name,

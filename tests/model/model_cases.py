@@ -107,10 +107,43 @@ IMPORTS = {
 }
 
 
+_OLD_MOUNTS: dict = {  # (rho, housing, lateral), m: what the scaled rule gave each joint before --mount auto
+    "knee_joint": (0.06, 0.25, 0.0),
+    "ankle_joint": (0.06, 0.25, 0.0),
+    "FR_KFE": (0.039065635648738654, 0.16277348186974439, 0.0),
+    "joint2": (0.019701295794947095, 0.08208873247894623, 0.0),
+    "panda_joint4": (0.0192, 0.08, 0.0),
+    "LLEG_HIP_P": (0.019200000000000002, 0.08000000000000002, 0.0),
+    "RLEG_HIP_P": (0.019200000000000002, 0.08000000000000002, 0.0),
+    "LLEG_KNEE": (0.0192, 0.08, 0.0),
+    "RLEG_KNEE": (0.0192, 0.08, 0.0),
+    "LLEG_ANKLE_P": (0.0576, 0.24, 0.0),
+    "RLEG_ANKLE_P": (0.0576, 0.24, 0.0),
+    "FR_calf_joint": (0.038400000000000004, 0.16000000000000003, 0.0),
+    "finger_middle_to_lower_joint": (0.031550281332501616, 0.13145950555209007, 0.0),
+    "head_swivel": (0.0576, 0.24, 0.0),
+    "FL_KFE": {  # the same joint name in two robots
+        "bolt_biped": (0.039065635648738654, 0.16277348186974439, 0.0),
+        "solo12_quadruped": (0.031550281332501616, 0.13145950555209007, 0.0),
+    },
+}
+
+
+def _pinned(name: str, kw: dict) -> dict:
+    """``kw`` with the options whose defaults changed given explicitly, as they were (issue 25: --mount auto,
+    --clearance 1 mm): these fingerprints are of the models built with the old choices."""
+    mounts = {}
+    for j in kw["sea"]:
+        old = _OLD_MOUNTS[j]
+        mounts[j] = old[name] if isinstance(old, dict) else old
+    return {**kw, "mounts": mounts, "clearance": 0.02}
+
+
 def _import(name: str) -> mujoco.MjModel:
     from seasim.urdf.importer import ImportOptions, import_urdf
 
     urdf, kw = IMPORTS[name]
+    kw = _pinned(name, kw)
     with tempfile.TemporaryDirectory() as d:
         import_urdf(urdf, ImportOptions(**kw), Path(d) / "model", warn=lambda m: None)
         return mujoco.MjModel.from_xml_path(str(Path(d) / "model" / "scene.xml"))

@@ -13,6 +13,7 @@ import trimesh
 from seasim.cli import main as cli_main
 from seasim.errors import SeasimError
 from seasim.urdf.importer import ImportOptions, import_urdf
+from seasim.urdf.mount import default_geometry
 from seasim.urdf.reader import load_urdf
 
 INERTIA = '<inertia ixx="{i}" iyy="{i}" izz="{i}" ixy="0" ixz="0" iyz="0"/>'
@@ -69,8 +70,9 @@ def write(tmp_path, text, name="robot.urdf", sub=""):
     return p
 
 
-def run(tmp_path, urdf, sea=("knee",), warn=None, **kw):
-    return import_urdf(urdf, ImportOptions(sea=tuple(sea), **kw), tmp_path / "out", warn=warn or (lambda m: None))
+def run(tmp_path, urdf, sea=("knee",), warn=None, note=None, **kw):
+    opts = ImportOptions(sea=tuple(sea), **kw)
+    return import_urdf(urdf, opts, tmp_path / "out", warn=warn or (lambda m: None), note=note or (lambda m: None))
 
 
 def mesh_geoms(model):
@@ -245,7 +247,7 @@ def test_base_height_clears_the_floor_or_fails_loudly(tmp_path):
     mujoco.mj_forward(res.model, d)
     from seasim.urdf.floor import lowest_point
 
-    assert lowest_point(res.model, d)[0] == pytest.approx(0.02, abs=1e-6)
+    assert lowest_point(res.model, d)[0] == pytest.approx(0.001, abs=1e-6)  # --base-height auto: 1 mm
     with pytest.raises(SeasimError, match="starts at z = -0"):
         run(tmp_path, urdf, base_height=0.5)
     res = run(tmp_path, urdf, base="free")
@@ -260,9 +262,9 @@ def test_continuous_joints_use_their_limit_or_need_a_range(tmp_path):
     urdf = write(tmp_path, free_knee)
     with pytest.raises(SeasimError) as exc:
         run(tmp_path, urdf)
-    assert (
-        "moment arm" in exc.value.field and "--range knee=LO:HI" in str(exc.value) and "-180.0, 180.0" in str(exc.value)
-    )
+    msg = str(exc.value)
+    assert exc.value.field == "--mount auto" and "180 deg or more" in msg and "-180.0, 180.0" in msg
+    assert "give --range knee=" in msg and "\n" not in msg
     res = run(tmp_path, urdf, ranges={"knee": (0.0, 85.0)})
     assert res.model.jnt_range[res.model.joint("knee").id][1] == pytest.approx(np.radians(85))
     limited = free_knee.replace("<limit   effort", '<limit lower="0" upper="1.4" effort')
@@ -278,10 +280,13 @@ def test_mount_geometry_scales_to_small_robots_and_can_be_given(tmp_path):
         .replace('xyz="0 0 -0.2"', 'xyz="0 0 -0.06"')
     )
     urdf = write(tmp_path, small)
-    run(tmp_path, urdf)
+    kin = load_urdf(urdf)
+    assert default_geometry(kin, "knee") == pytest.approx((0.24 * 0.096, 0.096, 0.0))  # 80 % of the 0.12 m thigh
+    run(tmp_path, urdf, mounts={"knee": default_geometry(kin, "knee")})
     meta = json.loads((tmp_path / "out" / "seasim.json").read_text())
     A = np.array(meta["mounts"][0]["proximal"])
-    assert np.linalg.norm(A - [0, 0, -0.12]) == pytest.approx(0.096, abs=1e-9)  # 80 % of the 0.12 m thigh
+    assert np.linalg.norm(A - [0, 0, -0.12]) == pytest.approx(0.096, abs=1e-9)
+    run(tmp_path, urdf)  # --mount auto fits the small links too
     with pytest.raises(SeasimError, match="proximal pin"):
         run(tmp_path, urdf, mounts={"knee": (0.05, 0.4, 0.0)})  # a housing pin beyond the thigh
     run(tmp_path, urdf, mounts={"knee": (0.025, 0.1, 0.02)})
