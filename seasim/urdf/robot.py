@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 from ..errors import check
-from ..model import add_sea_classes, new_spec, spec_text
+from ..model import DEFAULT_ACTUATOR, actuator_kind, add_sea_classes, new_spec, spec_text
 from ..model import names as N
 from ..rig.model import DEFAULT_TIMESTEP, INTEGRATORS
 from .kinematics import Kinematics
@@ -53,8 +53,11 @@ class RobotOptions:
     """Viscous friction of each robot joint bearing, N m s/rad (seasim assumption)."""
     name: str = "exo"
     """MJCF model name."""
+    actuator: str = DEFAULT_ACTUATOR
+    """What drives each nut: a kind of :data:`seasim.model.ACTUATOR_KINDS` (default: the paper's ideal motor force)."""
 
     def validate(self) -> "RobotOptions":
+        actuator_kind(self.actuator, "actuator")
         check(self.integrator in INTEGRATORS, "integrator", self.integrator, "one of " + ", ".join(INTEGRATORS))
         check(
             isinstance(self.timestep, float) and 1e-6 <= self.timestep <= 1e-3,
@@ -243,7 +246,7 @@ def build_robot(
     _urdf_equalities(spec, kin)
     hooks.equalities(spec)
     sea_tendons(spec, mounts)
-    sea_actuators(spec, mounts)
+    sea_actuators(spec, mounts, options.actuator)
     hooks.actuators(spec)
     sea_sensors(spec, mounts)
     hooks.sensors(spec)

@@ -28,13 +28,14 @@ import mujoco
 import numpy as np
 
 from ..model import (
+    DEFAULT_ACTUATOR,
     Inertial,
     Part,
     RodEye,
     SEAGeometry,
+    actuator_kind,
     add_disturbance,
     add_ee_tendon,
-    add_motor,
     add_rod_pin,
     add_screw,
     add_sea,
@@ -122,10 +123,12 @@ def sea_tendons(spec: mujoco.MjSpec, mounts) -> None:
         add_ee_tendon(spec, m.prefix)
 
 
-def sea_actuators(spec: mujoco.MjSpec, mounts) -> None:
-    """Motor force F_m of each SEA, then the disturbance input w at each nut."""
+def sea_actuators(spec: mujoco.MjSpec, mounts, actuator: str = DEFAULT_ACTUATOR) -> None:
+    """Motor force F_m of each SEA (its ``actuator`` kind, :data:`seasim.model.ACTUATOR_KINDS`), then the
+    disturbance input w at each nut."""
+    kind = actuator_kind(actuator)
     for m in mounts:
-        add_motor(spec, m.params, m.prefix)
+        kind.add(spec, m.params, m.prefix)
     for m in mounts:
         add_disturbance(spec, m.prefix)
 

@@ -89,3 +89,14 @@ def test_an_unknown_or_taken_kind_is_our_error(lagged):
         RigOptions(actuator="hydraulic").validate()
     with pytest.raises(SeasimError, match="not yet registered"):
         register_actuator(LAGGED)
+
+
+def test_the_exo_and_an_imported_robot_take_the_kind_too(lagged):
+    """The same registration drives every SEA of the shipped exo (ExoOptions.actuator, the robot builder's)."""
+    from seasim.exo import load_exo
+
+    model, exo = load_exo(person=False, actuator="motor_lag")
+    ch = SEAChannels.from_model(model, exo.names, exo.prefixes)
+    assert model.na == ch.n == 6
+    assert all(model.actuator_dyntype[i] == mujoco.mjtDyn.mjDYN_FILTEREXACT for i in ch.motor_ids)
+    assert load_exo(person=False)[0].na == 0
