@@ -15,10 +15,9 @@ from pathlib import Path
 
 import mujoco
 import numpy as np
+from shared import PUBLIC_URDFS
 
 REFERENCE = Path(__file__).resolve().parents[1] / "data" / "model_fingerprints.json"
-DATA = Path(__file__).resolve().parents[1] / "data" / "urdf"
-ERD = DATA / "example-robot-data" / "robots"
 
 SKIP = {"paths"}
 """Arrays that hold where the files were (temporary folders), not what the model is."""
@@ -70,41 +69,8 @@ def _walk(sea: str) -> mujoco.MjModel:
     return walking_model(exo)[0]
 
 
-IMPORTS = {
-    "lower_limb_exo": (DATA / "exoskeleton_description/urdf/exoskeleton.urdf", dict(sea=("knee_joint", "ankle_joint"))),
-    "bolt_biped": (
-        ERD / "bolt_description/robots/bolt.urdf",
-        dict(sea=("FL_KFE", "FR_KFE"), ranges={"FL_KFE": (-120, 0), "FR_KFE": (-120, 0)}),
-    ),
-    "solo12_quadruped": (
-        ERD / "solo_description/robots/solo12.urdf",
-        dict(sea=("FL_KFE",), ranges={"FL_KFE": (-150, -30)}, base="free"),
-    ),
-    "double_pendulum": (
-        ERD / "double_pendulum_description/urdf/double_pendulum_continuous.urdf",
-        dict(sea=("joint2",), ranges={"joint2": (-60, 60)}),
-    ),
-    "panda_mimic": (
-        ERD / "panda_description/urdf/panda_collision.urdf",
-        dict(sea=("panda_joint4",), ranges={"panda_joint4": (-150, -30)}),
-    ),
-    "simple_humanoid": (
-        ERD / "simple_humanoid_description/urdf/simple_humanoid.urdf",
-        dict(
-            sea=("LLEG_HIP_P", "LLEG_KNEE", "LLEG_ANKLE_P", "RLEG_HIP_P", "RLEG_KNEE", "RLEG_ANKLE_P"),
-            ranges={"LLEG_KNEE": (0, 110), "RLEG_KNEE": (0, 110)},
-        ),
-    ),
-    "a1_quadruped": (ERD / "a1_description/urdf/a1.urdf", dict(sea=("FR_calf_joint",))),
-    "trifinger": (
-        ERD / "finger_edu_description/robots/finger_edu.urdf",
-        dict(sea=("finger_middle_to_lower_joint",), ranges={"finger_middle_to_lower_joint": (-60, 60)}),
-    ),
-    "r2d2": (
-        DATA / "urdf_tutorial/urdf/07-physics.urdf",
-        dict(sea=("head_swivel",), ranges={"head_swivel": (-45, 45)}),
-    ),
-}
+IMPORTS = PUBLIC_URDFS
+"""The nine public URDFs, with the options of tests/urdf/test_import_real.py (roles do not reach the arrays)."""
 
 
 _OLD_MOUNTS: dict = {  # (rho, housing, lateral), m: what the scaled rule gave each joint before --mount auto
