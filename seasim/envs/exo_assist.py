@@ -48,7 +48,7 @@ from ..exo.model.shipped import EXO_SEA_NAMES, build_exo
 from ..model import names as N
 from ..runtime import SEAChannels
 from .actions import checked_action
-from .frames import FrameRenderer
+from .frames import RenderedEnv
 from .sea_scaling import SEAScaling
 from .stepper import PolicyStepper
 
@@ -58,7 +58,7 @@ OBS_SIZE = 38
 """q (6), qd (6), phase (2), cuff forces (6), F_l (6), motor speed (6), and the reference q_ref (6)."""
 
 
-class ExoAssistEnv(gym.Env):
+class ExoAssistEnv(RenderedEnv, gym.Env):
     """The exo with the person walking, the agent adding an assistance torque per joint.
 
     Parameters
@@ -155,7 +155,7 @@ class ExoAssistEnv(gym.Env):
         self.action_space = spaces.Box(-1.0, 1.0, (6,), np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (OBS_SIZE,), np.float32)
         self.scale = (1.0, 1.0, 1.0)
-        self._frames: FrameRenderer | None = None
+        self._frames = None
         self._build()
         self._t, self._done = 0, True
 
@@ -256,17 +256,3 @@ class ExoAssistEnv(gym.Env):
         fl = -self.channels.spring_stiffness * s[self._fl_adr]
         parts = (s[self._q_adr], s[self._qd_adr], [math.sin(ph), math.cos(ph)], self._cuffs(), fl, s[self._w_adr])
         return np.concatenate([np.asarray(p, float) for p in parts] + [self.q_ref[k]]).astype(np.float32)
-
-    def render(self) -> np.ndarray | None:  # type: ignore[override]
-        """The frame of the current state (``render_mode="rgb_array"``), else None."""
-        if self.render_mode != "rgb_array":
-            return None
-        if self._frames is None:
-            self._frames = FrameRenderer(self.model, *self._size)
-        return self._frames.render(self.stepper.data)
-
-    def close(self) -> None:
-        """Free the renderer."""
-        if self._frames is not None:
-            self._frames.close()
-            self._frames = None

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..viz.offscreen import OffscreenRenderer
 
-__all__ = ["FrameRenderer"]
+__all__ = ["FrameRenderer", "RenderedEnv"]
 
 
 class FrameRenderer:
@@ -51,3 +51,27 @@ class FrameRenderer:
         if self._renderer is not None:
             self._renderer.close()
             self._renderer = None
+
+
+class RenderedEnv:
+    """``render()`` and ``close()`` of an environment that has ``model``, ``stepper.data``, ``render_mode``
+    and ``_size`` (width, height): its frames through a :class:`FrameRenderer` made at the first one."""
+
+    model: mujoco.MjModel
+    render_mode: str | None
+    _size: tuple[int, int]
+    _frames: FrameRenderer | None = None
+
+    def render(self) -> np.ndarray | None:
+        """The frame of the current state (``render_mode="rgb_array"``), else None."""
+        if self.render_mode != "rgb_array":
+            return None
+        if self._frames is None:
+            self._frames = FrameRenderer(self.model, *self._size)
+        return self._frames.render(self.stepper.data)  # type: ignore[attr-defined]
+
+    def close(self) -> None:
+        """Free the renderer."""
+        if self._frames is not None:
+            self._frames.close()
+            self._frames = None

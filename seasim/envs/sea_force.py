@@ -46,7 +46,7 @@ from ..params import PAPER_SEA
 from ..rig.model import load_rig
 from ..runtime import LinearController, SEAChannels
 from .actions import checked_action
-from .frames import FrameRenderer
+from .frames import RenderedEnv
 from .references import random_reference
 from .stepper import PolicyStepper
 from .thermal import WindingThermal
@@ -57,7 +57,7 @@ OBSERVATION = ("F_l_N", "theta_rad", "omega_rad_per_s", "x_m_m", "v_m_m_per_s", 
 """The observation's entries, in order."""
 
 
-class SEAForceEnv(gym.Env):
+class SEAForceEnv(RenderedEnv, gym.Env):
     """The SEA rig with the agent commanding the force reference (or the motor).
 
     Parameters
@@ -157,7 +157,7 @@ class SEAForceEnv(gym.Env):
             [ch.sensor_adr(m, s)[0] for s in (N.SPRING_POS, N.MOTOR_POS, N.MOTOR_VEL, N.NUT_POS, N.NUT_VEL)]
         )
         self._gain = np.array([-ch.spring_stiffness[0], 1.0, 1.0, 1.0, 1.0])
-        self._frames: FrameRenderer | None = None
+        self._frames = None
 
     @property
     def native_note(self) -> str:
@@ -212,17 +212,3 @@ class SEAForceEnv(gym.Env):
         s = self.stepper.data.sensordata[self._adr] * self._gain
         t = self._target[min(self._t, len(self._target) - 1)]
         return np.array([*s, self._current, self.thermal.winding_C[0], t], dtype=np.float32)
-
-    def render(self) -> np.ndarray | None:  # type: ignore[override]
-        """The frame of the current state (``render_mode="rgb_array"``), else None."""
-        if self.render_mode != "rgb_array":
-            return None
-        if self._frames is None:
-            self._frames = FrameRenderer(self.model, *self._size)
-        return self._frames.render(self.stepper.data)
-
-    def close(self) -> None:
-        """Free the renderer."""
-        if self._frames is not None:
-            self._frames.close()
-            self._frames = None
