@@ -46,6 +46,7 @@ from ..exo.control.limits import safety_annotate
 from ..exo.control.stack import make_controller
 from ..exo.control.world import HumanDriver
 from ..exo.model.model_dir import load_model_dir
+from ..exo.model.myoleg import PERSON_KINDS, import_myo_sim, knee_misalignment, measure_bones
 from ..exo.model.poses import pose_qpos
 from ..exo.model.shipped import EXO_SEA_NAMES, build_exo
 from ..metrics import peak, rms
@@ -69,6 +70,12 @@ class ExoGaitOptions(ExoImpedanceOptions):
     period: float = opt(1.6, "gait cycle period, s, in [0.4, 10]")
     clearance: float = opt(0.02, "lowest sole point above the floor over the reference, m, in [0, 0.3]")
     gravity_ff: bool = opt(True, "model-based gravity feed-forward (off: --no-gravity-ff)")
+    person: str = opt(
+        "rigid",
+        "the person inside: rigid (Winter segments) or myoleg (MyoLeg of the myo-sim package, the exo "
+        "fitted to its bones, muscles unactivated; docs/person.md)",
+        choices=PERSON_KINDS,
+    )
     rtf_s: float = opt(
         1000.0,
         "simulated seconds of the applied commands replayed without controllers (the same "
@@ -85,6 +92,10 @@ class ExoGaitOptions(ExoImpedanceOptions):
         check(isinstance(self.gravity_ff, bool), "--gravity-ff", self.gravity_ff, "True or False")
         check(0 <= self.rtf_s <= 1000, "--rtf-s", self.rtf_s, "seconds in [0, 1000]")
         check_samples("--cycles", self.cycles, self.cycles * self.period, self.rate)
+        check(self.person in PERSON_KINDS, "--person", self.person, "one of " + ", ".join(PERSON_KINDS))
+        check(self.person == "rigid" or self.model is None, "--person", self.person, "rigid with --model")
+        if self.person == "myoleg":
+            import_myo_sim()
         return self
 
 
@@ -98,9 +109,18 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
     n = int(round(duration * rate))
     roles = EXO_SEA_NAMES
     q_ref, qd_ref = gait_reference(n, rate, cpg, roles)
+    bones = None
     if options.model:
         model, exo, _ = load_model_dir(options.model, roles_order=True)  # SEA joints in role order
         names = exo.names
+    elif options.person == "myoleg":
+        from ..exo.model.myoleg_build import build_myoleg_exo
+
+        bones = measure_bones()
+        model, exo = build_myoleg_exo(
+            q_ref[:: max(1, int(rate * options.period / 200))], options.clearance, options.sea_setup()[1]
+        )
+        names = roles
     else:
         model, exo = build_exo(
             q_ref[:: max(1, int(rate * options.period / 200))], options.clearance, options.sea_setup()[1]
@@ -109,6 +129,10 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
     check(exo.names == names, "exo SEAs", exo.names, ", ".join(names))
     data = mujoco.MjData(model)
     pose_qpos(model, exo, dict(zip(names, q_ref[0])), data)
+    if bones is not None:
+        from ..exo.model.myoleg_build import myoleg_pose
+
+        myoleg_pose(model, exo, dict(zip(names, q_ref[0])), data)
     channels = SEAChannels.from_model(model, exo.names, exo.prefixes)
     tau_ff = None
     if options.gravity_ff:
@@ -206,6 +230,9 @@ def run(options: ExoGaitOptions | None = None, out=None, observers=()) -> Scenar
     )
     if options.safety:
         metrics["safety_trip"] = trip
+    metrics["person"] = options.person
+    if bones is not None:
+        metrics["knee_misalignment_mm"] = misalignment_metrics(bones, trace, q_ref, names, n, options)
     figures = gait_figures(trace, exo, names, metrics, out)
     return ScenarioResult({"exo_gait": trace}, metrics, figures)
 
@@ -255,6 +282,30 @@ def gait_metrics(trace, exo, names, period: float, label: str) -> dict:
         "energy_residual_pct": energy["total"]["residual_pct_of_motor_positive_work"],
         "v_max_m_per_s": p.v_max,
     }
+
+
+def misalignment_metrics(bones, trace, q_ref, names, n: int, options) -> dict:
+    """``knee_misalignment_mm``: MyoLeg's moving knee centre from the exo's knee hinge axis, mm, per
+    side, over the last reference gait cycle's knee angles and over the person's simulated knee angles."""
+    out: dict = {}
+    one = max(1, min(n, int(round(options.period * options.rate))))
+    for side in "lr":
+        k = names.index(f"knee_{side}")
+        q = q_ref[-one:, k]
+        d = 1e3 * knee_misalignment(bones, q, side)
+        entry = {
+            "max": float(d.max()),
+            "rms": float(np.sqrt(np.mean(d**2))),
+            "knee_range_deg": [math.degrees(float(q.min())), math.degrees(float(q.max()))],
+        }
+        col = f"sensor/human_knee_{side}_pos"
+        if col in trace.columns:
+            ds = 1e3 * knee_misalignment(bones, trace[col], side)
+            entry.update({"max_simulated": float(ds.max()), "rms_simulated": float(np.sqrt(np.mean(ds**2)))})
+        out[side] = entry
+    out["max"] = max(out[s]["max"] for s in "lr")
+    out["rms"] = max(out[s]["rms"] for s in "lr")
+    return out
 
 
 def add_drive_metrics(metrics: dict, trace, names, drives) -> dict:
