@@ -49,6 +49,17 @@ def random_search(env: gym.Env, iterations: int = 15, step: float = 0.5, noise: 
 
 
 if __name__ == "__main__":
+    import argparse
+    import json
+    from pathlib import Path
+
+    parser = argparse.ArgumentParser(description="random search on a linear policy for seasim/SEAForce-v0")
+    parser.add_argument("--iterations", type=int, default=15, help="random-search iterations (default 15)")
+    parser.add_argument("--out", type=Path, default=None, help="folder for history.json (optional)")
+    args = parser.parse_args()
     env = gym.make("seasim/SEAForce-v0", episode_s=0.5)
-    W, history = random_search(env)
+    W, history = random_search(env, iterations=args.iterations)
     print(f"mean episode reward: initial {history[0]:.3f}, final {history[-1]:.3f}; W = {np.round(W, 3)}")
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / "history.json").write_text(json.dumps({"mean_reward": history, "W": W.tolist()}))

@@ -10,6 +10,7 @@ QUICK = {
     "rig_design_run_plot.py": ["--duration", "2.5"],
     "exo_gait.py": ["--cycles", "0.25"],
     "own_sea_validate.py": ["--k-s", "150000"],
+    "rl_sea_force.py": ["--iterations", "2"],
 }
 """Arguments that make each example short; a new example must be listed here."""
 
