@@ -194,7 +194,7 @@ class OneLineParser(argparse.ArgumentParser):
         for action in self._actions:  # argument groups share this list
             if "--workers" in action.option_strings:
                 try:
-                    check_workers(getattr(ns, action.dest, None))
+                    check_workers(vars(ns).get(action.dest))
                 except SeasimError as exc:
                     self.error(str(exc))
         return ns, rest

@@ -155,7 +155,7 @@ def test_sea_params_of_the_paper_give_the_same_metrics_and_verdicts(run, tmp_pat
     "text,words",
     [
         (None, ["--sea-params", "nope.toml"]),
-        ("[sea]\nk_s = -5.0\n", ["nope.toml", "k_s", "> 0"]),
+        ("[sea]\nk_s = -5.0\n", ["nope.toml", "k_s", "in [1, 1e+09] N/m"]),
         ("[sea]\nspring = 1.0\n", ["nope.toml", "spring"]),
     ],
 )
