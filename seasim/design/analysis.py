@@ -257,7 +257,9 @@ def disturbance_metrics(gs_sys: control.LTI, dt: float | None = None, simulate: 
     step = dt if dt else 5e-3
     t = np.arange(0.0, d["duration"], step)
     w = d["amplitude"] * np.exp(-((t - d["t_f"]) ** 2) / (2 * d["sigma"] ** 2)) * np.sin(d["omega"] * t)
-    y = np.squeeze(control.forced_response(gs_sys, t, w).outputs)
+    from .prediction import discrete_response  # here: prediction imports this module
+
+    y = np.squeeze(discrete_response(gs_sys, t, w))  # forced_response's numbers; fast when discrete
     return {"gain_at_2rad_s": float(abs(h)), "peak_response": float(np.max(np.abs(y)))}
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..controllers.laws import ImpedanceLaw
 from ..design.impedance import impedance_closed_loop, impedance_tf
+from ..design.prediction import discrete_response
 from ..errors import check
 from ..metrics import peak, rms
 from ..model import names as N
@@ -76,7 +77,7 @@ def run_impedance(
     assert len(trace) == len(x_ref)
     t = np.arange(len(trace)) * dt
     zd = control.c2d(control.ss(impedance_tf(law.spec)), dt, "tustin")
-    zf = control.forced_response(zd, t, trace["sea/F_l_N"]).outputs
+    zf = discrete_response(zd, t, trace["sea/F_l_N"])
     trace.columns["sea/x_d_m"] = trace["sea/x_ref_m"] + law.spec.z_sign * np.array(zf, dtype=float).ravel()
     loop = impedance_closed_loop(p, law.ss, dt, delay)
     w_arr = np.zeros(len(x_ref)) if w is None else np.asarray(w, float)
@@ -88,9 +89,9 @@ def run_impedance(
         trace.columns["sea/F_l_lti_N"] = np.full(len(t), np.nan)
         trace.meta["lti_prediction"] = f"none: the sampled LTI loop is unstable (spectral radius {rho:.6g})"
         return trace
-    res = control.forced_response(loop, t, u)
-    trace.columns["sea/x_l_lti_m"] = np.array(res.outputs[0], dtype=float)
-    trace.columns["sea/F_l_lti_N"] = np.array(res.outputs[1], dtype=float)
+    y = discrete_response(loop, t, u)
+    trace.columns["sea/x_l_lti_m"] = np.array(y[0], dtype=float)
+    trace.columns["sea/F_l_lti_N"] = np.array(y[1], dtype=float)
     return trace
 
 
