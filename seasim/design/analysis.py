@@ -26,6 +26,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ..params import SEAParams
+from .response import discrete_response
 from .weights import Weights
 
 __all__ = [
@@ -257,8 +258,6 @@ def disturbance_metrics(gs_sys: control.LTI, dt: float | None = None, simulate: 
     step = dt if dt else 5e-3
     t = np.arange(0.0, d["duration"], step)
     w = d["amplitude"] * np.exp(-((t - d["t_f"]) ** 2) / (2 * d["sigma"] ** 2)) * np.sin(d["omega"] * t)
-    from .prediction import discrete_response  # here: prediction imports this module
-
     y = np.squeeze(discrete_response(gs_sys, t, w))  # forced_response's numbers; fast when discrete
     return {"gain_at_2rad_s": float(abs(h)), "peak_response": float(np.max(np.abs(y)))}
 
