@@ -47,6 +47,28 @@ class Trace:
     def __len__(self) -> int:
         return len(self.columns["t_s"])
 
+    def __repr__(self) -> str:
+        """Short: samples, duration, channel count, a few channel names, meta keys (never the arrays)."""
+        names = [n for n in self.columns if n != "t_s"]
+        shown = ", ".join(names[:4]) + (f", ... (+{len(names) - 4})" if len(names) > 4 else "")
+        t = self.columns["t_s"]
+        span = f", {float(t[-1] - t[0]):.4g} s" if len(t) else ""
+        keys = list(self.meta)
+        meta = ", ".join(keys[:6]) + (", ..." if len(keys) > 6 else "")
+        state = "" if self.complete else f", incomplete: {self.meta.get('stop_reason')}"
+        return f"<Trace {len(self)} samples{span}, {len(names)} channels [{shown}]; meta: {meta}{state}>"
+
+    def to_pandas(self):
+        """The columns as a ``pandas.DataFrame`` indexed by ``t_s`` (meta in ``df.attrs``); needs pandas."""
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError("Trace.to_pandas needs pandas: pip install pandas") from None
+        index = pd.Index(np.asarray(self.columns["t_s"]), name="t_s")
+        df = pd.DataFrame({k: np.asarray(v) for k, v in self.columns.items() if k != "t_s"}, index=index)
+        df.attrs.update(self.meta)
+        return df
+
     @property
     def t(self) -> np.ndarray:
         return self.columns["t_s"]

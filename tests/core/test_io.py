@@ -63,3 +63,31 @@ def test_ctrl_c_keeps_the_partial_trace():
     assert not tr.complete and tr.meta["stop_reason"] == "interrupted"
     assert len(tr) == 300  # 0.15 s at 2 kHz: the observer fired at 0, 0.05, 0.10, 0.15 s
     assert mujoco.get_mjcb_control() is None
+
+
+def _trace(n=50_000, channels=7):
+    t = np.arange(n) * 1e-3
+    cols = {"t_s": t} | {f"sea/ch{i}_N": np.sin(t + i) for i in range(channels)}
+    return Trace(cols, {"scenario": "demo", "rate_hz": 1000.0})
+
+
+def test_trace_repr_is_short():
+    r = repr(_trace())
+    assert r.startswith("<Trace 50000 samples") and "7 channels" in r
+    assert "sea/ch0_N" in r and "(+3)" in r and "scenario" in r and "rate_hz" in r
+    assert len(r) < 300 and "[0." not in r and "array" not in r
+    assert "incomplete" in repr(Trace({"t_s": np.zeros(0)}, {"complete": False, "stop_reason": "ctrl-c"}))
+
+
+def test_trace_to_pandas(monkeypatch):
+    pd = pytest.importorskip("pandas")
+    tr = _trace(n=10, channels=2)
+    df = tr.to_pandas()
+    assert isinstance(df, pd.DataFrame) and df.index.name == "t_s"
+    assert list(df.columns) == ["sea/ch0_N", "sea/ch1_N"]
+    np.testing.assert_array_equal(df.index.to_numpy(), tr.t)
+    np.testing.assert_array_equal(df["sea/ch1_N"].to_numpy(), tr["sea/ch1_N"])
+    assert df.attrs["scenario"] == "demo"
+    monkeypatch.setitem(__import__("sys").modules, "pandas", None)
+    with pytest.raises(ImportError, match="pip install pandas"):
+        tr.to_pandas()
