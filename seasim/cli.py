@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from .errors import (
@@ -94,6 +95,7 @@ def guarded(body, debug: bool = False) -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """``seasim ARGS``: parse, run the subcommand through :func:`guarded`, return the exit code."""
+    os.environ.setdefault("MPLBACKEND", "Agg")  # the command only writes figure files
     parser = build_parser()
     args = parser.parse_args(argv)
     return guarded(lambda: args.func(args), args.debug)

@@ -1,19 +1,25 @@
-"""Matplotlib figures written atomically, headless (Agg backend), as PNG, PDF or SVG."""
+"""Matplotlib figures written atomically, as PNG, PDF or SVG.
+
+Importing this module chooses no backend: a backend the user chose (``matplotlib.use``,
+``MPLBACKEND``, a notebook's inline backend) is kept. With none chosen, matplotlib resolves its own
+default at the first figure, Agg where there is no display; :func:`save_figure` chooses Agg itself
+only when it is about to save and no backend has been chosen and no display is set up. The ``seasim``
+command (which only writes files) defaults ``MPLBACKEND`` to Agg for its own process.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import contextvars
 import os
+import sys
 from pathlib import Path
 
 import matplotlib
+import matplotlib.pyplot as plt
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from ..atomic import atomic_path  # noqa: E402
-from ..errors import SeasimError, check  # noqa: E402
+from ..atomic import atomic_path
+from ..errors import SeasimError, check
 
 __all__ = ["plt", "save_figure", "figure_format", "plain_texts", "FIGURE_FORMATS"]
 
@@ -69,6 +75,19 @@ def plain_texts(fig) -> int:
     return changed
 
 
+def _has_display() -> bool:
+    if sys.platform.startswith("linux"):
+        return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    return True  # macOS and Windows always have a window system
+
+
+def _headless_backend() -> None:
+    """Choose Agg if no backend has been chosen (by the user or by a first pyplot figure) and there is
+    no display. Never replaces a backend that is already chosen."""
+    if matplotlib.rcParams._get_backend_or_none() is None and not _has_display():  # type: ignore[attr-defined]
+        matplotlib.use("Agg")
+
+
 def save_figure(fig, path: os.PathLike, dpi: int = 120, fmt: str | None = None) -> Path:
     """Save ``fig`` atomically in ``fmt`` (default: the path's suffix, else PNG) and close it.
 
@@ -80,6 +99,7 @@ def save_figure(fig, path: os.PathLike, dpi: int = 120, fmt: str | None = None) 
     check(fmt in FIGURE_FORMATS, "--figure-format", fmt, "one of " + ", ".join(FIGURE_FORMATS))
     path = path.with_suffix("." + fmt)
     plain_texts(fig)
+    _headless_backend()
     try:
         with atomic_path(path, suffix="." + fmt) as tmp:
             fig.savefig(tmp, dpi=dpi, bbox_inches="tight", format=fmt)
