@@ -1,16 +1,18 @@
-"""A progress bar for long simulations (stderr; only on a terminal, only after a couple of seconds).
+"""A progress bar for long simulations (on a terminal or in a notebook, only after a couple of seconds).
 
 :class:`ProgressBar` is an observer of :func:`seasim.runtime.simulate`: every ``period_s`` of
 simulated time it advances a ``tqdm`` bar of the current simulation (a scenario that runs several
 gets one bar each). It reads ``data.time`` only, so traces are bit-identical with and without it.
-:func:`progress_observers` gives it only when stderr is a terminal: logs and CI stay quiet.
+The bar is ``tqdm.auto``'s: a text bar on a terminal, a widget in a Jupyter notebook (a text bar
+there without ipywidgets). :func:`progress_observers` gives it only when stderr is a terminal or
+the code runs in a Jupyter kernel: logs and CI stay quiet.
 """
 
 from __future__ import annotations
 
 import sys
 
-__all__ = ["ProgressBar", "progress_observers", "SHOW_AFTER_S"]
+__all__ = ["ProgressBar", "progress_observers", "in_notebook", "SHOW_AFTER_S"]
 
 SHOW_AFTER_S = 2.0
 """Wall-clock seconds a simulation runs before its bar appears (short runs show none)."""
@@ -38,7 +40,7 @@ class ProgressBar:
 
     def __call__(self, model, data, loop) -> None:
         if loop is not self.loop:
-            from tqdm import tqdm
+            from tqdm.auto import tqdm
 
             self.close()
             self.loop, self._t0 = loop, float(data.time)
@@ -63,8 +65,18 @@ class ProgressBar:
             self.bar = None
 
 
+def in_notebook() -> bool:
+    """Whether this runs in a Jupyter kernel (the test tqdm.auto makes; IPython is never imported here)."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    return shell is not None and "IPKernelApp" in getattr(shell, "config", {})
+
+
 def progress_observers(label: str, stream=None) -> list:
-    """``[ProgressBar(label)]`` when ``stream`` (default stderr) is a terminal, else ``[]``."""
+    """``[ProgressBar(label)]`` when ``stream`` (default stderr) is a terminal, or, with no ``stream``
+    given, in a Jupyter notebook (its stderr is no terminal); else ``[]``."""
+    if stream is None and in_notebook():
+        return [ProgressBar(label)]
     stream = stream if stream is not None else sys.stderr
     isatty = getattr(stream, "isatty", None)
     return [ProgressBar(label, stream=stream)] if isatty is not None and isatty() else []
