@@ -1,5 +1,8 @@
 """``seasim size``: can this SEA walk the exo_gait reference, and if not, what SEA would?
 
+The load is exo_walk's by default (its body-weight support, :data:`~seasim.sizing.DEFAULT_BWS`, with
+the stance load on the feet); ``--bws 1`` is exo_gait's air-stepping (fully supported).
+
 Per joint: the required motor force, nut speed, power and RMS force by inverse dynamics through
 r(q) (:mod:`seasim.sizing.requirement`), the margins against the SEA's drive
 (:mod:`seasim.sizing.margins`), a figure of the requirement against the envelopes, and the
@@ -15,7 +18,7 @@ from pathlib import Path
 from ..drive.params_file import write_sea_file
 from ..drive.presets import resolve_sea
 from ..errors import check
-from ..sizing import MARGINS, GaitCase, assess, joint_demand, propose
+from ..sizing import DEFAULT_BWS, MARGINS, GaitCase, assess, joint_demand, load_description, propose
 from ..sizing.figure import envelope_figure
 
 __all__ = ["register", "size_report"]
@@ -29,9 +32,10 @@ def register(sub) -> None:
     parser.add_argument(
         "--bws",
         type=float,
-        default=1.0,
-        help="body-weight support, fraction of the weight the frame carries (default 1: "
-        "exo_gait's air-stepping; below 1 the stance feet carry the rest)",
+        default=DEFAULT_BWS,
+        help=f"body-weight support f in [0, 1], the fraction of the body weight the frame carries; the stance "
+        f"feet carry the rest (default {DEFAULT_BWS:g}: exo_walk's walk; 1: fully supported, exo_gait's "
+        "air-stepping, no stance load)",
     )
     parser.add_argument("--period", type=float, default=1.6, help="gait cycle period, s (default 1.6)")
     parser.add_argument(
@@ -64,6 +68,8 @@ def size_report(
     rep = {
         "sea": label,
         "feasible": a["feasible"],
+        "bws": case.body_weight_support,
+        "load": load_description(case.body_weight_support),
         "gait": {
             "person_mass_kg": case.person_mass_kg,
             "person_height_m": case.person_height_m,
@@ -145,9 +151,8 @@ def _handler(args) -> int:
         print(json.dumps(_finite(rep), indent=2, allow_nan=False))
         return 0
     print(
-        f"seasim size --sea {rep['sea']}: {'FEASIBLE' if rep['feasible'] else 'NOT FEASIBLE'} for the gait "
-        f"(period {case.period_s:g} s, {case.person_mass_kg:g} kg, {case.person_height_m:g} m, "
-        f"body-weight support {case.body_weight_support:g})"
+        f"seasim size --sea {rep['sea']}: {'FEASIBLE' if rep['feasible'] else 'NOT FEASIBLE'} for the gait"
+        f", {rep['load']} (period {case.period_s:g} s, {case.person_mass_kg:g} kg, {case.person_height_m:g} m)"
     )
     print(
         f"  {'joint':8s} {'F_peak N':>9s} {'v_peak m/s':>10s} {'F_rms N':>8s} "

@@ -7,15 +7,17 @@ feasible change), :mod:`.figure` (requirement against the envelopes).
 
 from .margins import MARGINS, assess, joint_margins
 from .proposal import propose
-from .requirement import GaitCase, JointDemand, joint_demand, sea_requirement
+from .requirement import DEFAULT_BWS, GaitCase, JointDemand, joint_demand, load_description, sea_requirement
 
 __all__ = [
     "MARGINS",
     "assess",
     "joint_margins",
     "propose",
+    "DEFAULT_BWS",
     "GaitCase",
     "JointDemand",
     "joint_demand",
+    "load_description",
     "sea_requirement",
 ]

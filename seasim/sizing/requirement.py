@@ -20,7 +20,8 @@ start-up ramp) at the sample rate ``rate_hz``:
    (:func:`stance_share`): the shares sum to one and are smooth, so the nut acceleration stays the
    gait's and not that of a step in the load. The reaction is the static supported weight, without
    the dynamic peaks of walking (exo_walk measures them: about 1.7 times the weight).
-   ``bws = 1`` (the default) is exo_gait's air-stepping with the pelvis held;
+   The default is exo_walk's (:data:`DEFAULT_BWS`, ``BWSParams().fraction``: 0.3); ``bws = 1``
+   (fully supported, no stance load) is exo_gait's air-stepping with the pelvis held;
 4. per SEA: ``F_l = tau / r(q)``, the rod speed ``v_l = r(q) qd``, the nut speed
    ``v_m = v_l + dF_l/dt / K_s`` (the spring deflects), ``a_m = dv_m/dt``, and the force the
    motor must make at the nut ``F_em = F_l + m_m a_m + b_v v_m + F_c sign(v_m)`` (b_v: the drive's
@@ -42,9 +43,22 @@ from ..exo.control.gait import CPG, gait_reference
 from ..exo.model.anthropometry import Anthropometry
 from ..exo.model.poses import pose_qpos
 from ..exo.model.shipped import load_exo
+from ..exo.walking.model import BWSParams
 from ..model.names import GAIT_ROLES
 
-__all__ = ["GaitCase", "JointDemand", "joint_demand", "sea_requirement", "stance_share", "STANCE_FRACTION"]
+__all__ = [
+    "DEFAULT_BWS",
+    "GaitCase",
+    "JointDemand",
+    "joint_demand",
+    "load_description",
+    "sea_requirement",
+    "stance_share",
+    "STANCE_FRACTION",
+]
+
+DEFAULT_BWS = BWSParams().fraction
+"""The body-weight support ``seasim size`` judges by default: exo_walk's (the walk, stance load on the feet)."""
 
 STANCE_FRACTION = 0.6
 """Share of the gait cycle in stance (heel strike at phase 0), for the ground reaction."""
@@ -76,8 +90,9 @@ class GaitCase:
     """Body mass of the wearer, kg."""
     person_height_m: float = 1.75
     """Body height of the wearer, m."""
-    body_weight_support: float = 1.0
-    """Fraction of the body weight the support frame carries, in [0, 1] (1: exo_gait's air-stepping)."""
+    body_weight_support: float = DEFAULT_BWS
+    """Fraction f of the body weight the support frame carries, in [0, 1]; the stance feet carry
+    ``1 - f``. Default exo_walk's (:data:`DEFAULT_BWS`); 1: exo_gait's air-stepping, no stance load."""
     period_s: float = 1.6
     """Gait cycle period, s (cadence = 120 / period steps per minute)."""
     rate_hz: float = 1000.0
@@ -85,7 +100,12 @@ class GaitCase:
 
     def validate(self) -> "GaitCase":
         Anthropometry(self.person_mass_kg, self.person_height_m).validate()
-        check(0.0 <= self.body_weight_support <= 1.0, "--bws", self.body_weight_support, "a fraction in [0, 1]")
+        check(
+            isinstance(self.body_weight_support, (int, float)) and 0.0 <= self.body_weight_support <= 1.0,
+            "--bws",
+            self.body_weight_support,
+            "a fraction of body weight in [0, 1] (1: air-stepping, no stance load)",
+        )
         CPG(self.period_s).validate()
         check(200.0 <= self.rate_hz <= 20000.0, "rate_hz", self.rate_hz, "a rate in [200, 20000] Hz")
         return self
@@ -93,6 +113,16 @@ class GaitCase:
     @property
     def cadence_steps_per_min(self) -> float:
         return 120.0 / self.period_s
+
+
+def load_description(bws: float) -> str:
+    """The load a sizing judged, in words: the body-weight support and whether the feet carry a stance load."""
+    if bws >= 1.0:
+        return "air-stepping (100 % support)"
+    text = f"at {100 * bws:g} % body-weight support"
+    if bws == DEFAULT_BWS:
+        text += " (exo_walk's default)"
+    return text + ", stance load on the feet"
 
 
 @dataclass(frozen=True)
