@@ -5,6 +5,8 @@
 # where only that is installed; a value the user set is kept. A platform that cannot load must
 # not break physics-only runs: mujoco is then imported with rendering disabled and the reason is
 # kept in ``_GL_ERROR``, which :mod:`seasim.viz.render` turns into a one-line error when asked for video.
+# If mujoco was imported first, its platform is already fixed: seasim records that (``_MUJOCO_FIRST``)
+# and a failed render says so instead of blaming the EGL install.
 import os as _os
 import sys as _sys
 
@@ -44,7 +46,10 @@ def _import_mujoco() -> str | None:
     return reason
 
 
-if _sys.platform.startswith("linux") and not _os.environ.get("MUJOCO_GL"):
+_MUJOCO_FIRST: tuple[str | None] | None = ("mujoco" in _sys.modules and (_os.environ.get("MUJOCO_GL"),)) or None
+"""``(MUJOCO_GL as it was,)`` when mujoco was imported before seasim (its OpenGL platform was fixed then,
+GLFW when MUJOCO_GL was unset; seasim then sets none, and a failed render names the import order), else None."""
+if _sys.platform.startswith("linux") and not _os.environ.get("MUJOCO_GL") and _MUJOCO_FIRST is None:
     _os.environ["MUJOCO_GL"] = _default_gl()
 _GL_ERROR = _import_mujoco()
 """Why MuJoCo could not load the OpenGL platform named by MUJOCO_GL (None: it could)."""

@@ -10,6 +10,7 @@ panel below the 3D view (:mod:`seasim.viz.panel`) or MuJoCo's text overlay (:fun
 from __future__ import annotations
 
 import os
+import sys
 import warnings
 
 import mujoco
@@ -27,9 +28,27 @@ GL_HINT = (
 """What to install when no OpenGL platform works."""
 
 
+def _glfw_by_import_order() -> bool:
+    """MuJoCo renders with GLFW because mujoco was imported before seasim (not because MUJOCO_GL=glfw)."""
+    from .. import _MUJOCO_FIRST
+
+    used = getattr(getattr(mujoco, "GLContext", None), "__module__", "").rsplit(".", 1)[-1]
+    return _MUJOCO_FIRST is not None and used == "glfw" and os.environ.get("MUJOCO_GL", "").lower() != "glfw"
+
+
 def _gl_failure(reason: str) -> SeasimError:
+    from .. import _MUJOCO_FIRST
+
     reason = " ".join(str(reason).split())
     platform = os.environ.get("MUJOCO_GL", "")
+    if _glfw_by_import_order():
+        was = f"MUJOCO_GL={_MUJOCO_FIRST[0]}" if _MUJOCO_FIRST[0] else "MUJOCO_GL unset"
+        return SeasimError(
+            "import order",
+            "mujoco before seasim",
+            f"seasim first, or MUJOCO_GL=egl set before mujoco is imported (mujoco was imported with {was}, "
+            f"so MuJoCo renders with GLFW, which needs a display: {reason})",
+        )
     unset = "" if platform else " (set MUJOCO_GL, or import seasim before mujoco: it picks one)"
     return SeasimError("MUJOCO_GL", platform, f"{GL_HINT}{unset}; MuJoCo could not render with it: {reason}")
 
@@ -47,6 +66,11 @@ def gl_context(width: int, height: int):
     fail = _gl_failure
     if _GL_ERROR is not None:
         raise fail(_GL_ERROR)
+    no_display = sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    )
+    if no_display and _glfw_by_import_order():  # before GLFW is tried: it fails with warnings, not a reason
+        raise fail("no display")
     if getattr(mujoco, "GLContext", None) is None:
         raise fail("OpenGL is disabled in this process")
     try:

@@ -213,3 +213,29 @@ def test_no_gl_gives_one_line_with_the_install_hint_and_exit_2(tmp_path):
     # the physics does not need OpenGL: the same run without video works
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=ROOT, timeout=120)
     assert r.returncode == 0, r.stderr
+
+
+def test_mujoco_imported_first_is_named_as_the_cause(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY", "WAYLAND_DISPLAY")}
+    env["PYTHONPATH"] = str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")
+    code = (
+        "import mujoco, sys\n"
+        "from seasim.cli import main\n"
+        f"sys.exit(main(['run', 'pid_step', '--duration', '0.05', '--out', {str(tmp_path)!r}, "
+        f"'--video', {str(tmp_path / 'v.mp4')!r}]))"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path, timeout=120)
+    err = r.stderr.strip()
+    assert r.returncode == 2 and len(err.splitlines()) == 1, err
+    assert "mujoco was imported with MUJOCO_GL unset" in err and "MUJOCO_GL=egl set before mujoco" in err, err
+    assert "libegl1" not in err  # not the EGL install
+    # imported the other way round, the same process renders (seasim picks the platform first)
+    r = subprocess.run(
+        [sys.executable, "-c", code.replace("import mujoco, sys", "import seasim, mujoco, sys")],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,
+        timeout=120,
+    )
+    assert r.returncode == 0 and (tmp_path / "v.mp4").stat().st_size > 0, r.stderr
