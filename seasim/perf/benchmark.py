@@ -26,7 +26,8 @@ What is measured (keys of :data:`KEYS`):
   ``step`` study (m, b, k uniform in [0.5, 1.5]) through :func:`seasim.sweep.run_many` with 1
   and 2 workers, pool start-up included; efficiency = (rate_2 / rate_1) / 2, median of 5
   interleaved pairs; ``extra`` has the share of the CPUs the sweep got and its CPU per run;
-- ``render_fps_640x480``: off-screen frames per second of the bench scene at 640x480.
+- ``render_fps_640x480``: off-screen frames per second of the bench scene at 640x480;
+- ``cli_list_s``: wall seconds of ``python -m seasim.cli list`` in a fresh process (a first look).
 
 Every part measures what its key names or raises: a failing design, exo model or controller
 stops the benchmark instead of a stand-in being timed. Only the render frame rate is ``null``
@@ -47,7 +48,7 @@ from ..errors import check
 from ..model import names as N
 from .env_bench import ENV_KEYS, env_figures
 from .native_bench import NATIVE_KEYS, NATIVE_TARGETS, native_figures
-from .task_bench import BENCH_RATE_HZ, STEP_N, design_s, render_fps, sweep
+from .task_bench import BENCH_RATE_HZ, STEP_N, cli_list_s, design_s, render_fps, sweep
 
 __all__ = ["KEYS", "NATIVE_KEYS", "TARGETS", "run_benchmark", "BENCH_RATE_HZ"]
 
@@ -66,6 +67,7 @@ KEYS = (
     "sweep_runs_per_s_2",
     "sweep_efficiency_2",
     "render_fps_640x480",
+    "cli_list_s",
     *ENV_KEYS,
 )
 """The figures ``seasim bench --json`` prints, in order."""
@@ -75,6 +77,7 @@ TARGETS = {
     "bench_overhead_ratio": ("<=", 1.5),
     "sweep_efficiency_2": (">=", 0.9),
     "design_s": ("<=", 0.5),
+    "cli_list_s": ("<=", 1.0),  # issue 31: `seasim list` in under a second
     "env_sea_force_steps_per_s": (">=", 2000.0),  # issue 27: env steps per CPU second at a 100 Hz policy
     "env_exo_assist_steps_per_s": (">=", 700.0),
     **NATIVE_TARGETS,
@@ -247,6 +250,9 @@ def run_benchmark(quick: bool = False, progress=None) -> dict:
 
     say("render")
     out["render_fps_640x480"] = render_fps(3 if quick else 60, notes)
+
+    say("cli: seasim list in a fresh process")
+    out["cli_list_s"] = cli_list_s(notes, 1 if quick else 5)
 
     say("gymnasium environments")
     out.update(env_figures(quick, notes, extra))

@@ -14,7 +14,7 @@ import mujoco
 
 from ..controllers.laws import SCENARIO_RATE_HZ
 
-__all__ = ["design_s", "cpu_s", "sweep", "rows_differ", "render_fps", "BENCH_RATE_HZ", "STEP_N"]
+__all__ = ["cli_list_s", "design_s", "cpu_s", "sweep", "rows_differ", "render_fps", "BENCH_RATE_HZ", "STEP_N"]
 
 BENCH_RATE_HZ = SCENARIO_RATE_HZ
 """Control rate of the benchmark runs, Hz (physics at 10 kHz; the scenarios' default too)."""
@@ -55,6 +55,24 @@ def design_s(notes: list, repeats: int, extra: dict):
         "same with the order given (the order selection's re-analysis of each candidate is most of the time)"
     )
     return statistics.median(f + i for f, i in zip(force, imp))
+
+
+def cli_list_s(notes: list, repeats: int) -> float:
+    """Median wall seconds of ``python -m seasim.cli list`` in a fresh process (issue 31: a first
+    look under 1 s), interpreter start-up and ``import seasim`` included."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = str(Path(__file__).resolve().parents[2])  # the folder holding the seasim package
+    env = dict(os.environ, PYTHONPATH=root + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    times = []
+    for _ in range(repeats + 1):  # the first run warms the file cache and is dropped
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "seasim.cli", "list"], check=True, capture_output=True, env=env)
+        times.append(time.perf_counter() - t)
+    notes.append(f"cli_list_s: wall time of `python -m seasim.cli list`, median of {repeats}")
+    return statistics.median(times[1:])
 
 
 def cpu_s() -> float:

@@ -88,3 +88,44 @@ def test_validate_json_keys(cli):
         assert key in report
     assert report["passed"] and len(report["frequencies_rad_s"]) >= 20
     assert report["frequencies_rad_s"][0] == 1.0 and report["frequencies_rad_s"][-1] == 1000.0
+
+
+def _fresh(code: str) -> str:
+    import os
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return proc.stdout
+
+
+HEAVY = "print([m for m in ('control', 'scipy', 'matplotlib', 'cvxpy', 'seasim.scenarios') if m in sys.modules])"
+
+
+def test_seasim_list_and_help_import_no_heavy_package():
+    out = _fresh(f"import sys\nfrom seasim.cli import main\nmain(['list'])\n{HEAVY}")
+    assert "pid_step" in out and out.strip().splitlines()[-1] == "[]", out
+    out = _fresh(
+        f"import sys\nfrom seasim.cli import main\ntry:\n    main(['--help'])\nexcept SystemExit:\n    pass\n{HEAVY}"
+    )
+    assert "COMMAND" in out and out.strip().splitlines()[-1] == "[]", out
+
+
+def test_lazy_parser_help_and_listing_equal_the_full_ones(capsys):
+    from seasim import cli
+    from seasim.commands.list import _static_listing
+
+    def helps(parser):
+        [sub] = [a for a in parser._actions if a.dest == "command"]
+        return [(a.dest, a.help) for a in sub._choices_actions]
+
+    full = cli.build_parser()
+    assert helps(full) == list(cli.COMMAND_HELP.items())
+    assert cli.build_parser("list", lazy=True).format_help() == full.format_help()
+    from seasim import scenarios
+
+    assert _static_listing() == [(n, s.summary) for n, s in scenarios.SCENARIOS.items()]
